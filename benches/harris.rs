@@ -16,10 +16,5 @@ fn harris_map_4_designs_41_torques(bencher: divan::Bencher) {
     let designs: Vec<_> = Classical::ALL.iter().map(|&c| m.classical(c)).collect();
     let torques: Vec<f64> = (0..41).map(|i| i as f64 * 25.0 * NM_PER_LBIN).collect();
     let k = |s: f64| m.k(s);
-    bencher.bench_local(|| {
-        designs
-            .iter()
-            .map(|d| m.static_model(d, &k).harris(divan::black_box(&torques)))
-            .collect::<Vec<_>>()
-    });
+    bencher.bench_local(|| designs.iter().map(|d| m.static_model(d, &k).harris(divan::black_box(&torques))).collect::<Vec<_>>());
 }

@@ -275,7 +275,13 @@ pub fn static_design(model: &PairModel, relief: &ReliefDesign, torques_nm: &[f64
 }
 
 /// Write the static figures (seed Figs. 5–8) for `designs` into `dir`.
-pub fn write_static_figures(model: &PairModel, designs: &[ReliefDesign], results: &[StaticDesignResult], dir: &Path, reference_torque_nm: f64) -> Result<Vec<std::path::PathBuf>> {
+pub fn write_static_figures(
+    model: &PairModel,
+    designs: &[ReliefDesign],
+    results: &[StaticDesignResult],
+    dir: &Path,
+    reference_torque_nm: f64,
+) -> Result<Vec<std::path::PathBuf>> {
     use crate::units::us::NM_PER_LBIN;
     let k = |s: f64| model.k(s);
     let pair = model.pair();
@@ -307,7 +313,12 @@ pub fn write_static_figures(model: &PairModel, designs: &[ReliefDesign], results
 impl PairModel {
     /// The friction model named on the CLI (or the config's default), with μ and φ
     /// overrides and the config's lubricant for models II and III.
-    pub fn friction_model(&self, name: Option<&str>, mu: Option<f64>, phi_per_m: Option<f64>) -> Result<crate::dynamics::friction::FrictionModel> {
+    pub fn friction_model(
+        &self,
+        name: Option<&str>,
+        mu: Option<f64>,
+        phi_per_m: Option<f64>,
+    ) -> Result<crate::dynamics::friction::FrictionModel> {
         use crate::dynamics::friction::{FrictionModel, Lubricant};
         let f = &self.config.friction;
         let lub = self.config.lubricant.as_ref().map(|l| Lubricant { viscosity_Pa_s: l.viscosity_pa_s, roughness_m: l.roughness_m });
@@ -364,9 +375,8 @@ pub fn dynamic_sweep(
 ) -> Result<Vec<SweepRow>> {
     use crate::dynamics::{simulate, OperatingPoint};
     use rayon::prelude::*;
-    let cases: Vec<(usize, f64, f64)> = (0..designs.len())
-        .flat_map(|d| torques_nm.iter().flat_map(move |&t| speeds_rad_s.iter().map(move |&w| (d, t, w))))
-        .collect();
+    let cases: Vec<(usize, f64, f64)> =
+        (0..designs.len()).flat_map(|d| torques_nm.iter().flat_map(move |&t| speeds_rad_s.iter().map(move |&w| (d, t, w)))).collect();
     // Static solutions do not depend on speed: one mesh profile per (design, torque).
     let profiles: Vec<(MeshStiffnessProfile, f64)> = (0..designs.len())
         .flat_map(|d| torques_nm.iter().map(move |&t| (d, t)))

@@ -306,7 +306,12 @@ impl Config {
             name: raw.name.clone(),
             module_m: module,
             pressure_angle_rad: c.pos("pair.pressure_angle", &raw.pair.pressure_angle, Dimension::Angle)?,
-            center_distance_m: raw.pair.center_distance.as_ref().map(|s| c.pos("pair.center_distance", s, Dimension::Length)).transpose()?,
+            center_distance_m: raw
+                .pair
+                .center_distance
+                .as_ref()
+                .map(|s| c.pos("pair.center_distance", s, Dimension::Length))
+                .transpose()?,
             face_width_m: c.pos("pair.face_width", &raw.pair.face_width, Dimension::Length)?,
             cutter_tip_radius_m: rho_coef * module,
             pinion: gear("pinion", &raw.pinion)?,
@@ -348,7 +353,10 @@ impl Config {
             },
         };
         if !FRICTION_MODELS.contains(&friction.model.as_str()) {
-            return Err(c.err("friction.model", format!("unknown model {:?}; allowed: none, coulomb, benedict-kelley, xu-kahraman, smooth", friction.model)));
+            return Err(c.err(
+                "friction.model",
+                format!("unknown model {:?}; allowed: none, coulomb, benedict-kelley, xu-kahraman, smooth", friction.model),
+            ));
         }
         let (peak, shape) = match &raw.relief {
             None => return Err(c.err("relief.peak_torque", "missing: the classical designs need a peak design torque")),
@@ -368,7 +376,9 @@ impl Config {
         let op = raw.operating.as_ref();
         let operating = Operating {
             torque_nm: op.and_then(|o| o.torque.as_ref()).map_or(Ok(45.1939), |t| c.pos("operating.torque", t, Dimension::Torque))?,
-            speed_rad_s: op.and_then(|o| o.speed.as_ref()).map_or(Ok(4875.0 * std::f64::consts::PI / 30.0), |t| c.pos("operating.speed", t, Dimension::AngularSpeed))?,
+            speed_rad_s: op
+                .and_then(|o| o.speed.as_ref())
+                .map_or(Ok(4875.0 * std::f64::consts::PI / 30.0), |t| c.pos("operating.speed", t, Dimension::AngularSpeed))?,
             torque_range_nm: match op.and_then(|o| o.torque_range.as_ref()) {
                 None => units::Range { start: 0.0, stop: 113.0, step: 2.825 }.values(),
                 Some(t) => units::Range::parse(t, Dimension::Torque).map_err(|e| c.err("operating.torque_range", e.to_string()))?.values(),

@@ -12,18 +12,18 @@
 //! Conversions happen once, at the boundary, in [`units`].
 #![warn(missing_docs)]
 
-pub mod units;
-pub mod error;
-pub mod config;
-pub mod geometry;
-pub mod compliance;
-pub mod contact;
 pub mod analysis;
+pub mod compliance;
+pub mod config;
+pub mod contact;
+pub mod diagnose;
 pub mod dynamics;
+pub mod error;
+pub mod geometry;
+pub mod measure;
 pub mod metrics;
 pub mod objective;
 pub mod optimize;
-pub mod measure;
-pub mod diagnose;
-pub mod report;
 pub mod paper;
+pub mod report;
+pub mod units;

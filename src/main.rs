@@ -8,7 +8,11 @@ use serde_json::json;
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "gearopt", version, about = "Spur-gear tip relief vs sliding friction: static and dynamic mesh model, optimizer, diagnosis")]
+#[command(
+    name = "gearopt",
+    version,
+    about = "Spur-gear tip relief vs sliding friction: static and dynamic mesh model, optimizer, diagnosis"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -214,7 +218,12 @@ impl DynamicArgs {
     }
     fn settings(&self) -> Result<gearopt::dynamics::DynamicSettings> {
         let formulation = self.formulation.parse().map_err(|e: gearopt::dynamics::DynamicsError| anyhow::anyhow!("--formulation: {e}"))?;
-        Ok(gearopt::dynamics::DynamicSettings { steps_per_cycle: self.steps_per_cycle, output_cycles: self.cycles, formulation, ..Default::default() })
+        Ok(gearopt::dynamics::DynamicSettings {
+            steps_per_cycle: self.steps_per_cycle,
+            output_cycles: self.cycles,
+            formulation,
+            ..Default::default()
+        })
     }
 }
 
@@ -241,11 +250,18 @@ fn export_effects(
         _ => anyhow::bail!("--export-measurement: relief `{}` differs between pinion and gear; the tip_relief effect has one amount and length (use --effect)", design.name),
     };
     if let Some((side, r)) = side {
-        anyhow::ensure!(r.shape == Shape::Linear, "--export-measurement: the tip_relief effect is linear; relief `{}` is parabolic", design.name);
+        anyhow::ensure!(
+            r.shape == Shape::Linear,
+            "--export-measurement: the tip_relief effect is linear; relief `{}` is parabolic",
+            design.name
+        );
         out.push(Effect::TipRelief { amount_m: r.amount_m, length_m: r.length_m, side });
     }
     if friction.name() != "none" {
-        anyhow::ensure!(dynamic.phi.is_none(), "--export-measurement: the sliding_friction effect uses the config's φ; drop --phi or change the config");
+        anyhow::ensure!(
+            dynamic.phi.is_none(),
+            "--export-measurement: the sliding_friction effect uses the config's φ; drop --phi or change the config"
+        );
         out.push(Effect::SlidingFriction { model: friction.name().to_string(), mu: dynamic.mu.unwrap_or(m.config.friction.mu) });
     }
     if settings.formulation == gearopt::dynamics::Formulation::Separation {
@@ -302,9 +318,28 @@ fn run() -> Result<()> {
                 println!("{}", serde_json::to_string_pretty(&v)?);
             } else {
                 let p = m.pair();
-                println!("{}: contact ratio {:.4}, base pitch {:.4} mm, path of contact {:.4} mm", p.name, p.contact_ratio, p.base_pitch_m * 1e3, p.path_length_m * 1e3);
-                println!("  A 0 | B {:.4} | P {:.4} | C {:.4} | D {:.4} mm from A; L_XA {:.4} mm", p.s_b() * 1e3, p.s_p() * 1e3, p.s_c() * 1e3, p.path_length_m * 1e3, p.l_xa_m * 1e3);
-                println!("  single-pair stiffness {:.3}…{:.3} N/µm ({}), ISO 6336-1 c'b {:.3} N/µm", m.stiffness.min() * 1e-6, m.stiffness.max() * 1e-6, m.stiffness.source, m.iso_single_n_per_m * 1e-6);
+                println!(
+                    "{}: contact ratio {:.4}, base pitch {:.4} mm, path of contact {:.4} mm",
+                    p.name,
+                    p.contact_ratio,
+                    p.base_pitch_m * 1e3,
+                    p.path_length_m * 1e3
+                );
+                println!(
+                    "  A 0 | B {:.4} | P {:.4} | C {:.4} | D {:.4} mm from A; L_XA {:.4} mm",
+                    p.s_b() * 1e3,
+                    p.s_p() * 1e3,
+                    p.s_c() * 1e3,
+                    p.path_length_m * 1e3,
+                    p.l_xa_m * 1e3
+                );
+                println!(
+                    "  single-pair stiffness {:.3}…{:.3} N/µm ({}), ISO 6336-1 c'b {:.3} N/µm",
+                    m.stiffness.min() * 1e-6,
+                    m.stiffness.max() * 1e-6,
+                    m.stiffness.source,
+                    m.iso_single_n_per_m * 1e-6
+                );
                 if let Some(w) = speed {
                     println!("  mesh period {:.4} ms", p.mesh_period_s(w) * 1e3);
                 }
@@ -336,7 +371,14 @@ fn run() -> Result<()> {
             if json {
                 println!("{}", serde_json::to_string_pretty(&v)?);
             } else {
-                println!("{}: contact ratio {:.4}; single-pair stiffness {:.1}…{:.1} N/µm ({})", m.pair().name, m.pair().contact_ratio, m.stiffness.min() * 1e-6, m.stiffness.max() * 1e-6, m.stiffness.source);
+                println!(
+                    "{}: contact ratio {:.4}; single-pair stiffness {:.1}…{:.1} N/µm ({})",
+                    m.pair().name,
+                    m.pair().contact_ratio,
+                    m.stiffness.min() * 1e-6,
+                    m.stiffness.max() * 1e-6,
+                    m.stiffness.source
+                );
                 println!("{:<8} {:>12} {:>12} {:>16} {:>14}", "design", "amount µm", "length mm", "min p-p STE µm", "at torque N·m");
                 for r in &results {
                     let (a, l) = r.relief.pinion.map_or((0.0, 0.0), |t| (t.amount_m * 1e6, t.length_m * 1e3));
@@ -347,7 +389,21 @@ fn run() -> Result<()> {
                 }
             }
         }
-        Command::Simulate { model, dynamic, relief, torque, speed, out, export_measurement, noise, seed, effect, export_cycles, force, json } => {
+        Command::Simulate {
+            model,
+            dynamic,
+            relief,
+            torque,
+            speed,
+            out,
+            export_measurement,
+            noise,
+            seed,
+            effect,
+            export_cycles,
+            force,
+            json,
+        } => {
             let m = PairModel::load(&model.config, model.stiffness_table.as_deref())?;
             let torque = torque.map_or(Ok(m.config.operating.torque_nm), |t| quantity("torque", &t, Dimension::Torque))?;
             anyhow::ensure!(torque > 0.0, "--torque: must be > 0");
@@ -368,13 +424,27 @@ fn run() -> Result<()> {
                 gearopt::report::write_atomic(&path, csv.as_bytes())?;
                 files.push(path);
                 let context = format!("{:.1} N·m, {:.0} rpm, {}", torque, speed * 30.0 / std::f64::consts::PI, friction.name());
-                files.extend(gearopt::paper::figures::write_simulation_figures(dir, &[(design.name.as_str(), &sol)], gearopt::paper::figures::Units::Si, &context)?);
+                files.extend(gearopt::paper::figures::write_simulation_figures(
+                    dir,
+                    &[(design.name.as_str(), &sol)],
+                    gearopt::paper::figures::Units::Si,
+                    &context,
+                )?);
             }
             if let Some(dir) = &export_measurement {
                 anyhow::ensure!(noise.is_finite() && noise >= 0.0, "--noise: must be ≥ 0, got {noise}");
-                let mut effects = effect.iter().map(|e| gearopt::diagnose::parse_effect(e, m.pair().pinion.teeth)).collect::<std::result::Result<Vec<_>, _>>()?;
+                let mut effects = effect
+                    .iter()
+                    .map(|e| gearopt::diagnose::parse_effect(e, m.pair().pinion.teeth))
+                    .collect::<std::result::Result<Vec<_>, _>>()?;
                 effects.extend(export_effects(&m, design, &friction, &dynamic, &settings)?);
-                let opts = gearopt::diagnose::ExportOptions { noise_rel: noise, seed, cycles: export_cycles, steps_per_cycle: settings.steps_per_cycle, ..Default::default() };
+                let opts = gearopt::diagnose::ExportOptions {
+                    noise_rel: noise,
+                    seed,
+                    cycles: export_cycles,
+                    steps_per_cycle: settings.steps_per_cycle,
+                    ..Default::default()
+                };
                 gearopt::diagnose::export_measurement(&m, &[(torque, speed)], &effects, &opts, dir, force)?;
                 files.push(dir.clone());
             }
@@ -395,9 +465,30 @@ fn run() -> Result<()> {
             if json {
                 println!("{}", serde_json::to_string_pretty(&v)?);
             } else {
-                println!("{} relief, {:.1} N·m, {:.0} rpm, friction {} ({}): status {:?}", design.name, torque, speed * 30.0 / std::f64::consts::PI, friction.name(), settings.formulation, sol.status);
-                println!("  p-p DTE {:.3} µm (STE {:.3} µm) | p-p ΣN {:.1} N | p-p ΣF {:.2} N", me.dte.pp * 1e6, me.ste.pp * 1e6, me.normal_load_total.pp, me.friction_force_total.pp);
-                println!("  pinion bearing p-p LOA {:.1} N (mean {:.1} N), OLOA {:.2} N | friction power {:.2} W, efficiency {:.5}", me.bearing_pinion_loa.pp, me.bearing_pinion_loa.mean, me.bearing_pinion_oloa.pp, me.friction_power_w, me.mesh_efficiency);
+                println!(
+                    "{} relief, {:.1} N·m, {:.0} rpm, friction {} ({}): status {:?}",
+                    design.name,
+                    torque,
+                    speed * 30.0 / std::f64::consts::PI,
+                    friction.name(),
+                    settings.formulation,
+                    sol.status
+                );
+                println!(
+                    "  p-p DTE {:.3} µm (STE {:.3} µm) | p-p ΣN {:.1} N | p-p ΣF {:.2} N",
+                    me.dte.pp * 1e6,
+                    me.ste.pp * 1e6,
+                    me.normal_load_total.pp,
+                    me.friction_force_total.pp
+                );
+                println!(
+                    "  pinion bearing p-p LOA {:.1} N (mean {:.1} N), OLOA {:.2} N | friction power {:.2} W, efficiency {:.5}",
+                    me.bearing_pinion_loa.pp,
+                    me.bearing_pinion_loa.mean,
+                    me.bearing_pinion_oloa.pp,
+                    me.friction_power_w,
+                    me.mesh_efficiency
+                );
                 if sol.contact_lost {
                     println!("  contact lost over {:.1} % of the mesh period", 100.0 * sol.contact_loss_fraction);
                 }
@@ -434,8 +525,24 @@ fn run() -> Result<()> {
             let staged = gearopt::report::StagedDir::create(&out, force)?;
             let mut csv = String::from("design,torque_Nm,speed_rpm,ste_pp_m,dte_pp_m,normal_load_pp_N,friction_force_pp_N,bearing_loa_pp_N,bearing_oloa_pp_N,bearing_loa_mean_N,friction_power_W,mesh_efficiency,status,contact_lost,periodic_residual\n");
             for r in &rows {
-                csv.push_str(&format!("{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},{:.3e}\n",
-                    r.design, r.torque_nm, r.speed_rpm, r.ste_pp_m, r.dte_pp_m, r.normal_load_pp_n, r.friction_force_pp_n, r.bearing_loa_pp_n, r.bearing_oloa_pp_n, r.bearing_loa_mean_n, r.friction_power_w, r.mesh_efficiency, r.status, r.contact_lost, r.periodic_residual));
+                csv.push_str(&format!(
+                    "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},{:.3e}\n",
+                    r.design,
+                    r.torque_nm,
+                    r.speed_rpm,
+                    r.ste_pp_m,
+                    r.dte_pp_m,
+                    r.normal_load_pp_n,
+                    r.friction_force_pp_n,
+                    r.bearing_loa_pp_n,
+                    r.bearing_oloa_pp_n,
+                    r.bearing_loa_mean_n,
+                    r.friction_power_w,
+                    r.mesh_efficiency,
+                    r.status,
+                    r.contact_lost,
+                    r.periodic_residual
+                ));
             }
             gearopt::report::write_atomic(&staged.path().join("sweep.csv"), csv.as_bytes())?;
             let v = json!({ "friction_model": friction.name(), "formulation": settings.formulation.to_string(), "rows": rows });
@@ -445,11 +552,26 @@ fn run() -> Result<()> {
             if json {
                 println!("{}", serde_json::to_string_pretty(&v)?);
             } else {
-                println!("{} cases ({} designs × {} torques × {} speeds), friction {}: wrote {}", rows.len(), designs.len(), torques.len(), speeds.len(), friction.name(), dir.display());
+                println!(
+                    "{} cases ({} designs × {} torques × {} speeds), friction {}: wrote {}",
+                    rows.len(),
+                    designs.len(),
+                    torques.len(),
+                    speeds.len(),
+                    friction.name(),
+                    dir.display()
+                );
             }
         }
         Command::Optimize { model, objective, out, force, json } => {
-            let args = gearopt::optimize::OptimizeArgs { config: model.config, stiffness_table: model.stiffness_table, objective, out: out.clone(), force, progress: !json };
+            let args = gearopt::optimize::OptimizeArgs {
+                config: model.config,
+                stiffness_table: model.stiffness_table,
+                objective,
+                out: out.clone(),
+                force,
+                progress: !json,
+            };
             let summary = gearopt::optimize::run_cli_like(&args)?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&summary)?);
@@ -478,7 +600,8 @@ fn run() -> Result<()> {
             }
         }
         Command::Paper { model, out, force, json } => {
-            let settings = gearopt::paper::PaperSettings { stiffness_table: model.stiffness_table, ..gearopt::paper::PaperSettings::full() };
+            let settings =
+                gearopt::paper::PaperSettings { stiffness_table: model.stiffness_table, ..gearopt::paper::PaperSettings::full() };
             let summary = gearopt::paper::run_paper_with(&model.config, &out, force, &settings)?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&summary)?);

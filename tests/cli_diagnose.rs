@@ -10,7 +10,19 @@ fn gearopt(args: &[&str]) -> (bool, String, String) {
 }
 
 fn export(dir: &std::path::Path, extra: &[&str]) {
-    let mut args = vec!["simulate", "--config", "configs/nasa-28t.toml", "--torque", "500lbin", "--speed", "3000rpm", "--seed", "11", "--export-measurement", dir.to_str().unwrap()];
+    let mut args = vec![
+        "simulate",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--torque",
+        "500lbin",
+        "--speed",
+        "3000rpm",
+        "--seed",
+        "11",
+        "--export-measurement",
+        dir.to_str().unwrap(),
+    ];
     args.extend_from_slice(extra);
     let (ok, _, err) = gearopt(&args);
     assert!(ok, "{err}");
@@ -59,7 +71,13 @@ fn bad_dataset_is_rejected_and_nothing_is_written() {
 /// stiffness-model difference and nothing else.
 #[test]
 fn example_friction_with_the_reference_stiffness_table_needs_no_stiffness_calibration() {
-    let (ok, out, err) = gearopt(&["diagnose", "tests/data/measurements/example-friction", "--stiffness-table", "tests/data/stiffness/nasa-28t-single-pair.csv", "--json"]);
+    let (ok, out, err) = gearopt(&[
+        "diagnose",
+        "tests/data/measurements/example-friction",
+        "--stiffness-table",
+        "tests/data/stiffness/nasa-28t-single-pair.csv",
+        "--json",
+    ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["named_effects"], serde_json::json!(["sliding_friction"]));

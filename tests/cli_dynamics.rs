@@ -27,8 +27,22 @@ const KEYS: [&str; 9] = [
 #[test]
 fn simulate_json_has_the_contract_keys_with_table_stiffness() {
     let (ok, out, err) = gearopt(&[
-        "simulate", "--config", "configs/nasa-28t.toml", "--stiffness-table", "tests/data/stiffness/nasa-28t-single-pair.csv",
-        "--relief", "medium", "--torque", "400lbin", "--speed", "4875rpm", "--friction", "coulomb", "--mu", "0.04", "--json",
+        "simulate",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--stiffness-table",
+        "tests/data/stiffness/nasa-28t-single-pair.csv",
+        "--relief",
+        "medium",
+        "--torque",
+        "400lbin",
+        "--speed",
+        "4875rpm",
+        "--friction",
+        "coulomb",
+        "--mu",
+        "0.04",
+        "--json",
     ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
@@ -45,7 +59,20 @@ fn simulate_json_has_the_contract_keys_with_table_stiffness() {
 
 #[test]
 fn simulate_without_friction_has_no_oloa_force() {
-    let (ok, out, err) = gearopt(&["simulate", "--config", "configs/nasa-28t.toml", "--relief", "long", "--torque", "400lbin", "--speed", "4875rpm", "--friction", "none", "--json"]);
+    let (ok, out, err) = gearopt(&[
+        "simulate",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--relief",
+        "long",
+        "--torque",
+        "400lbin",
+        "--speed",
+        "4875rpm",
+        "--friction",
+        "none",
+        "--json",
+    ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["bearing_oloa_pp_N"].as_f64().unwrap(), 0.0);
@@ -56,11 +83,27 @@ fn simulate_without_friction_has_no_oloa_force() {
 fn simulate_out_writes_measurement_format_csv_and_plots() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().join("sim");
-    let (ok, _, err) = gearopt(&["simulate", "--config", "configs/nasa-28t.toml", "--relief", "none", "--torque", "300lbin", "--speed", "2000rpm", "--friction", "smooth", "--out", d.to_str().unwrap()]);
+    let (ok, _, err) = gearopt(&[
+        "simulate",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--relief",
+        "none",
+        "--torque",
+        "300lbin",
+        "--speed",
+        "2000rpm",
+        "--friction",
+        "smooth",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
     assert!(ok, "{err}");
     let csv = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    for col in ["time_s", "dte_m", "f_bearing_loa_N", "f_bearing_oloa_N", "normal_load_total_N", "friction_force_total_N", "normal_load_tooth_N"] {
+    for col in
+        ["time_s", "dte_m", "f_bearing_loa_N", "f_bearing_oloa_N", "normal_load_total_N", "friction_force_total_N", "normal_load_tooth_N"]
+    {
         assert!(header.split(',').any(|c| c == col), "{col}");
     }
     assert!(csv.lines().count() > 500);
@@ -109,12 +152,35 @@ fn models_ii_and_iii_need_oil_data() {
 fn sweep_writes_csv_json_and_plots_atomically() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().join("sweep");
-    let (ok, out, err) = gearopt(&["sweep", "--config", "configs/nasa-28t.toml", "--relief", "all", "--torque-range", "100lbin:1000lbin:300lbin", "--speed", "4875rpm", "--out", d.to_str().unwrap(), "--json"]);
+    let (ok, out, err) = gearopt(&[
+        "sweep",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--relief",
+        "all",
+        "--torque-range",
+        "100lbin:1000lbin:300lbin",
+        "--speed",
+        "4875rpm",
+        "--out",
+        d.to_str().unwrap(),
+        "--json",
+    ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["rows"].as_array().unwrap().len(), 16);
     assert!(d.join("sweep.csv").exists() && d.join("sweep.json").exists() && d.join("sweep-torque-4875rpm.png").exists());
-    let (ok, _, err) = gearopt(&["sweep", "--config", "configs/nasa-28t.toml", "--relief", "none", "--torque-range", "100lbin:200lbin:100lbin", "--out", d.to_str().unwrap()]);
+    let (ok, _, err) = gearopt(&[
+        "sweep",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--relief",
+        "none",
+        "--torque-range",
+        "100lbin:200lbin:100lbin",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
     assert!(!ok && err.contains("--force"), "{err}");
 }
 
@@ -137,7 +203,17 @@ fn export_refuses_reliefs_it_cannot_represent() {
     let relief = dir.path().join("parabolic.toml");
     std::fs::write(&relief, "name = \"p\"\n[pinion]\namount = \"10 um\"\nlength = \"3 mm\"\nshape = \"parabolic\"\n").unwrap();
     let out = dir.path().join("ds");
-    let (ok, _, err) = gearopt(&["simulate", "--config", "configs/nasa-28t.toml", "--relief", relief.to_str().unwrap(), "--friction", "none", "--export-measurement", out.to_str().unwrap()]);
+    let (ok, _, err) = gearopt(&[
+        "simulate",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--relief",
+        relief.to_str().unwrap(),
+        "--friction",
+        "none",
+        "--export-measurement",
+        out.to_str().unwrap(),
+    ]);
     assert!(!ok && err.contains("parabolic"), "{err}");
     assert!(!out.exists());
 }

@@ -32,7 +32,12 @@ fn contact_ratio_below_one_is_rejected() {
 
 #[test]
 fn undercut_is_rejected_naming_the_profile_shift() {
-    let t = nasa_text().replacen("teeth = 28", "teeth = 12", 1).replacen("outside_diameter = \"3.738 in\"", "outside_diameter = \"1.75 in\"", 1).replacen("root_diameter = \"3.139 in\"", "root_diameter = \"1.19 in\"", 1).replacen("tooth_thickness = \"0.191 in\"", "tooth_thickness = \"0.19 in\"", 1).replace("center_distance = \"3.5 in\"", "center_distance = \"2.5 in\"");
+    let t = nasa_text()
+        .replacen("teeth = 28", "teeth = 12", 1)
+        .replacen("outside_diameter = \"3.738 in\"", "outside_diameter = \"1.75 in\"", 1)
+        .replacen("root_diameter = \"3.139 in\"", "root_diameter = \"1.19 in\"", 1)
+        .replacen("tooth_thickness = \"0.191 in\"", "tooth_thickness = \"0.19 in\"", 1)
+        .replace("center_distance = \"3.5 in\"", "center_distance = \"2.5 in\"");
     let e = err_of(&t);
     assert!(e.contains("undercut") && e.contains("pinion.profile_shift"), "{e}");
 }
@@ -43,13 +48,18 @@ fn tip_interference_is_rejected() {
     let t = nasa_text().replace("cutter_tip_radius_coefficient = 0.3", "cutter_tip_radius_coefficient = 0.45");
     let t = t.replacen("root_diameter = \"3.139 in\"", "root_diameter = \"3.25 in\"", 1);
     let e = err_of(&t);
-    assert!(e.contains("interference"), "{e}"); eprintln!("{e}");
+    assert!(e.contains("interference"), "{e}");
+    eprintln!("{e}");
     assert!(e.contains("outside_diameter"), "{e}");
 }
 
 #[test]
 fn pointed_teeth_are_rejected() {
-    let t = nasa_text().replace("center_distance = \"3.5 in\"\n", "").replacen("outside_diameter = \"3.738 in\"", "outside_diameter = \"3.93 in\"", 1);
+    let t = nasa_text().replace("center_distance = \"3.5 in\"\n", "").replacen(
+        "outside_diameter = \"3.738 in\"",
+        "outside_diameter = \"3.93 in\"",
+        1,
+    );
     let e = err_of(&t);
     assert!(e.contains("pointed") && e.contains("pinion.outside_diameter"), "{e}");
 }

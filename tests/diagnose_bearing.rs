@@ -16,7 +16,9 @@ fn hidden_bearing_stiffness_is_found() {
             Effect::BearingStiffness { loa_scale: s, oloa_scale: s }
         },
         |d, e| match e {
-            Effect::BearingStiffness { loa_scale, .. } => vec![rel(param(d, "bearing_stiffness", "loa_scale").unwrap_or(f64::NAN), *loa_scale)],
+            Effect::BearingStiffness { loa_scale, .. } => {
+                vec![rel(param(d, "bearing_stiffness", "loa_scale").unwrap_or(f64::NAN), *loa_scale)]
+            }
             _ => unreachable!(),
         },
     );

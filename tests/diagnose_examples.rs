@@ -19,7 +19,14 @@ fn answers() -> toml::Table {
 fn show(s: &DiagnosisSummary) {
     println!(
         "{}: named {:?} params {:?} κ {:.4} gap {:.4} → cal {:.4} → {:.4} ({:.1} s)",
-        s.dataset, s.named_effects, s.parameters, s.calibration.mesh_stiffness_scale, s.gap_before, s.gap_calibrated, s.gap_after, s.elapsed_s
+        s.dataset,
+        s.named_effects,
+        s.parameters,
+        s.calibration.mesh_stiffness_scale,
+        s.gap_before,
+        s.gap_calibrated,
+        s.gap_after,
+        s.elapsed_s
     );
     for e in &s.evidence {
         println!("  {e}");
@@ -38,7 +45,9 @@ fn example_baseline_names_no_effect() {
     // the calibration explains the model-form difference
     assert!(s.gap_calibrated < 0.3 * s.gap_before);
     // report folder and JSON keys
-    for f in ["report.md", "index.html", "summary.json", "overlay-run-01.svg", "overlay-run-01.png", "residual-spectrum-run-01.svg", "gaps.png"] {
+    for f in
+        ["report.md", "index.html", "summary.json", "overlay-run-01.svg", "overlay-run-01.png", "residual-spectrum-run-01.svg", "gaps.png"]
+    {
         assert!(out.join(f).is_file(), "missing {f}");
     }
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

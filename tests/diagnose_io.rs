@@ -9,14 +9,20 @@ use std::path::{Path, PathBuf};
 
 #[test]
 fn parse_effect_accepts_the_documented_forms() {
-    assert_eq!(parse_effect("sliding_friction:mu=0.05,model=coulomb", 28).unwrap(), Effect::SlidingFriction { model: "coulomb".into(), mu: 0.05 });
+    assert_eq!(
+        parse_effect("sliding_friction:mu=0.05,model=coulomb", 28).unwrap(),
+        Effect::SlidingFriction { model: "coulomb".into(), mu: 0.05 }
+    );
     match parse_effect("tip_relief:amount=15um,length=4mm", 28).unwrap() {
         Effect::TipRelief { amount_m, length_m, side } => {
             assert!((amount_m - 15e-6).abs() < 1e-12 && (length_m - 4e-3).abs() < 1e-12 && side == GearSide::Both);
         }
         e => panic!("{e:?}"),
     }
-    assert_eq!(parse_effect("bearing_stiffness:loa=0.5,oloa=0.5", 28).unwrap(), Effect::BearingStiffness { loa_scale: 0.5, oloa_scale: 0.5 });
+    assert_eq!(
+        parse_effect("bearing_stiffness:loa=0.5,oloa=0.5", 28).unwrap(),
+        Effect::BearingStiffness { loa_scale: 0.5, oloa_scale: 0.5 }
+    );
     assert_eq!(parse_effect("mesh_damping:ratio=0.12", 28).unwrap(), Effect::MeshDamping { ratio: 0.12 });
     assert_eq!(parse_effect("contact_loss", 28).unwrap(), Effect::ContactLoss);
     match parse_effect("spacing_error:rms=5um,seed=3", 28).unwrap() {
@@ -33,7 +39,18 @@ fn parse_effect_accepts_the_documented_forms() {
         }
         e => panic!("{e:?}"),
     }
-    for bad in ["friction:mu=0.05", "sliding_friction", "sliding_friction:mu=x", "sliding_friction:mu=-1", "tip_relief:amount=15um", "mesh_damping:ratio=0.1,ratio=0.2", "mesh_damping:zeta=0.1", "bearing_stiffness:loa=0", "eccentricity:gear=both,amount=1um", "spacing_error:values=1um;2um"] {
+    for bad in [
+        "friction:mu=0.05",
+        "sliding_friction",
+        "sliding_friction:mu=x",
+        "sliding_friction:mu=-1",
+        "tip_relief:amount=15um",
+        "mesh_damping:ratio=0.1,ratio=0.2",
+        "mesh_damping:zeta=0.1",
+        "bearing_stiffness:loa=0",
+        "eccentricity:gear=both,amount=1um",
+        "spacing_error:values=1um;2um",
+    ] {
         let e = parse_effect(bad, 28).expect_err(bad);
         assert!(matches!(e, DiagnoseError::Effect { .. }), "{bad}: {e}");
         println!("{bad}: {e}");
@@ -104,18 +121,64 @@ fn replace_line(t: &str, n: usize, new: &str) -> String {
 fn bad_measurement_files_are_rejected_through_diagnose_and_nothing_is_written() {
     type Case = (&'static str, &'static str, fn(String) -> String, &'static [&'static str]);
     let cases: Vec<Case> = vec![
-        ("missing format", "dataset.toml", |t| t.lines().filter(|l| !l.starts_with("format")).collect::<Vec<_>>().join("\n"), &["dataset.toml", "format"]),
+        (
+            "missing format",
+            "dataset.toml",
+            |t| t.lines().filter(|l| !l.starts_with("format")).collect::<Vec<_>>().join("\n"),
+            &["dataset.toml", "format"],
+        ),
         ("wrong format", "dataset.toml", |t| t.replace("gear-measurement/1", "gear-measurement/2"), &["dataset.toml:", "format"]),
         ("file outside folder", "dataset.toml", |t| t.replace("run-01.csv", "../run-01.csv"), &["dataset.toml:"]),
         ("missing file", "dataset.toml", |t| t.replace("run-01.csv", "run-09.csv"), &["run-09.csv"]),
         ("no run", "dataset.toml", |t| t.split("[[run]]").next().unwrap().to_string(), &["dataset.toml", "run"]),
-        ("zero torque", "dataset.toml", |t| t.lines().map(|l| if l.starts_with("pinion_torque_Nm") { "pinion_torque_Nm = 0.0".to_string() } else { l.to_string() }).collect::<Vec<_>>().join("\n"), &["dataset.toml:", "pinion_torque_Nm"]),
-        ("wrong type", "dataset.toml", |t| t.lines().map(|l| if l.starts_with("pinion_speed_rpm") { "pinion_speed_rpm = \"fast\"".to_string() } else { l.to_string() }).collect::<Vec<_>>().join("\n"), &["dataset.toml:", "pinion_speed_rpm"]),
+        (
+            "zero torque",
+            "dataset.toml",
+            |t| {
+                t.lines()
+                    .map(|l| if l.starts_with("pinion_torque_Nm") { "pinion_torque_Nm = 0.0".to_string() } else { l.to_string() })
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            },
+            &["dataset.toml:", "pinion_torque_Nm"],
+        ),
+        (
+            "wrong type",
+            "dataset.toml",
+            |t| {
+                t.lines()
+                    .map(|l| if l.starts_with("pinion_speed_rpm") { "pinion_speed_rpm = \"fast\"".to_string() } else { l.to_string() })
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            },
+            &["dataset.toml:", "pinion_speed_rpm"],
+        ),
         ("non-numeric cell", "run-01.csv", |t| replace_line(&t, 5, "0.5,abc"), &["run-01.csv:5"]),
-        ("NaN", "run-01.csv", |t| { let l = t.lines().nth(6).unwrap().split(',').next().unwrap().to_string(); replace_line(&t, 7, &format!("{l},NaN")) }, &["run-01.csv:7"]),
+        (
+            "NaN",
+            "run-01.csv",
+            |t| {
+                let l = t.lines().nth(6).unwrap().split(',').next().unwrap().to_string();
+                replace_line(&t, 7, &format!("{l},NaN"))
+            },
+            &["run-01.csv:7"],
+        ),
         ("no time column", "run-01.csv", |t| t.replacen("time_s", "tim", 1), &["run-01.csv", "time_s"]),
-        ("no signal column", "run-01.csv", |t| t.lines().map(|l| l.split(',').next().unwrap().to_string()).collect::<Vec<_>>().join("\n"), &["run-01.csv"]),
-        ("non-increasing time", "run-01.csv", |t| { let l2 = t.lines().nth(2).unwrap().to_string(); replace_line(&t, 4, &l2) }, &["run-01.csv:4"]),
+        (
+            "no signal column",
+            "run-01.csv",
+            |t| t.lines().map(|l| l.split(',').next().unwrap().to_string()).collect::<Vec<_>>().join("\n"),
+            &["run-01.csv"],
+        ),
+        (
+            "non-increasing time",
+            "run-01.csv",
+            |t| {
+                let l2 = t.lines().nth(2).unwrap().to_string();
+                replace_line(&t, 4, &l2)
+            },
+            &["run-01.csv:4"],
+        ),
         ("short record", "run-01.csv", |t| t.lines().take(200).collect::<Vec<_>>().join("\n"), &["run-01.csv", "8"]),
     ];
     for (name, file, f, parts) in cases {

@@ -11,7 +11,8 @@ use gearopt::diagnose::{diagnose_dataset, DiagnoseOptions, Effect};
 #[cfg_attr(debug_assertions, ignore)]
 fn six_run_set_is_diagnosed_within_60_s() {
     let model = nasa();
-    let runs = vec![(30.0, rpm(3000.0)), (60.0, rpm(3000.0)), (90.0, rpm(3000.0)), (30.0, rpm(6000.0)), (60.0, rpm(6000.0)), (90.0, rpm(6000.0))];
+    let runs =
+        vec![(30.0, rpm(3000.0)), (60.0, rpm(3000.0)), (90.0, rpm(3000.0)), (30.0, rpm(6000.0)), (60.0, rpm(6000.0)), (90.0, rpm(6000.0))];
     let mut o = export_opts(11);
     o.cycles = 32;
     let ds = export_dataset(&model, &runs, &[Effect::SlidingFriction { model: "coulomb".into(), mu: 0.05 }], &o).expect("export");

@@ -11,7 +11,6 @@ use diagnose_support::*;
 use gearopt::diagnose::excitation::seeded_spacing;
 use gearopt::diagnose::Effect;
 
-
 #[test]
 fn hidden_spacing_error_is_found() {
     let d = revolution::draws_rev(
@@ -46,7 +45,13 @@ fn noise_only_revolution_records_name_nothing() {
         eo.cycles = 2 * z;
         let ds = export_variant(&model, &revolution::rev_ops(), &ModelVariant::nominal(), &eo).expect("export");
         let d = diagnose_dataset(&ds, &model, &opts).expect("diagnose");
-        println!("noise-only rev {i}: named {:?} gap {:.4} → {:.4}; {:?}", d.summary.named_effects, d.summary.gap_before, d.summary.gap_after, d.summary.evidence.first());
+        println!(
+            "noise-only rev {i}: named {:?} gap {:.4} → {:.4}; {:?}",
+            d.summary.named_effects,
+            d.summary.gap_before,
+            d.summary.gap_after,
+            d.summary.evidence.first()
+        );
         assert!(d.summary.named_effects.is_empty(), "named {:?}", d.summary.named_effects);
     }
 }

@@ -4,8 +4,8 @@ mod dynamics_support;
 use dynamics_support::*;
 use gearopt::dynamics::friction::FrictionModel;
 use gearopt::dynamics::{
-    excitation_period_cycles, kinematic_error_series, pair_teeth, simulate, simulate_excited, tooth_load_series, DynamicSettings, DynamicSolution,
-    DynamicsError, Excitation, Formulation, OperatingPoint, SteadyStatus,
+    excitation_period_cycles, kinematic_error_series, pair_teeth, simulate, simulate_excited, tooth_load_series, DynamicSettings,
+    DynamicSolution, DynamicsError, Excitation, Formulation, OperatingPoint, SteadyStatus,
 };
 use std::f64::consts::PI;
 
@@ -51,7 +51,13 @@ fn order(x: &[f64], k: usize) -> (f64, f64) {
     ((c * c + s * s).sqrt(), c.atan2(s))
 }
 
-fn excited(mesh: &gearopt::contact::MeshStiffnessProfile, o: &OperatingPoint, fr: &FrictionModel, s: &DynamicSettings, exc: &[Excitation]) -> DynamicSolution {
+fn excited(
+    mesh: &gearopt::contact::MeshStiffnessProfile,
+    o: &OperatingPoint,
+    fr: &FrictionModel,
+    s: &DynamicSettings,
+    exc: &[Excitation],
+) -> DynamicSolution {
     let cfg = nasa();
     simulate_excited(&cfg.pair, &cfg.rig, mesh, fr, o, s, exc).expect("valid input")
 }
@@ -61,7 +67,10 @@ fn zero_excitation_is_simulate_tiled_over_the_revolution() {
     let cfg = nasa();
     let o = op(400.0, 4875.0);
     let mesh = relief_profile(&cfg.pair, o.torque_nm, 256, 10e-6, 2.0e-3);
-    let zeros = [Excitation::SpacingError { pinion_m: vec![0.0; Z], gear_m: vec![] }, Excitation::Eccentricity { pinion_m: 0.0, pinion_phase_rad: 1.0, gear_m: 0.0, gear_phase_rad: 0.0 }];
+    let zeros = [
+        Excitation::SpacingError { pinion_m: vec![0.0; Z], gear_m: vec![] },
+        Excitation::Eccentricity { pinion_m: 0.0, pinion_phase_rad: 1.0, gear_m: 0.0, gear_phase_rad: 0.0 },
+    ];
     for (fr, f, tol) in [
         (FrictionModel::None, Formulation::Linear, 1e-9),
         (coulomb(0.04), Formulation::Linear, 1e-9),
@@ -192,7 +201,13 @@ fn spacing_error_on_one_tooth_acts_only_while_it_is_in_mesh() {
         let k_of = |s: f64| mesh.interp(&mesh.k_eff_n_per_m, s);
         let (k0, k1) = (k_of(tau + lambda), k_of(tau));
         let ksum = k1 + if tau <= sb { k0 } else { 0.0 };
-        let kj = if c == tooth { k1 } else if tau <= sb { k0 } else { 0.0 };
+        let kj = if c == tooth {
+            k1
+        } else if tau <= sb {
+            k0
+        } else {
+            0.0
+        };
         let dn = t_err.normal_load_n[j] - t_ok.normal_load_n[j - tooth * n];
         let expect = -kj * e * (1.0 - kj / ksum);
         assert!(dn <= 1e-3 * (k0 + k1) * e, "sample {j}: recessed tooth load up by {dn}");
@@ -327,9 +342,13 @@ fn bad_excitation_input_names_the_field() {
         }
         other => panic!("expected an input error, got {:?}", other.map(|s| s.status)),
     };
-    let run = |pair: &gearopt::geometry::GearPair, exc: &[Excitation]| simulate_excited(pair, &cfg.rig, &mesh, &FrictionModel::None, &o, &s, exc);
+    let run =
+        |pair: &gearopt::geometry::GearPair, exc: &[Excitation]| simulate_excited(pair, &cfg.rig, &mesh, &FrictionModel::None, &o, &s, exc);
     assert_eq!(field(run(&cfg.pair, &[Excitation::SpacingError { pinion_m: vec![1e-6; 27], gear_m: vec![] }])), "excitation[0].pinion_m");
-    let exc = [Excitation::Eccentricity { pinion_m: 0.0, pinion_phase_rad: 0.0, gear_m: 0.0, gear_phase_rad: 0.0 }, Excitation::SpacingError { pinion_m: vec![], gear_m: vec![f64::NAN; Z] }];
+    let exc = [
+        Excitation::Eccentricity { pinion_m: 0.0, pinion_phase_rad: 0.0, gear_m: 0.0, gear_phase_rad: 0.0 },
+        Excitation::SpacingError { pinion_m: vec![], gear_m: vec![f64::NAN; Z] },
+    ];
     assert_eq!(field(run(&cfg.pair, &exc)), "excitation[1].gear_m[0]");
     let exc = [Excitation::Eccentricity { pinion_m: 5.0, pinion_phase_rad: 0.0, gear_m: 0.0, gear_phase_rad: 0.0 }];
     assert_eq!(field(run(&cfg.pair, &exc)), "excitation[0].pinion_m", "5 m of runout (µm given as m?)");
@@ -378,6 +397,9 @@ fn timing_of_one_revolution() {
         }
         let t2 = t.elapsed() / reps;
         let it = simulate_excited(&cfg.pair, &cfg.rig, &mesh, &fr, &o, &s, &exc).unwrap().iterations;
-        println!("{name}: simulate {t1:?}, simulate_excited (28 cycles) {t2:?}, ratio {:.1}, iterations {it}", t2.as_secs_f64() / t1.as_secs_f64());
+        println!(
+            "{name}: simulate {t1:?}, simulate_excited (28 cycles) {t2:?}, ratio {:.1}, iterations {it}",
+            t2.as_secs_f64() / t1.as_secs_f64()
+        );
     }
 }

@@ -34,7 +34,15 @@ fn friction_pp_is_twice_mu_times_peak_normal_load() {
             for lbin in [300.0, 600.0, 900.0] {
                 let t = lbin * NM_PER_LBIN;
                 let prof = m.mesh_profile(&d, t);
-                let s = simulate(m.pair(), &m.config.rig, &prof, &f, &OperatingPoint { torque_nm: t, speed_rad_s: SPEED }, &DynamicSettings::default()).unwrap();
+                let s = simulate(
+                    m.pair(),
+                    &m.config.rig,
+                    &prof,
+                    &f,
+                    &OperatingPoint { torque_nm: t, speed_rad_s: SPEED },
+                    &DynamicSettings::default(),
+                )
+                .unwrap();
                 let max_n = s.normal_load_total_n.iter().cloned().fold(f64::MIN, f64::max);
                 let pp = s.metrics.friction_force_total.pp;
                 let ratio = pp / (2.0 * mu * max_n);
@@ -60,8 +68,18 @@ fn relief_raises_oloa_over_loa_ratio_near_design_load() {
             r.bearing_oloa_pp_n / r.bearing_loa_pp_n
         };
         let (t_med, t_long) = (torques[0], torques[1]);
-        assert!(ratio("medium", t_med) > 1.5 * ratio("none", t_med), "{src}: medium {} vs none {}", ratio("medium", t_med), ratio("none", t_med));
-        assert!(ratio("long", t_long) > 1.5 * ratio("none", t_long), "{src}: long {} vs none {}", ratio("long", t_long), ratio("none", t_long));
+        assert!(
+            ratio("medium", t_med) > 1.5 * ratio("none", t_med),
+            "{src}: medium {} vs none {}",
+            ratio("medium", t_med),
+            ratio("none", t_med)
+        );
+        assert!(
+            ratio("long", t_long) > 1.5 * ratio("none", t_long),
+            "{src}: long {} vs none {}",
+            ratio("long", t_long),
+            ratio("none", t_long)
+        );
     }
 }
 

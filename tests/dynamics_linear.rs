@@ -61,7 +61,12 @@ fn low_speed_dte_equals_ste() {
         let tau = j as f64 / n as f64 * cfg.pair.base_pitch_m;
         let stat = [relief.static_load(tau + cfg.pair.base_pitch_m), relief.static_load(tau)];
         for i in 0..2 {
-            assert!((sol.normal_load_n[i][j] - stat[i]).abs() < 0.01 * w, "sample {j} pair {i}: {} vs static {}", sol.normal_load_n[i][j], stat[i]);
+            assert!(
+                (sol.normal_load_n[i][j] - stat[i]).abs() < 0.01 * w,
+                "sample {j} pair {i}: {} vs static {}",
+                sol.normal_load_n[i][j],
+                stat[i]
+            );
         }
     }
     // unmodified involute: the stiffness jumps at pair entry / exit ring for ~1 ms even at
@@ -71,7 +76,12 @@ fn low_speed_dte_equals_ste() {
     assert!(rel(sol.metrics.dte.mean, sol.metrics.ste.mean) < 0.01);
     let dt = sol.mesh_period_s / n as f64;
     let t_exit = cfg.pair.s_b() / cfg.pair.base_pitch_m * sol.mesh_period_s;
-    let settled: Vec<usize> = (0..n).filter(|&j| { let t = j as f64 * dt; t > 2e-3 && !(t >= t_exit && t < t_exit + 2e-3) }).collect();
+    let settled: Vec<usize> = (0..n)
+        .filter(|&j| {
+            let t = j as f64 * dt;
+            t > 2e-3 && !(t >= t_exit && t < t_exit + 2e-3)
+        })
+        .collect();
     let d: Vec<f64> = settled.iter().map(|&j| sol.dte_m[j]).collect();
     let s: Vec<f64> = settled.iter().map(|&j| sol.ste_m[j]).collect();
     assert!(rel(peak_to_peak(&d), peak_to_peak(&s)) < 0.01);
@@ -185,9 +195,18 @@ fn torsional_reference(torque_lbin: f64, speed_rpm: f64, n_out: usize) -> Vec<f6
     let ksum = |tau: f64, pair0: bool| mesh.k_eff(tau) + if pair0 { mesh.k_eff((tau + lambda).min(pair.path_length_m)) } else { 0.0 };
     // k̄ by a fine midpoint rule
     let m = 200_000;
-    let kbar: f64 = (0..m).map(|j| { let tau = (j as f64 + 0.5) / m as f64 * lambda; ksum(tau, tau < pair.s_b()) }).sum::<f64>() / m as f64;
+    let kbar: f64 = (0..m)
+        .map(|j| {
+            let tau = (j as f64 + 0.5) / m as f64 * lambda;
+            ksum(tau, tau < pair.s_b())
+        })
+        .sum::<f64>()
+        / m as f64;
     let rho = 2.0 * cfg.rig.mesh_damping_ratio * (kbar * me).sqrt() / kbar;
-    let f = |tau: f64, pair0: bool, y: [f64; 2]| { let k = ksum(tau, pair0); [y[1], (w - k * y[0] - rho * k * y[1]) / me] };
+    let f = |tau: f64, pair0: bool, y: [f64; 2]| {
+        let k = ksum(tau, pair0);
+        [y[1], (w - k * y[0] - rho * k * y[1]) / me]
+    };
     let tb = pair.s_b() / lambda * t;
     let sub = 64; // sub-steps per output interval
     let h = t / (n_out * sub) as f64;
@@ -200,7 +219,9 @@ fn torsional_reference(torque_lbin: f64, speed_rpm: f64, n_out: usize) -> Vec<f6
             for _ in 0..sub {
                 // split the step at t_B if it straddles it
                 let mut segs = vec![(tt, tt + h)];
-                if tt < tb && tt + h > tb { segs = vec![(tt, tb), (tb, tt + h)]; }
+                if tt < tb && tt + h > tb {
+                    segs = vec![(tt, tb), (tb, tt + h)];
+                }
                 for (a, b) in segs {
                     let hh = b - a;
                     let pair0 = 0.5 * (a + b) < tb;
@@ -209,7 +230,9 @@ fn torsional_reference(torque_lbin: f64, speed_rpm: f64, n_out: usize) -> Vec<f6
                     let k2 = f(tau(a + hh / 2.0), pair0, [y[0] + hh / 2.0 * k1[0], y[1] + hh / 2.0 * k1[1]]);
                     let k3 = f(tau(a + hh / 2.0), pair0, [y[0] + hh / 2.0 * k2[0], y[1] + hh / 2.0 * k2[1]]);
                     let k4 = f(tau(b), pair0, [y[0] + hh * k3[0], y[1] + hh * k3[1]]);
-                    for i in 0..2 { y[i] += hh / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]); }
+                    for i in 0..2 {
+                        y[i] += hh / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                    }
                 }
                 tt += h;
             }

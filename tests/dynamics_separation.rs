@@ -5,7 +5,13 @@ use dynamics_support::*;
 use gearopt::dynamics::friction::FrictionModel;
 use gearopt::dynamics::{simulate, DynamicSettings, DynamicSolution, Formulation, SteadyStatus};
 
-fn solve(mesh: &gearopt::contact::MeshStiffnessProfile, torque_lbin: f64, rpm_: f64, fr: &FrictionModel, f: Formulation) -> DynamicSolution {
+fn solve(
+    mesh: &gearopt::contact::MeshStiffnessProfile,
+    torque_lbin: f64,
+    rpm_: f64,
+    fr: &FrictionModel,
+    f: Formulation,
+) -> DynamicSolution {
     let cfg = nasa();
     let s = DynamicSettings { formulation: f, ..settings(256) };
     simulate(&cfg.pair, &cfg.rig, mesh, fr, &op(torque_lbin, rpm_), &s).unwrap()
@@ -48,7 +54,12 @@ fn both_formulations_give_the_static_loads_at_the_mean_torque() {
         let stat = [mesh.static_load(tau + pair.base_pitch_m), mesh.static_load(tau)];
         for i in 0..2 {
             assert!((lin.normal_load_n[i][j] - stat[i]).abs() < 0.01 * w, "linear, sample {j}");
-            assert!((sep.normal_load_n[i][j] - stat[i]).abs() < 0.01 * w, "separation, sample {j}: {} vs {}", sep.normal_load_n[i][j], stat[i]);
+            assert!(
+                (sep.normal_load_n[i][j] - stat[i]).abs() < 0.01 * w,
+                "separation, sample {j}: {} vs {}",
+                sep.normal_load_n[i][j],
+                stat[i]
+            );
         }
     }
 }
@@ -76,7 +87,8 @@ fn light_load_near_resonance_loses_contact_and_says_so() {
     assert!(sep.contact_loss_fraction > 0.0);
     if sep.status.is_converged() {
         let min_n = sep.normal_load_total_n.iter().cloned().fold(f64::INFINITY, f64::min);
-        let unloaded = (0..sep.samples_per_cycle).any(|j| sep.normal_load_n.iter().any(|v| v[j] == 0.0) || sep.normal_load_total_n[j] == 0.0);
+        let unloaded =
+            (0..sep.samples_per_cycle).any(|j| sep.normal_load_n.iter().any(|v| v[j] == 0.0) || sep.normal_load_total_n[j] == 0.0);
         assert!(min_n >= 0.0 && unloaded, "only compressive loads, some pair unloaded");
         // the linear model predicts tension there
         let lin = solve(&mesh, 50.0, speed, &fr, Formulation::Linear);

@@ -30,7 +30,11 @@ fn timing_of_one_evaluation_and_a_sweep() {
         return;
     }
     let designs = [(0.0, 1e-3), (10e-6, 2.0e-3), (20e-6, 3.5e-3), (25e-6, 5.0e-3)];
-    let meshes: Vec<_> = designs.iter().flat_map(|&(a, l)| (1..=41).map(move |i| (a, l, i as f64 * 25.0))).map(|(a, l, t)| relief_profile(&cfg.pair, t * LBIN, 256, a, l)).collect();
+    let meshes: Vec<_> = designs
+        .iter()
+        .flat_map(|&(a, l)| (1..=41).map(move |i| (a, l, i as f64 * 25.0)))
+        .map(|(a, l, t)| relief_profile(&cfg.pair, t * LBIN, 256, a, l))
+        .collect();
     let cases: Vec<SweepCase> = meshes.iter().map(|m| SweepCase { mesh: m, op: op(m.torque_nm / LBIN, 4875.0) }).collect();
     let t = std::time::Instant::now();
     let r = sweep_metrics(&cfg.pair, &cfg.rig, &coulomb(0.04), &cases, &settings(256), None);

@@ -2,9 +2,7 @@
 //! computations on the NASA pair (seed Table 1).
 
 use approx::assert_relative_eq;
-use gearopt::dynamics::friction::{
-    benedict_kelley_si_constant, ContactKinematics, FrictionModel, Lubricant, XU_KAHRAMAN_B,
-};
+use gearopt::dynamics::friction::{benedict_kelley_si_constant, ContactKinematics, FrictionModel, Lubricant, XU_KAHRAMAN_B};
 use std::f64::consts::PI;
 
 const IN: f64 = 0.0254; // m per inch
@@ -38,17 +36,7 @@ fn nasa() -> Nasa {
     let l_xc = l_xa + lambda;
     // 1/E* = 2 (1 − ν²)/E, steel 207 GPa, 0.3
     let e_star = 1.0 / (2.0 * (1.0 - 0.3 * 0.3) / 207e9);
-    Nasa {
-        rb,
-        l_xy,
-        l_xa,
-        l_xb,
-        l_xp,
-        l_xc,
-        l_xd,
-        b: 0.25 * IN,
-        e_star,
-    }
+    Nasa { rb, l_xy, l_xa, l_xb, l_xp, l_xc, l_xd, b: 0.25 * IN, e_star }
 }
 
 impl Nasa {
@@ -81,10 +69,7 @@ impl Nasa {
 }
 
 fn lub() -> Lubricant {
-    Lubricant {
-        viscosity_Pa_s: 12e-3,
-        roughness_m: 0.4e-6,
-    }
+    Lubricant { viscosity_Pa_s: 12e-3, roughness_m: 0.4e-6 }
 }
 
 fn models() -> Vec<FrictionModel> {
@@ -98,11 +83,7 @@ fn models() -> Vec<FrictionModel> {
 
 /// The three check points: (label, s from A, load factor of W).
 fn points(g: &Nasa) -> [(&'static str, f64, f64); 3] {
-    [
-        ("A", 0.0, 0.5),
-        ("BP-mid", 0.5 * (g.l_xb + g.l_xp) - g.l_xa, 1.0),
-        ("D", g.l_xd - g.l_xa, 0.5),
-    ]
+    [("A", 0.0, 0.5), ("BP-mid", 0.5 * (g.l_xb + g.l_xp) - g.l_xa, 1.0), ("D", g.l_xd - g.l_xa, 0.5)]
 }
 
 const RPM: f64 = 4875.0;
@@ -164,9 +145,7 @@ fn xu_kahraman_hand() {
     let g = nasa();
     let m = FrictionModel::from_name("xu-kahraman", 0.0, 1.0, Some(lub())).unwrap();
     // coefficients typed from friction-models.md (independent of the crate constant)
-    let b = [
-        -8.916465, 1.03303, 1.036077, -0.354068, 2.812084, -0.100601, 0.752755, -0.390958, 0.620305,
-    ];
+    let b = [-8.916465, 1.03303, 1.036077, -0.354068, 2.812084, -0.100601, 0.752755, -0.390958, 0.620305];
     assert_eq!(b, XU_KAHRAMAN_B);
     let omega = RPM * 2.0 * PI / 60.0;
     for (label, s, f) in points(&g) {
@@ -184,12 +163,7 @@ fn xu_kahraman_hand() {
         let s_um: f64 = 0.4;
         let q = sr * ph * eta.log10();
         let fexp = b[0] + b[3] * q + b[4] * (-q).exp() + b[8] * s_um.exp();
-        let mag = fexp.exp()
-            * ph.powf(b[1])
-            * sr.powf(b[2])
-            * ve.powf(b[5])
-            * eta.powf(b[6])
-            * r.powf(b[7]);
+        let mag = fexp.exp() * ph.powf(b[1]) * sr.powf(b[2]) * ve.powf(b[5]) * eta.powf(b[6]) * r.powf(b[7]);
         let sign = if rho_p > g.l_xp { 1.0 } else { -1.0 };
         let hand = sign * mag;
         let got = m.mu(&k);
@@ -219,29 +193,19 @@ fn xu_kahraman_magnitude_nasa_700_lbin_4000_rpm() {
 fn smooth_hand() {
     let g = nasa();
     let (mu, phi) = (0.05, 2000.0);
-    let m = FrictionModel::Smooth {
-        mu_avg: mu,
-        phi_per_m: phi,
-    };
+    let m = FrictionModel::Smooth { mu_avg: mu, phi_per_m: phi };
     for (_, s, f) in points(&g) {
         let x = g.l_xa + s - g.l_xp;
         let u = phi * x;
         let hand = mu * 2.0 / PI * (u.atan() + u / (1.0 + u * u));
-        assert_relative_eq!(
-            m.mu(&g.contact(s, f * w_500(), RPM)),
-            hand,
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(m.mu(&g.contact(s, f * w_500(), RPM)), hand, max_relative = 1e-12);
     }
 }
 
 #[test]
 fn smooth_bounded_and_slope() {
     let (mu, phi) = (0.07, 1500.0);
-    let m = FrictionModel::Smooth {
-        mu_avg: mu,
-        phi_per_m: phi,
-    };
+    let m = FrictionModel::Smooth { mu_avg: mu, phi_per_m: phi };
     let g = nasa();
     let at = |x: f64| {
         let mut k = g.contact(0.0, 100.0, RPM);
@@ -279,30 +243,14 @@ fn benedict_kelley_pitch_cap_and_zero_load() {
     let m = FrictionModel::from_name("benedict-kelley", 0.0, 1.0, Some(lub())).unwrap();
     let sp = g.l_xp - g.l_xa;
     assert_eq!(m.mu(&g.contact(sp, w_500(), RPM)), 0.0);
-    assert_relative_eq!(
-        m.mu(&g.contact(sp + 1e-9, w_500(), RPM)),
-        0.1,
-        max_relative = 1e-12
-    );
-    assert_relative_eq!(
-        m.mu(&g.contact(sp - 1e-9, w_500(), RPM)),
-        -0.1,
-        max_relative = 1e-12
-    );
+    assert_relative_eq!(m.mu(&g.contact(sp + 1e-9, w_500(), RPM)), 0.1, max_relative = 1e-12);
+    assert_relative_eq!(m.mu(&g.contact(sp - 1e-9, w_500(), RPM)), -0.1, max_relative = 1e-12);
     assert_eq!(m.mu(&g.contact(0.0, 0.0, RPM)), 0.0);
     assert_eq!(m.mu(&g.contact(0.0, -10.0, RPM)), 0.0);
     // tiny load: log argument < 1 clamped → 0, never of the wrong sign
     assert_eq!(m.mu(&g.contact(0.0, 1e-6, RPM)), 0.0);
-    let m2 = FrictionModel::BenedictKelley {
-        lubricant: lub(),
-        roughness_constant_um: 1.27,
-        max_mu: 0.08,
-    };
-    assert_relative_eq!(
-        m2.mu(&g.contact(sp + 1e-9, w_500(), RPM)),
-        0.08,
-        max_relative = 1e-12
-    );
+    let m2 = FrictionModel::BenedictKelley { lubricant: lub(), roughness_constant_um: 1.27, max_mu: 0.08 };
+    assert_relative_eq!(m2.mu(&g.contact(sp + 1e-9, w_500(), RPM)), 0.08, max_relative = 1e-12);
 }
 
 #[test]
@@ -329,13 +277,7 @@ fn dissipation_and_no_nan_fine_sweep_including_pitch() {
     let sp = g.l_xp - g.l_xa;
     let n = 20_000;
     let mut ss: Vec<f64> = (0..=n).map(|i| g.z() * i as f64 / n as f64).collect();
-    ss.extend([
-        sp,
-        sp + 1e-12,
-        sp - 1e-12,
-        sp + f64::EPSILON,
-        sp - f64::EPSILON,
-    ]);
+    ss.extend([sp, sp + 1e-12, sp - 1e-12, sp + f64::EPSILON, sp - f64::EPSILON]);
     let mut all = models();
     all.push(FrictionModel::None);
     for m in &all {
@@ -363,16 +305,8 @@ fn kinematics_helpers() {
     let g = nasa();
     let k = g.contact(0.0, 100.0, RPM);
     assert_relative_eq!(k.rolling_sum_velocity(), 2.0 * k.entraining_velocity());
-    assert_relative_eq!(
-        k.slide_to_roll(),
-        k.sliding_velocity() / k.entraining_velocity(),
-        max_relative = 1e-12
-    );
-    assert_relative_eq!(
-        ContactKinematics::e_star(207e9, 0.3, 207e9, 0.3),
-        207e9 / (2.0 * 0.91),
-        max_relative = 1e-12
-    );
+    assert_relative_eq!(k.slide_to_roll(), k.sliding_velocity() / k.entraining_velocity(), max_relative = 1e-12);
+    assert_relative_eq!(ContactKinematics::e_star(207e9, 0.3, 207e9, 0.3), 207e9 / (2.0 * 0.91), max_relative = 1e-12);
     // at the pitch point (ratio 1) the surfaces roll without sliding
     let kp = g.contact(g.l_xp - g.l_xa, 100.0, RPM);
     assert!(kp.sliding_velocity().abs() < 1e-12);

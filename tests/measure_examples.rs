@@ -67,8 +67,7 @@ fn check_set(name: &str) {
         // Columns: exactly those of the CSV header.
         let header = header_columns(&data_dir().join(name).join(&run.file));
         assert_eq!(header[0], "time_s");
-        let expected: BTreeSet<Channel> =
-            header[1..].iter().map(|c| Channel::from_column(c).unwrap()).collect();
+        let expected: BTreeSet<Channel> = header[1..].iter().map(|c| Channel::from_column(c).unwrap()).collect();
         let found: BTreeSet<Channel> = run.record.channels.keys().copied().collect();
         assert_eq!(found, expected, "{name} {key}: channels");
         assert!(found.contains(&Channel::Dte));
@@ -78,11 +77,7 @@ fn check_set(name: &str) {
         let fs = a["fs_Hz"].as_integer().unwrap() as f64;
         assert_eq!(fs, 1e5);
         assert!((rec.sample_step_s() - 1e-5).abs() < 1e-12, "{name} {key}: step {}", rec.sample_step_s());
-        let data_rows = std::fs::read_to_string(data_dir().join(name).join(&run.file))
-            .unwrap()
-            .lines()
-            .count()
-            - 1;
+        let data_rows = std::fs::read_to_string(data_dir().join(name).join(&run.file)).unwrap().lines().count() - 1;
         assert_eq!(rec.len(), data_rows);
         for (ch, v) in &rec.channels {
             assert_eq!(v.len(), rec.len(), "{ch}");
@@ -118,19 +113,14 @@ fn example_friction_reads() {
     let ds = read("example-friction");
     for run in &ds.runs {
         let cols: Vec<&str> = run.record.channels.keys().map(|c| c.column()).collect();
-        assert_eq!(
-            cols,
-            ["dte_m", "f_bearing_loa_N", "f_bearing_oloa_N", "normal_load_tooth_N", "friction_force_tooth_N"]
-        );
+        assert_eq!(cols, ["dte_m", "f_bearing_loa_N", "f_bearing_oloa_N", "normal_load_tooth_N", "friction_force_tooth_N"]);
     }
 }
 
 #[test]
 fn unknown_gear_pair_is_an_error_naming_the_key() {
-    let err = read_dataset(&data_dir().join("example-baseline"), &|gp: &str, _rpm: f64| {
-        Err(format!("no gear pair named {gp}"))
-    })
-    .unwrap_err();
+    let err =
+        read_dataset(&data_dir().join("example-baseline"), &|gp: &str, _rpm: f64| Err(format!("no gear pair named {gp}"))).unwrap_err();
     let msg = err.to_string();
     assert!(msg.contains("dataset.toml:4:"), "{msg}");
     assert!(msg.contains("gear_pair"), "{msg}");

@@ -292,7 +292,8 @@ fn reject_non_numeric_cell() {
 
 #[test]
 fn reject_nan_or_infinite() {
-    for (bad, col, num) in [("NaN", "dte_m", 2), ("inf", "f_bearing_loa_N", 3), ("-Infinity", "dte_m", 2), ("1e999", "f_bearing_loa_N", 3)] {
+    for (bad, col, num) in [("NaN", "dte_m", 2), ("inf", "f_bearing_loa_N", 3), ("-Infinity", "dte_m", 2), ("1e999", "f_bearing_loa_N", 3)]
+    {
         let row = if num == 2 { format!("{},{bad},1000", time(100)) } else { format!("{},1e-5,{bad}", time(100)) };
         let csv = set_line(&csv_ok(), 102, &row);
         let msg = reject(TOML_OK, &csv);

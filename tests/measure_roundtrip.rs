@@ -123,14 +123,8 @@ fn example_round_trip() {
         // And the written files are themselves valid for a second round trip.
         let dir2 = parent.path().join("again");
         write_dataset(&dir2, &back, false).unwrap();
-        assert_eq!(
-            std::fs::read_to_string(dir.join("run-02.csv")).unwrap(),
-            std::fs::read_to_string(dir2.join("run-02.csv")).unwrap()
-        );
-        assert_eq!(
-            std::fs::read_to_string(dir.join("dataset.toml")).unwrap(),
-            std::fs::read_to_string(dir2.join("dataset.toml")).unwrap()
-        );
+        assert_eq!(std::fs::read_to_string(dir.join("run-02.csv")).unwrap(), std::fs::read_to_string(dir2.join("run-02.csv")).unwrap());
+        assert_eq!(std::fs::read_to_string(dir.join("dataset.toml")).unwrap(), std::fs::read_to_string(dir2.join("dataset.toml")).unwrap());
     }
 }
 
@@ -216,7 +210,12 @@ fn invalid_datasets_are_not_written() {
         (Box::new(|d| d.runs[0].file = "dataset.toml".into()), "dataset.toml"),
         (Box::new(|d| d.runs[0].record.time_s.swap(3, 4)), "strictly increasing"),
         (Box::new(|d| d.runs[0].record.time_s[10] += 1e-9), "non-uniform"),
-        (Box::new(|d| { d.runs[0].record.channels.get_mut(&Channel::Dte).unwrap().pop(); }), "same length"),
+        (
+            Box::new(|d| {
+                d.runs[0].record.channels.get_mut(&Channel::Dte).unwrap().pop();
+            }),
+            "same length",
+        ),
         (Box::new(|d| d.runs[0].record.channels.get_mut(&Channel::Dte).unwrap()[7] = Some(f64::INFINITY)), "not finite"),
         (Box::new(|d| d.runs[0].record.channels.clear()), "no signal column"),
         (Box::new(|d| d.gear_pair.clear()), "gear_pair"),

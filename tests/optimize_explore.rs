@@ -10,7 +10,13 @@ use std::path::Path;
 fn explore_nasa_optima() {
     let model = PairModel::load(Path::new("configs/nasa-28t.toml"), None).unwrap();
     let p = model.pair();
-    println!("Z = {} mm, pb = {} mm, L_long = {} mm, s_p = {}", p.path_length_m*1e3, p.base_pitch_m*1e3, (p.path_length_m-p.base_pitch_m)*1e3, p.s_p()*1e3);
+    println!(
+        "Z = {} mm, pb = {} mm, L_long = {} mm, s_p = {}",
+        p.path_length_m * 1e3,
+        p.base_pitch_m * 1e3,
+        (p.path_length_m - p.base_pitch_m) * 1e3,
+        p.s_p() * 1e3
+    );
     for name in ["ste-only", "balanced", "oloa-focused", "robust"] {
         let spec = ObjectiveSpec::load(Path::new(&format!("objectives/{name}.toml"))).unwrap();
         let t0 = std::time::Instant::now();
@@ -21,7 +27,17 @@ fn explore_nasa_optima() {
         println!("== {name}: {} evals in {dt:.2} s ({:.1}/s)", r.records.len(), r.records.len() as f64 / dt);
         println!("{}", serde_json::to_string_pretty(&s.optimum).unwrap());
         for d in &s.designs {
-            println!("{:8} J={:.4} worst={:.4} loa={:.1} oloa={:.1} ste={:.3}um ste_peak={:.3}um {}", d.design.name, d.objective, d.worst_objective, d.means_si["loa_pp"], d.means_si["oloa_pp"], d.means_si["ste_pp"]*1e6, d.ste_pp_at_peak_m*1e6, d.status);
+            println!(
+                "{:8} J={:.4} worst={:.4} loa={:.1} oloa={:.1} ste={:.3}um ste_peak={:.3}um {}",
+                d.design.name,
+                d.objective,
+                d.worst_objective,
+                d.means_si["loa_pp"],
+                d.means_si["oloa_pp"],
+                d.means_si["ste_pp"] * 1e6,
+                d.ste_pp_at_peak_m * 1e6,
+                d.status
+            );
         }
         println!("{}", s.recommendation);
     }

@@ -59,8 +59,12 @@ fn ste_only_optimum_with_constant_stiffness_is_the_long_relief() {
     let (a, l) = (best.x[0], best.x[1]);
     println!(
         "optimum {:.4} µm, {:.4} mm; expected {:.4} µm, {:.4} mm; p-p STE {:.3e} m after {} evaluations",
-        a * 1e6, l * 1e3, amount_expected * 1e6, length_expected * 1e3,
-        best.eval.points[0].ste_pp_m, result.records.len()
+        a * 1e6,
+        l * 1e3,
+        amount_expected * 1e6,
+        length_expected * 1e3,
+        best.eval.points[0].ste_pp_m,
+        result.records.len()
     );
     assert!(((a - amount_expected) / amount_expected).abs() < 0.02, "amount {a} vs {amount_expected}");
     assert!(((l - length_expected) / length_expected).abs() < 0.02, "length {l} vs {length_expected}");

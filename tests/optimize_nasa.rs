@@ -43,11 +43,15 @@ fn balanced_optimum_lowers_oloa_force_at_the_cost_of_ste() {
     println!("ste-only optimum: {:.2} µm, {:.3} mm; balanced optimum: {:.2} µm, {:.3} mm", a_s * 1e6, l_s * 1e3, a_b * 1e6, l_b * 1e3);
     println!(
         "duty-cycle mean p-p OLOA force: ste-only {:.1} N, balanced {:.1} N ({:+.1} %)",
-        oloa(&s_on_bal), oloa(&b_on_bal), 100.0 * (oloa(&b_on_bal) / oloa(&s_on_bal) - 1.0)
+        oloa(&s_on_bal),
+        oloa(&b_on_bal),
+        100.0 * (oloa(&b_on_bal) / oloa(&s_on_bal) - 1.0)
     );
     println!(
         "p-p STE at 550 lb-in: ste-only {:.3} µm, balanced {:.3} µm ({:+.1} %)",
-        ste(&s_on_ste) * 1e6, ste(&b_on_ste) * 1e6, 100.0 * (ste(&b_on_ste) / ste(&s_on_ste) - 1.0)
+        ste(&s_on_ste) * 1e6,
+        ste(&b_on_ste) * 1e6,
+        100.0 * (ste(&b_on_ste) / ste(&s_on_ste) - 1.0)
     );
     println!("balanced objective: ste-only optimum {:.4}, balanced optimum {:.4}", s_on_bal.objective, b_on_bal.objective);
     assert!(((a_b - a_s).abs() > 1e-6) || ((l_b - l_s).abs() > 0.2e-3), "the two optima coincide");

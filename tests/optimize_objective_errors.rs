@@ -61,7 +61,10 @@ fn negative_weight_is_named() {
 #[test]
 fn empty_load_range_is_named() {
     assert_names(&GOOD.replace(r#"torques = ["100 lbin", "400 lbin"]"#, "torques = []").replace("weights = [1, 3]\n", ""), "load.torques");
-    assert_names(&GOOD.replace(r#"torques = ["100 lbin", "400 lbin"]"#, r#"torques = ["0 lbin"]"#).replace("weights = [1, 3]\n", ""), "load.torques[0]");
+    assert_names(
+        &GOOD.replace(r#"torques = ["100 lbin", "400 lbin"]"#, r#"torques = ["0 lbin"]"#).replace("weights = [1, 3]\n", ""),
+        "load.torques[0]",
+    );
 }
 
 #[test]
@@ -82,7 +85,10 @@ fn other_bad_values_are_named() {
     assert_names(&GOOD.replace(r#"speeds = ["4875 rpm"]"#, r#"speeds = ["4875"]"#), "load.speeds[0]");
     assert_names(&(GOOD.to_string() + "[[constraint]]\nmetric = \"ste_pp\"\nmax = \"2 N\"\n"), "constraint[0].max");
     assert_names(&(GOOD.to_string() + "[[constraint]]\nmetric = \"ste_pp\"\nload = \"250 lbin\"\nmax = \"2 um\"\n"), "constraint[0].load");
-    assert_names(&(GOOD.to_string() + "[robust]\namount_tolerance = \"3 um\"\nlength_tolerance = \"0.5 mm\"\nmode = \"best\"\n"), "robust.mode");
+    assert_names(
+        &(GOOD.to_string() + "[robust]\namount_tolerance = \"3 um\"\nlength_tolerance = \"0.5 mm\"\nmode = \"best\"\n"),
+        "robust.mode",
+    );
     assert_names(&GOOD.replace("weight = 1.0", "weight = 0.0").replace("weight = 0.5", "weight = 0"), "terms");
     assert_names(&GOOD.replace("[design]", "[design]\ncoupling = \"joint\""), "design.coupling");
 }

@@ -95,7 +95,11 @@ fn existing_report_is_not_overwritten_without_force() {
     assert_eq!(std::fs::read_to_string(out.join("keep.txt")).ok().as_deref(), Some("old"));
     run_cli_like(&args(tmp.path(), "r", true)).expect("--force replaces");
     assert!(!out.join("keep.txt").exists() && out.join("summary.json").is_file());
-    let leftovers: Vec<_> = std::fs::read_dir(tmp.path().join("reports")).expect("ls").flatten().filter(|e| e.file_name().to_string_lossy().starts_with('.')).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(tmp.path().join("reports"))
+        .expect("ls")
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
     assert!(leftovers.is_empty(), "staging folders left behind");
 }
 

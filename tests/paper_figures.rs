@@ -42,7 +42,11 @@ fn simulation_and_sweep_figures() {
         // a sweep with one failed point (NaN metrics) still draws
         let torques: Vec<f64> = [200.0, 400.0, 600.0].iter().map(|x| x * NM_PER_LBIN).collect();
         let profiles: Vec<_> = torques.iter().map(|&tq| m.mesh_profile(&designs[1], tq)).collect();
-        let cases: Vec<SweepCase> = profiles.iter().zip(&torques).map(|(p, &tq)| SweepCase { mesh: p, op: OperatingPoint { torque_nm: tq, speed_rad_s: op.speed_rad_s } }).collect();
+        let cases: Vec<SweepCase> = profiles
+            .iter()
+            .zip(&torques)
+            .map(|(p, &tq)| SweepCase { mesh: p, op: OperatingPoint { torque_nm: tq, speed_rad_s: op.speed_rad_s } })
+            .collect();
         let pts = sweep_metrics(&pair, &rig, &fr, &cases, &st, None);
         let mut long = metrics_or_nan(&pts);
         assert_eq!(long.len(), 3);
@@ -51,7 +55,15 @@ fn simulation_and_sweep_figures() {
         let curves = [SweepCurve { name: "involute", metrics: &inv }, SweepCurve { name: "long", metrics: &long }];
         let files = write_sweep_figures(&dir, &torques, &curves, units, "4875 rpm").expect("sweep figures");
         assert_eq!(files.len(), 14);
-        for stem in ["fig11-normal-load-pp", "fig12-friction-pp", "fig13-bearing-loa-pp", "fig14-bearing-oloa-pp", "fig15-oloa-over-loa", "fig16-force-ratios", "sweep-dte-pp"] {
+        for stem in [
+            "fig11-normal-load-pp",
+            "fig12-friction-pp",
+            "fig13-bearing-loa-pp",
+            "fig14-bearing-oloa-pp",
+            "fig15-oloa-over-loa",
+            "fig16-force-ratios",
+            "sweep-dte-pp",
+        ] {
             check_pair(&dir, stem);
         }
     }

@@ -68,7 +68,8 @@ fn every_figure_is_written_and_readable() {
         let h: u32 = root.attribute("height").and_then(|v| v.parse().ok()).expect("svg height");
         let bytes = std::fs::read(&png).unwrap_or_else(|e| panic!("{}: {e}", png.display()));
         assert!(!bytes.is_empty(), "{stem}.png empty");
-        let img = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png).unwrap_or_else(|e| panic!("{stem}.png does not decode: {e}"));
+        let img = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+            .unwrap_or_else(|e| panic!("{stem}.png does not decode: {e}"));
         assert_eq!((img.width(), img.height()), (w, h), "{stem}: PNG size differs from the SVG's");
     }
     // every listed file exists
@@ -125,7 +126,8 @@ fn claims_cover_model_md() {
     assert_eq!(ids.len(), n, "duplicate claim ids");
     // the sensitivity study evaluates the dynamic claims for every variant
     let spec = &s.settings.sensitivity;
-    let expected = spec.inertia_scales.len() + spec.mass_scales.len() + spec.bore_radii_in.len() + spec.mesh_damping_ratios.len() + spec.mus.len();
+    let expected =
+        spec.inertia_scales.len() + spec.mass_scales.len() + spec.bore_radii_in.len() + spec.mesh_damping_ratios.len() + spec.mus.len();
     assert_eq!(s.sensitivity.len(), expected);
     assert!(s.sensitivity.iter().all(|v| v.claims.iter().any(|c| c.id == "fig16-loa-ratio")));
 }
@@ -179,7 +181,11 @@ fn existing_folder_is_refused_without_force() {
     assert!(!out.join("keep.txt").exists());
     assert!(out.join("index.html").is_file());
     // nothing staged is left next to it
-    let leftovers: Vec<_> = std::fs::read_dir(tmp.path()).expect("ls").filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().starts_with('.')).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(tmp.path())
+        .expect("ls")
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
     assert!(leftovers.is_empty(), "staging folders left: {leftovers:?}");
 }
 

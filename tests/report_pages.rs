@@ -19,35 +19,22 @@ fn sample_page() -> Page {
 }
 
 fn write_fig(dir: &std::path::Path) {
-    let p = LinePlot::new("STE", "roll angle [deg]", "STE [µm]").with_series(Series::line(
-        "s",
-        vec![0.0, 1.0, 2.0],
-        vec![1.0, 3.0, 2.0],
-    ));
+    let p = LinePlot::new("STE", "roll angle [deg]", "STE [µm]").with_series(Series::line("s", vec![0.0, 1.0, 2.0], vec![1.0, 3.0, 2.0]));
     save_figure(&p.into(), &dir.join("ste"), (600, 400)).unwrap();
 }
 
 #[test]
 fn markdown_contains_structure_and_rows() {
     let md = sample_page().to_markdown();
-    assert!(
-        md.starts_with("# Optimizer report <gear & pinion>\n"),
-        "{md}"
-    );
+    assert!(md.starts_with("# Optimizer report <gear & pinion>\n"), "{md}");
     assert!(md.contains("\n## Result\n"), "{md}");
     assert!(md.contains("| parameter | value | unit |"), "{md}");
     assert!(md.contains("| --- | --- | --- |"), "{md}");
     assert!(md.contains("| relief amount | 12.5 | µm |"), "{md}");
     assert!(md.contains("| relief length | 0.30 | - |"), "{md}");
-    assert!(
-        md.contains("| a\\|b <c> |  |  |"),
-        "pipes escaped, short row padded:\n{md}"
-    );
+    assert!(md.contains("| a\\|b <c> |  |  |"), "pipes escaped, short row padded:\n{md}");
     assert!(md.contains("![Static transmission error](ste.png)"), "{md}");
-    assert!(
-        md.contains("```\ngearopt optimize --config configs/seed.toml\n```"),
-        "{md}"
-    );
+    assert!(md.contains("```\ngearopt optimize --config configs/seed.toml\n```"), "{md}");
 }
 
 #[test]
@@ -58,18 +45,9 @@ fn html_is_self_contained_and_escaped() {
     assert!(html.starts_with("<!DOCTYPE html>"));
     assert!(html.contains("<svg"), "SVG not inlined");
     assert!(!html.contains("<?xml"), "XML declaration must be stripped");
-    assert!(
-        html.contains("roll angle [deg]"),
-        "figure text present inline"
-    );
-    assert!(
-        !html.contains("src=\""),
-        "page must not reference other files"
-    );
-    assert!(
-        !html.contains("href=\""),
-        "page must not reference other files"
-    );
+    assert!(html.contains("roll angle [deg]"), "figure text present inline");
+    assert!(!html.contains("src=\""), "page must not reference other files");
+    assert!(!html.contains("href=\""), "page must not reference other files");
     assert!(html.contains("<title>Optimizer report &lt;gear &amp; pinion&gt;</title>"));
     assert!(html.contains("<td>a|b &lt;c&gt;</td><td></td><td></td>"));
     assert!(html.contains("<td>relief amount</td><td>12.5</td><td>µm</td>"));
@@ -89,29 +67,14 @@ fn html_png_fallback_and_errors() {
     let dir = tempfile::tempdir().unwrap();
     write_fig(dir.path());
     std::fs::remove_file(dir.path().join("ste.svg")).unwrap();
-    let html = Page::new("p")
-        .figure("ste", "c")
-        .to_html(dir.path())
-        .unwrap();
-    assert!(
-        html.contains("src=\"data:image/png;base64,iVBORw0KGgo"),
-        "PNG embedded as data URI"
-    );
-    assert_eq!(
-        html.matches("src=\"").count(),
-        html.matches("src=\"data:").count()
-    );
+    let html = Page::new("p").figure("ste", "c").to_html(dir.path()).unwrap();
+    assert!(html.contains("src=\"data:image/png;base64,iVBORw0KGgo"), "PNG embedded as data URI");
+    assert_eq!(html.matches("src=\"").count(), html.matches("src=\"data:").count());
 
-    let err = Page::new("p")
-        .figure("missing", "c")
-        .to_html(dir.path())
-        .unwrap_err();
+    let err = Page::new("p").figure("missing", "c").to_html(dir.path()).unwrap_err();
     assert!(matches!(err, ReportError::Io { .. }));
     assert!(err.to_string().contains("missing.png"), "{err}");
-    let err = Page::new("p")
-        .figure("../escape", "c")
-        .to_html(dir.path())
-        .unwrap_err();
+    let err = Page::new("p").figure("../escape", "c").to_html(dir.path()).unwrap_err();
     assert!(matches!(err, ReportError::InvalidInput { .. }), "{err}");
 }
 
@@ -120,9 +83,7 @@ fn page_save_writes_both_files() {
     let dir = tempfile::tempdir().unwrap();
     write_fig(dir.path());
     let (md, html) = sample_page().save(dir.path()).unwrap();
-    assert!(std::fs::read_to_string(md)
-        .unwrap()
-        .contains("| relief amount |"));
+    assert!(std::fs::read_to_string(md).unwrap().contains("| relief amount |"));
     assert!(std::fs::read_to_string(html).unwrap().contains("<svg"));
 }
 
@@ -133,11 +94,7 @@ fn staged_dir_invisible_until_commit() {
     let staged = StagedDir::create(&final_dir, false).unwrap();
     assert!(staged.path().is_dir());
     assert_ne!(staged.path(), final_dir.as_path());
-    assert_eq!(
-        staged.path().parent(),
-        final_dir.parent(),
-        "temp dir must be a sibling"
-    );
+    assert_eq!(staged.path().parent(), final_dir.parent(), "temp dir must be a sibling");
     write_fig(staged.path());
     sample_page().save(staged.path()).unwrap();
     assert!(!final_dir.exists(), "must not be visible before commit");
@@ -161,12 +118,7 @@ fn staged_dir_removed_on_drop() {
     };
     assert!(!tmp.exists(), "temp dir must be removed on drop");
     assert!(!final_dir.exists());
-    assert_eq!(
-        std::fs::read_dir(root.path().join("nested"))
-            .unwrap()
-            .count(),
-        0
-    );
+    assert_eq!(std::fs::read_dir(root.path().join("nested")).unwrap().count(), 0);
 }
 
 #[test]
@@ -179,15 +131,8 @@ fn staged_dir_refuses_existing_without_force() {
     assert!(matches!(err, ReportError::AlreadyExists { .. }));
     let msg = err.to_string();
     assert!(msg.contains("--force") && msg.contains("report"), "{msg}");
-    assert!(
-        final_dir.join("old.txt").is_file(),
-        "existing report untouched"
-    );
-    assert_eq!(
-        std::fs::read_dir(root.path()).unwrap().count(),
-        1,
-        "no temp dir left"
-    );
+    assert!(final_dir.join("old.txt").is_file(), "existing report untouched");
+    assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 1, "no temp dir left");
 }
 
 #[test]
@@ -198,18 +143,11 @@ fn staged_dir_replaces_with_force() {
     std::fs::write(final_dir.join("old.txt"), b"old").unwrap();
     let staged = StagedDir::create(&final_dir, true).unwrap();
     std::fs::write(staged.path().join("new.txt"), b"new").unwrap();
-    assert!(
-        final_dir.join("old.txt").is_file(),
-        "old report kept until commit"
-    );
+    assert!(final_dir.join("old.txt").is_file(), "old report kept until commit");
     staged.commit().unwrap();
     assert!(!final_dir.join("old.txt").exists());
     assert_eq!(std::fs::read(final_dir.join("new.txt")).unwrap(), b"new");
-    assert_eq!(
-        std::fs::read_dir(root.path()).unwrap().count(),
-        1,
-        "old copy deleted"
-    );
+    assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 1, "old copy deleted");
 }
 
 #[test]

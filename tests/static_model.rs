@@ -35,7 +35,13 @@ fn nasa_contact_ratio_and_mesh_period_match_the_seed() {
     assert!((cr - 1.57).abs() <= 0.01, "contact ratio {cr}");
     let tc = v["mesh_period_s"].as_f64().unwrap();
     assert!(((tc - 0.4396e-3) / 0.4396e-3).abs() <= 0.005, "mesh period {tc}");
-    for key in ["base_pitch_m", "path_of_contact_m", "single_pair_stiffness_min_N_per_m", "single_pair_stiffness_max_N_per_m", "mesh_stiffness_mean_N_per_m"] {
+    for key in [
+        "base_pitch_m",
+        "path_of_contact_m",
+        "single_pair_stiffness_min_N_per_m",
+        "single_pair_stiffness_max_N_per_m",
+        "mesh_stiffness_mean_N_per_m",
+    ] {
         assert!(v[key].as_f64().is_some_and(|x| x > 0.0), "{key} missing");
     }
 }
@@ -160,7 +166,20 @@ fn effective_stiffness_reproduces_the_static_loads() {
 fn static_cli_writes_figures_and_json_keys() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("static");
-    let (ok, stdout, err) = gearopt(&["static", "--config", "configs/nasa-28t.toml", "--relief", "all", "--torque-range", "0lbin:1000lbin:100lbin", "--speed", "4875rpm", "--out", out.to_str().unwrap(), "--json"]);
+    let (ok, stdout, err) = gearopt(&[
+        "static",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--relief",
+        "all",
+        "--torque-range",
+        "0lbin:1000lbin:100lbin",
+        "--speed",
+        "4875rpm",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let designs = v["designs"].as_array().unwrap();
@@ -182,7 +201,14 @@ fn static_cli_writes_figures_and_json_keys() {
 
 #[test]
 fn stiffness_table_flag_replaces_the_compliance_model() {
-    let (ok, out, err) = gearopt(&["geometry", "--config", "configs/nasa-28t.toml", "--stiffness-table", "tests/data/stiffness/nasa-28t-single-pair.csv", "--json"]);
+    let (ok, out, err) = gearopt(&[
+        "geometry",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--stiffness-table",
+        "tests/data/stiffness/nasa-28t-single-pair.csv",
+        "--json",
+    ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let kmax = v["single_pair_stiffness_max_N_per_m"].as_f64().unwrap();

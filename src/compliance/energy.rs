@@ -73,11 +73,7 @@ pub fn beam_modulus(blank: &ToothBlank, face_width_m: f64) -> f64 {
     }
 }
 
-const GL3: [(f64, f64); 3] = [
-    (-0.774_596_669_241_483_4, 5.0 / 9.0),
-    (0.0, 8.0 / 9.0),
-    (0.774_596_669_241_483_4, 5.0 / 9.0),
-];
+const GL3: [(f64, f64); 3] = [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
 
 /// ∫_{y₀}^{d} f(h(y), y) dy over the fillet (φ from π/2 down to α) and the involute
 /// (r from the form radius up to the contact radius), `n` GL3 panels per section.
@@ -170,9 +166,7 @@ pub fn sainsot_coefficients(h_f: f64, theta_f: f64) -> SainsotCoefficients {
         [-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236],
         [-6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904],
     ];
-    let x = |c: &[f64; 6]| {
-        c[0] / (theta_f * theta_f) + c[1] * h_f * h_f + c[2] * h_f / theta_f + c[3] / theta_f + c[4] * h_f + c[5]
-    };
+    let x = |c: &[f64; 6]| c[0] / (theta_f * theta_f) + c[1] * h_f * h_f + c[2] * h_f / theta_f + c[3] / theta_f + c[4] * h_f + c[5];
     SainsotCoefficients { l: x(&T[0]), m: x(&T[1]), p: x(&T[2]), q: x(&T[3]) }
 }
 
@@ -199,8 +193,7 @@ pub fn foundation_compliance(profile: &ToothProfile, load: &LoadPoint, face_widt
     let s_f = 2.0 * rf * theta_f;
     let c = sainsot_coefficients(rf / blank.bore_radius_m, theta_f);
     let ratio = u_f / s_f;
-    a1.cos().powi(2) / (blank.youngs_modulus_Pa * face_width_m)
-        * (c.l * ratio * ratio + c.m * ratio + c.p * (1.0 + c.q * a1.tan().powi(2)))
+    a1.cos().powi(2) / (blank.youngs_modulus_Pa * face_width_m) * (c.l * ratio * ratio + c.m * ratio + c.p * (1.0 + c.q * a1.tan().powi(2)))
 }
 
 /// Hertzian contact compliance 1/k_h (m/N) of the pair, constant along the path:
@@ -208,8 +201,7 @@ pub fn foundation_compliance(profile: &ToothProfile, load: &LoadPoint, face_widt
 /// for equal materials, written for two materials as k_h = π b E*/2 with
 /// 1/E* = (1 − ν_p²)/E_p + (1 − ν_g²)/E_g (which reduces to Yang & Sun's form).
 pub fn hertz_compliance(p: &ToothBlank, g: &ToothBlank, face_width_m: f64) -> f64 {
-    let inv_e_star =
-        (1.0 - p.poisson * p.poisson) / p.youngs_modulus_Pa + (1.0 - g.poisson * g.poisson) / g.youngs_modulus_Pa;
+    let inv_e_star = (1.0 - p.poisson * p.poisson) / p.youngs_modulus_Pa + (1.0 - g.poisson * g.poisson) / g.youngs_modulus_Pa;
     2.0 * inv_e_star / (std::f64::consts::PI * face_width_m)
 }
 

@@ -18,8 +18,7 @@ use super::ToothBlank;
 pub fn iso6336_single_stiffness_per_width(p: &ToothBlank, g: &ToothBlank, rack_dedendum_m: f64) -> f64 {
     let (z1, z2) = (p.teeth as f64, g.teeth as f64);
     let (x1, x2) = (p.profile_shift, g.profile_shift);
-    let q = 0.04723 + 0.15551 / z1 + 0.25791 / z2 - 0.00635 * x1 - 0.11654 * x1 / z1 - 0.00193 * x2
-        - 0.24188 * x2 / z2
+    let q = 0.04723 + 0.15551 / z1 + 0.25791 / z2 - 0.00635 * x1 - 0.11654 * x1 / z1 - 0.00193 * x2 - 0.24188 * x2 / z2
         + 0.00529 * x1 * x1
         + 0.00182 * x2 * x2;
     if !(q.is_finite() && q > 0.0 && p.module_m > 0.0 && rack_dedendum_m.is_finite()) {

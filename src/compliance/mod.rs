@@ -24,11 +24,11 @@ pub mod stiffness;
 pub mod table;
 
 pub use energy::{
-    axial_compliance, beam_modulus, bending_compliance, foundation_compliance, hertz_compliance,
-    sainsot_coefficients, shear_compliance, LoadPoint, SainsotCoefficients,
+    axial_compliance, beam_modulus, bending_compliance, foundation_compliance, hertz_compliance, sainsot_coefficients, shear_compliance,
+    LoadPoint, SainsotCoefficients,
 };
 pub use iso::{iso6336_mesh_stiffness, iso6336_single_stiffness, iso6336_single_stiffness_per_width};
-pub use profile::{involute, inverse_involute, ToothProfile};
+pub use profile::{inverse_involute, involute, ToothProfile};
 pub use stiffness::{analytical, breakdown_at, CompliancesBreakdown, SinglePairStiffness, ToothCompliances};
 pub use table::read_table;
 
@@ -78,12 +78,7 @@ pub enum ComplianceError {
 
 impl ComplianceError {
     pub(crate) fn invalid(item: &str, field: &str, value: f64, message: impl Into<String>) -> Self {
-        ComplianceError::InvalidInput {
-            item: item.to_string(),
-            field: field.to_string(),
-            value,
-            message: message.into(),
-        }
+        ComplianceError::InvalidInput { item: item.to_string(), field: field.to_string(), value, message: message.into() }
     }
     pub(crate) fn geometry(item: &str, message: impl Into<String>) -> Self {
         ComplianceError::Geometry { item: item.to_string(), message: message.into() }
@@ -302,10 +297,7 @@ impl ContactPath {
                 item,
                 "path_length_m",
                 self.path_length_m,
-                format!(
-                    "L_XA + Z must stay below L_XY = {} m (contact would pass the gear base circle)",
-                    self.l_xy_m
-                ),
+                format!("L_XA + Z must stay below L_XY = {} m (contact would pass the gear base circle)", self.l_xy_m),
             ));
         }
         Ok(())

@@ -138,19 +138,8 @@ impl ToothProfile {
             ));
         }
         let beta_b = s / (2.0 * r_ref) + involute(alpha);
-        let prof = ToothProfile {
-            blank: *blank,
-            name: name.to_string(),
-            r_ref,
-            r_b,
-            beta_b,
-            u_c,
-            v_c,
-            rho,
-            alpha,
-            r_form,
-            theta_f: u_c / r_ref,
-        };
+        let prof =
+            ToothProfile { blank: *blank, name: name.to_string(), r_ref, r_b, beta_b, u_c, v_c, rho, alpha, r_form, theta_f: u_c / r_ref };
         let tip_half = prof.involute_half_angle(blank.tip_radius_m);
         if tip_half <= 0.0 {
             return Err(ComplianceError::geometry(
@@ -310,10 +299,7 @@ impl ToothProfile {
         if r < self.r_form - tol {
             return Err(ComplianceError::geometry(
                 &self.name,
-                format!(
-                    "contact at radius {r} m is below the form radius {} m (interference with the fillet)",
-                    self.r_form
-                ),
+                format!("contact at radius {r} m is below the form radius {} m (interference with the fillet)", self.r_form),
             ));
         }
         if r > self.blank.tip_radius_m + tol {

@@ -4,9 +4,7 @@
 //! combination of the potential-energy method (Yang & Lin 1987; Tian 2004; Chen & Shao
 //! 2011) with the fillet-foundation term of Sainsot et al. (2004).
 
-use super::energy::{
-    axial_compliance, bending_compliance, foundation_compliance, hertz_compliance, shear_compliance, LoadPoint,
-};
+use super::energy::{axial_compliance, bending_compliance, foundation_compliance, hertz_compliance, shear_compliance, LoadPoint};
 use super::profile::ToothProfile;
 use super::{ComplianceError, ContactPath, ToothBlank};
 
@@ -172,12 +170,7 @@ fn check_counts(n_points: usize, n_integration: usize) -> Result<(), ComplianceE
         return Err(ComplianceError::invalid("analytical stiffness", "n_points", n_points as f64, "must be at least 2"));
     }
     if n_integration < 1 {
-        return Err(ComplianceError::invalid(
-            "analytical stiffness",
-            "n_integration",
-            n_integration as f64,
-            "must be at least 1",
-        ));
+        return Err(ComplianceError::invalid("analytical stiffness", "n_integration", n_integration as f64, "must be at least 1"));
     }
     Ok(())
 }

@@ -20,12 +20,7 @@ const HEADER: [&str; 2] = ["s_m", "k_N_per_m"];
 /// or non-increasing position, fewer than 2 rows, rows not covering [0, Z].
 pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness, ComplianceError> {
     if !(path_length_m.is_finite() && path_length_m > 0.0) {
-        return Err(ComplianceError::invalid(
-            "stiffness table",
-            "path_length_m",
-            path_length_m,
-            "must be finite and positive",
-        ));
+        return Err(ComplianceError::invalid("stiffness table", "path_length_m", path_length_m, "must be finite and positive"));
     }
     let err = |line: u64, message: String| ComplianceError::Table { path: path.to_path_buf(), line, message };
     let file = std::fs::File::open(path).map_err(|e| ComplianceError::Io { path: path.to_path_buf(), source: e })?;
@@ -92,9 +87,7 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
     if last < path_length_m - tol {
         return Err(err(
             last_line,
-            format!(
-                "table ends at s = {last} m: it must cover the path to D (s = Z = {path_length_m} m, tolerance {tol} m)"
-            ),
+            format!("table ends at s = {last} m: it must cover the path to D (s = Z = {path_length_m} m, tolerance {tol} m)"),
         ));
     }
     Ok(SinglePairStiffness { s_m, k_N_per_m: k_m, source: format!("table: {}", path.display()) })

@@ -40,7 +40,12 @@ fn lbin(t: f64) -> f64 {
 }
 
 /// Write seed Figs. 5–8 for the given designs into `dir`; returns the files written.
-pub fn write_static_figures(dir: &Path, designs: &[DesignStatics], base_pitch_m: f64, reference_torque_nm: f64) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write_static_figures(
+    dir: &Path,
+    designs: &[DesignStatics],
+    base_pitch_m: f64,
+    reference_torque_nm: f64,
+) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
     // Fig. 6: p-p STE vs torque.
     let mut fig6 = LinePlot::new("p-p static transmission error vs torque (seed Fig. 6)", "pinion torque T_p (N·m)", "p-p STE (µm)")
@@ -51,7 +56,11 @@ pub fn write_static_figures(dir: &Path, designs: &[DesignStatics], base_pitch_m:
     files.extend(save_figure_default(&Figure::Line(fig6), &dir.join("fig06-ste-pp-vs-torque"))?);
     // Fig. 7: single-pair effective stiffness through the mesh.
     let mut fig7 = LinePlot::new(
-        format!("effective stiffness of one tooth pair, k_i = N_i/δ (seed Fig. 7), T_p = {:.1} N·m ({:.0} lb-in)", reference_torque_nm, lbin(reference_torque_nm)),
+        format!(
+            "effective stiffness of one tooth pair, k_i = N_i/δ (seed Fig. 7), T_p = {:.1} N·m ({:.0} lb-in)",
+            reference_torque_nm,
+            lbin(reference_torque_nm)
+        ),
         "normalised time t/t_c",
         "k_i (N/µm)",
     );

@@ -73,7 +73,11 @@ impl MeshStiffnessProfile {
             .iter()
             .map(|&s| {
                 let double = s < path_length_m - base_pitch_m || s > base_pitch_m;
-                if double { w / 2.0 } else { w }
+                if double {
+                    w / 2.0
+                } else {
+                    w
+                }
             })
             .collect();
         MeshStiffnessProfile {

@@ -106,7 +106,8 @@ impl StaticModel<'_> {
                 (Solver::Exact, _) => solve_exact(&k, &e, w),
                 (Solver::Qp, _) => {
                     let idx: Vec<usize> = (0..k.len()).filter(|&j| k[j] > 0.0).collect();
-                    let c: Vec<Vec<f64>> = idx.iter().map(|&i| idx.iter().map(|&j| if i == j { 1.0 / k[i] } else { 0.0 }).collect()).collect();
+                    let c: Vec<Vec<f64>> =
+                        idx.iter().map(|&i| idx.iter().map(|&j| if i == j { 1.0 / k[i] } else { 0.0 }).collect()).collect();
                     let ee: Vec<f64> = idx.iter().map(|&j| e[j]).collect();
                     let sub = solve_qp(&c, &ee, w);
                     let mut loads = vec![0.0; k.len()];
@@ -129,7 +130,8 @@ impl StaticModel<'_> {
             out.ste_m.push(delta);
             out.mesh_k_n_per_m.push(if delta > 0.0 { total / delta } else { 0.0 });
         }
-        out.ste_pp_m = out.ste_m.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - out.ste_m.iter().cloned().fold(f64::INFINITY, f64::min);
+        out.ste_pp_m =
+            out.ste_m.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - out.ste_m.iter().cloned().fold(f64::INFINITY, f64::min);
         out
     }
 

@@ -159,7 +159,13 @@ impl RunData {
                 continue;
             }
             let bpc = if revolution { RunData::revolution_bins_per_cycle(mesh_bins) } else { mesh_bins };
-            let nbins = if is_tooth(ch) { mesh_bins * teeth as usize } else if revolution { bpc * teeth as usize } else { mesh_bins };
+            let nbins = if is_tooth(ch) {
+                mesh_bins * teeth as usize
+            } else if revolution {
+                bpc * teeth as usize
+            } else {
+                mesh_bins
+            };
             let fold = if is_tooth(ch) || revolution { period * teeth as f64 } else { period };
             let bin: Vec<usize> =
                 t.iter().map(|&tk| (((tk / fold).rem_euclid(1.0) * nbins as f64).floor() as usize).min(nbins - 1)).collect();
@@ -343,12 +349,14 @@ pub fn align_phase(run: &RunData, sig: &ModelSignals) -> f64 {
     };
     // coarse grid, then a local fine grid, then parabolic interpolation
     let coarse = (8 * b).max(64);
-    let (gi, _) = (0..coarse).map(|g| (g, r(g as f64 / coarse as f64))).fold((0, f64::NEG_INFINITY), |a, (i, v)| if v > a.1 { (i, v) } else { a });
+    let (gi, _) =
+        (0..coarse).map(|g| (g, r(g as f64 / coarse as f64))).fold((0, f64::NEG_INFINITY), |a, (i, v)| if v > a.1 { (i, v) } else { a });
     let fine = PHASE_GRID / coarse.clamp(1, PHASE_GRID);
     let step = 1.0 / (coarse * fine.max(1)) as f64;
     let c0 = gi as f64 / coarse as f64;
     let span = fine.max(1) as i64;
-    let (fi, _) = (-span..=span).map(|k| (k, r(c0 + k as f64 * step))).fold((0, f64::NEG_INFINITY), |a, (i, v)| if v > a.1 { (i, v) } else { a });
+    let (fi, _) =
+        (-span..=span).map(|k| (k, r(c0 + k as f64 * step))).fold((0, f64::NEG_INFINITY), |a, (i, v)| if v > a.1 { (i, v) } else { a });
     let x0 = c0 + fi as f64 * step;
     let (ym, y0, yp) = (r(x0 - step), r(x0), r(x0 + step));
     let den = ym - 2.0 * y0 + yp;
@@ -430,7 +438,8 @@ pub fn revolution_offset(run: &RunData, sig: &ModelSignals, phi: f64, eps: f64) 
             let nb = cd.nbins;
             let shifted: Vec<f64> = (0..nb).map(|b| m0[(b + c * bpc) % nb]).collect();
             // empty bins of the offset-0 binning: fall back to the neighbour
-            let shifted: Vec<f64> = shifted.iter().enumerate().map(|(b, &v)| if v.is_finite() { v } else { shifted[(b + 1) % nb] }).collect();
+            let shifted: Vec<f64> =
+                shifted.iter().enumerate().map(|(b, &v)| if v.is_finite() { v } else { shifted[(b + 1) % nb] }).collect();
             s += bins_chi2(cd, &shifted, eps);
         }
         if s < best.0 {
@@ -545,8 +554,7 @@ pub fn compare_run(run: &RunData, sig: &ModelSignals, eps: f64, keep_samples: bo
         let sp = cd.rms_avg * cd.rms_avg;
         let gap = if sp > 0.0 { (rp / sp).sqrt() } else { 0.0 };
         let noise_floor = if sp > 0.0 { (noise_pow / sp).sqrt() } else { 0.0 };
-        let residual_samples =
-            if keep_samples { cd.y.iter().zip(&model).map(|(y, m)| y - m - d).collect() } else { vec![] };
+        let residual_samples = if keep_samples { cd.y.iter().zip(&model).map(|(y, m)| y - m - d).collect() } else { vec![] };
         channels.push(ChannelFit {
             channel: cd.channel,
             gap: if gap.is_finite() { gap } else { 1e3 },

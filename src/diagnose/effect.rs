@@ -129,7 +129,9 @@ impl Effect {
             }
             Effect::Eccentricity { amount_m, phase_rad, .. } => vec![("amount_m".into(), *amount_m), ("phase_rad".into(), *phase_rad)],
             Effect::ContactLoss => vec![],
-            Effect::BearingStiffness { loa_scale, oloa_scale } => vec![("loa_scale".into(), *loa_scale), ("oloa_scale".into(), *oloa_scale)],
+            Effect::BearingStiffness { loa_scale, oloa_scale } => {
+                vec![("loa_scale".into(), *loa_scale), ("oloa_scale".into(), *oloa_scale)]
+            }
             Effect::MeshDamping { ratio } => vec![("ratio".into(), *ratio)],
         }
     }
@@ -144,7 +146,13 @@ impl Effect {
                     return bad("mu", format!("must be within 0…1, got {mu}"));
                 }
                 if !crate::dynamics::friction::FRICTION_MODEL_NAMES.contains(&model.as_str()) {
-                    return bad("model", format!("unknown friction model `{model}`; allowed: {}", crate::dynamics::friction::FRICTION_MODEL_NAMES.join(", ")));
+                    return bad(
+                        "model",
+                        format!(
+                            "unknown friction model `{model}`; allowed: {}",
+                            crate::dynamics::friction::FRICTION_MODEL_NAMES.join(", ")
+                        ),
+                    );
                 }
             }
             Effect::TipRelief { amount_m, length_m, .. } => {
@@ -220,7 +228,10 @@ pub fn parse_effect(s: &str, pinion_teeth: u32) -> Result<Effect, DiagnoseError>
         other => return Err(err(format!("unknown effect `{other}`; allowed: {}", EFFECT_NAMES.join(", ")))),
     };
     if let Some(k) = kv.keys().find(|k| !allowed.contains(&k.as_str())) {
-        return Err(err(format!("unknown parameter `{k}`; allowed: {}", if allowed.is_empty() { "none".to_string() } else { allowed.join(", ") })));
+        return Err(err(format!(
+            "unknown parameter `{k}`; allowed: {}",
+            if allowed.is_empty() { "none".to_string() } else { allowed.join(", ") }
+        )));
     }
     let quantity = |k: &str, dim: Dimension| -> Result<Option<f64>, DiagnoseError> {
         match kv.get(k) {
@@ -373,9 +384,7 @@ impl ModelVariant {
                         pinion: matches!(side, GearSide::Both | GearSide::Pinion).then_some(r),
                         gear: matches!(side, GearSide::Both | GearSide::Gear).then_some(r),
                     };
-                    relief
-                        .validate(model.pair())
-                        .map_err(|x| DiagnoseError::Effect { effect: e.name().into(), message: x.to_string() })?;
+                    relief.validate(model.pair()).map_err(|x| DiagnoseError::Effect { effect: e.name().into(), message: x.to_string() })?;
                 }
                 Effect::SpacingError { .. } | Effect::Eccentricity { .. } => exc_parts.push(e),
                 Effect::ContactLoss => formulation = Formulation::Separation,
@@ -391,7 +400,10 @@ impl ModelVariant {
         }
         let f = self.calibration.mesh_stiffness_scale;
         if !(f.is_finite() && f > 0.1 && f < 10.0) {
-            return Err(DiagnoseError::Effect { effect: "calibration".into(), message: format!("mesh stiffness scale {f} outside 0.1…10") });
+            return Err(DiagnoseError::Effect {
+                effect: "calibration".into(),
+                message: format!("mesh stiffness scale {f} outside 0.1…10"),
+            });
         }
         let k = move |s: f64| f * model.k(s);
         let mesh = model.static_model(&relief, &k).mesh_profile(torque_nm);

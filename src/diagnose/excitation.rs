@@ -30,8 +30,12 @@ impl Excitation {
                     terms.push(DynExcitation::SpacingError { pinion_m: deviations_m.clone(), gear_m: vec![] })
                 }
                 Effect::Eccentricity { gear, amount_m, phase_rad } => terms.push(match gear {
-                    GearSide::Gear => DynExcitation::Eccentricity { pinion_m: 0.0, pinion_phase_rad: 0.0, gear_m: *amount_m, gear_phase_rad: *phase_rad },
-                    _ => DynExcitation::Eccentricity { pinion_m: *amount_m, pinion_phase_rad: *phase_rad, gear_m: 0.0, gear_phase_rad: 0.0 },
+                    GearSide::Gear => {
+                        DynExcitation::Eccentricity { pinion_m: 0.0, pinion_phase_rad: 0.0, gear_m: *amount_m, gear_phase_rad: *phase_rad }
+                    }
+                    _ => {
+                        DynExcitation::Eccentricity { pinion_m: *amount_m, pinion_phase_rad: *phase_rad, gear_m: 0.0, gear_phase_rad: 0.0 }
+                    }
                 }),
                 _ => {}
             }
@@ -54,5 +58,9 @@ pub fn seeded_spacing(teeth: usize, rms_m: f64, seed: u64) -> Vec<f64> {
     let raw: Vec<f64> = (0..teeth.max(1)).map(|_| StandardNormal.sample(&mut rng)).collect();
     let d = remove_mean(&raw);
     let r = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
-    if r > 0.0 { d.iter().map(|x| x * rms_m / r).collect() } else { d }
+    if r > 0.0 {
+        d.iter().map(|x| x * rms_m / r).collect()
+    } else {
+        d
+    }
 }

@@ -62,7 +62,12 @@ pub fn export_dataset(model: &PairModel, runs: &[(f64, f64)], effects: &[Effect]
 
 /// As [`export_dataset`] with a full model variant (effects and a calibration, e.g. a
 /// mesh-stiffness scale standing for a model-form difference).
-pub fn export_variant(model: &PairModel, runs: &[(f64, f64)], variant: &ModelVariant, opts: &ExportOptions) -> Result<Dataset, DiagnoseError> {
+pub fn export_variant(
+    model: &PairModel,
+    runs: &[(f64, f64)],
+    variant: &ModelVariant,
+    opts: &ExportOptions,
+) -> Result<Dataset, DiagnoseError> {
     let bad = |f: &str, m: &str| DiagnoseError::Invalid { field: f.into(), message: m.into() };
     if !(opts.noise_rel.is_finite() && opts.noise_rel >= 0.0) {
         return Err(bad("--noise", "must be finite and ≥ 0"));
@@ -89,7 +94,9 @@ pub fn export_variant(model: &PairModel, runs: &[(f64, f64)], variant: &ModelVar
         let op = OperatingPoint { torque_nm: torque, speed_rad_s: speed };
         let sig = variant.signals(model, &op, opts.steps_per_cycle)?;
         if !sig.ok {
-            return Err(DiagnoseError::Simulation { message: format!("run {}: no stable periodic steady state at {torque} N·m, {speed} rad/s", i + 1) });
+            return Err(DiagnoseError::Simulation {
+                message: format!("run {}: no stable periodic steady state at {torque} N·m, {speed} rad/s", i + 1),
+            });
         }
         let period = sig.mesh_period_s;
         let dt = 1.0 / opts.sample_rate_hz;
@@ -120,10 +127,7 @@ pub fn export_variant(model: &PairModel, runs: &[(f64, f64)], variant: &ModelVar
     }
     Ok(Dataset {
         name: opts.name.clone(),
-        description: Some(format!(
-            "exported by gearopt from {} (noise_rel {}, seed {})",
-            model.config.name, opts.noise_rel, opts.seed
-        )),
+        description: Some(format!("exported by gearopt from {} (noise_rel {}, seed {})", model.config.name, opts.noise_rel, opts.seed)),
         gear_pair: model.config.name.clone(),
         runs: out,
         warnings: vec![],

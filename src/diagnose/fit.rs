@@ -32,8 +32,15 @@ pub enum Kind {
 
 impl Kind {
     /// All kinds fitted by default.
-    pub const ALL: [Kind; 7] =
-        [Kind::SlidingFriction, Kind::TipRelief, Kind::SpacingError, Kind::Eccentricity, Kind::ContactLoss, Kind::BearingStiffness, Kind::MeshDamping];
+    pub const ALL: [Kind; 7] = [
+        Kind::SlidingFriction,
+        Kind::TipRelief,
+        Kind::SpacingError,
+        Kind::Eccentricity,
+        Kind::ContactLoss,
+        Kind::BearingStiffness,
+        Kind::MeshDamping,
+    ];
 
     /// Effect name.
     pub fn name(self) -> &'static str {
@@ -268,7 +275,14 @@ fn nelder_mead(cost: Cost<'_, '_>, x0: Vec<f64>, step: f64, iters: u64) -> (Vec<
 /// Fits `kind` (or, with `None`, only the calibration) on top of `base`, jointly with
 /// the mesh-stiffness calibration when `fit_calibration`; `k_base` parameters are
 /// already in `base`.
-pub fn fit_candidate(problem: &Problem<'_>, base: &ModelVariant, kind: Option<Kind>, fit_calibration: bool, k_base: usize, iters: u64) -> Fitted {
+pub fn fit_candidate(
+    problem: &Problem<'_>,
+    base: &ModelVariant,
+    kind: Option<Kind>,
+    fit_calibration: bool,
+    k_base: usize,
+    iters: u64,
+) -> Fitted {
     if let Some(k @ (Kind::SpacingError | Kind::Eccentricity)) = kind {
         return fit_excitation(problem, base, k, k_base);
     }
@@ -341,7 +355,11 @@ pub fn uncertainty(problem: &Problem<'_>, v: &ModelVariant, kind: Kind) -> Vec<f
         (Kind::SlidingFriction, Effect::SlidingFriction { mu, .. }) => vec![*mu],
         (Kind::TipRelief, Effect::TipRelief { amount_m, length_m, .. }) => vec![*amount_m, *length_m],
         (Kind::BearingStiffness, Effect::BearingStiffness { loa_scale, oloa_scale }) => {
-            if has_friction(v) { vec![*loa_scale, *oloa_scale] } else { vec![*loa_scale] }
+            if has_friction(v) {
+                vec![*loa_scale, *oloa_scale]
+            } else {
+                vec![*loa_scale]
+            }
         }
         (Kind::MeshDamping, Effect::MeshDamping { ratio }) => vec![*ratio],
         (Kind::Eccentricity, Effect::Eccentricity { amount_m, phase_rad, .. }) => vec![*amount_m, *phase_rad],
@@ -381,10 +399,16 @@ pub fn uncertainty(problem: &Problem<'_>, v: &ModelVariant, kind: Kind) -> Vec<f
         }
     }
     match hess.try_inverse() {
-        Some(inv) => (0..d).map(|i| {
-            let c = 2.0 * inv[(i, i)];
-            if c.is_finite() && c > 0.0 { c.sqrt() } else { f64::NAN }
-        }).collect(),
+        Some(inv) => (0..d)
+            .map(|i| {
+                let c = 2.0 * inv[(i, i)];
+                if c.is_finite() && c > 0.0 {
+                    c.sqrt()
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect(),
         None => vec![f64::NAN; d],
     }
 }
@@ -564,7 +588,11 @@ pub fn fit_excitation(problem: &Problem<'_>, base: &ModelVariant, kind: Kind, k_
                             let nb = p.nb as i64;
                             let k = (b as i64 + (s - j as i64) * p.bpc as i64).rem_euclid(nb) as usize;
                             let v = g[ci][k];
-                            if v.is_finite() { v } else { finite(g[ci][(k + 1) % p.nb]) }
+                            if v.is_finite() {
+                                v
+                            } else {
+                                finite(g[ci][(k + 1) % p.nb])
+                            }
                         })
                     })
                     .collect()
@@ -617,5 +645,12 @@ pub fn fit_excitation(problem: &Problem<'_>, base: &ModelVariant, kind: Kind, k_
     };
     let v = base.with(eff);
     let e = problem.evaluate(&v, false);
-    Fitted { kind: Some(kind), variant: v, chi2: e.chi2, gap: e.gap, bic: problem.bic(e.chi2, k_eff), evaluations: (prepared.len() * (1 + units.len())) as u64 }
+    Fitted {
+        kind: Some(kind),
+        variant: v,
+        chi2: e.chi2,
+        gap: e.gap,
+        bic: problem.bic(e.chi2, k_eff),
+        evaluations: (prepared.len() * (1 + units.len())) as u64,
+    }
 }

@@ -127,10 +127,18 @@ impl Default for DiagnoseOptions {
             model_tolerance: 0.03,
             bic_margin: 10.0,
             max_effects: 3,
-            candidates: ["sliding_friction", "tip_relief", "contact_loss", "bearing_stiffness", "mesh_damping", "spacing_error", "eccentricity"]
-                .iter()
-                .map(|s| s.to_string())
-                .collect(),
+            candidates: [
+                "sliding_friction",
+                "tip_relief",
+                "contact_loss",
+                "bearing_stiffness",
+                "mesh_damping",
+                "spacing_error",
+                "eccentricity",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
             steps_per_cycle: 256,
             stiffness_table: None,
             max_iters: 60,
@@ -317,7 +325,11 @@ pub fn mean_mesh_stiffness(model: &PairModel, torque_nm: f64) -> f64 {
     let sol = model.static_model(&none, &k).solve(torque_nm);
     let v = &sol.mesh_k_n_per_m;
     let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
-    if m.is_finite() && m > 0.0 { m } else { 1e8 }
+    if m.is_finite() && m > 0.0 {
+        m
+    } else {
+        1e8
+    }
 }
 
 /// Result of the in-memory diagnosis (the report is drawn from it).
@@ -343,7 +355,10 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
     }
     let mut kinds = Vec::new();
     for c in &opts.candidates {
-        let k = Kind::from_name(c).ok_or_else(|| DiagnoseError::Invalid { field: "candidates".into(), message: format!("unknown effect `{c}`; allowed: {}", EFFECT_NAMES.join(", ")) })?;
+        let k = Kind::from_name(c).ok_or_else(|| DiagnoseError::Invalid {
+            field: "candidates".into(),
+            message: format!("unknown effect `{c}`; allowed: {}", EFFECT_NAMES.join(", ")),
+        })?;
         kinds.push(k);
     }
     let pair = model.pair();
@@ -352,7 +367,10 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
     // once-per-revolution candidates need records of ≥ 1 revolution and the
     // revolution-synchronous comparison
     let rev_kinds = kinds.iter().any(|k| matches!(k, Kind::SpacingError | Kind::Eccentricity));
-    let long_enough = ds.runs.iter().all(|r| r.record.duration_s() >= 0.999 * pair.mesh_period_s(r.pinion_speed_rpm * std::f64::consts::PI / 30.0) * teeth as f64);
+    let long_enough = ds
+        .runs
+        .iter()
+        .all(|r| r.record.duration_s() >= 0.999 * pair.mesh_period_s(r.pinion_speed_rpm * std::f64::consts::PI / 30.0) * teeth as f64);
     if rev_kinds && !long_enough {
         evidence.push(format!(
             "spacing_error and eccentricity not tested: they need records of at least one pinion revolution ({teeth} mesh cycles) in every run"
@@ -368,8 +386,17 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
     problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
     let problem = problem;
     // calibration
-    let mut current = if opts.calibrate { fit::fit_candidate(&problem, &nominal, None, true, 0, opts.max_iters) } else {
-        fit::Fitted { kind: None, variant: nominal.clone(), chi2: baseline.chi2, gap: baseline.gap, bic: problem.bic(baseline.chi2, 0), evaluations: 0 }
+    let mut current = if opts.calibrate {
+        fit::fit_candidate(&problem, &nominal, None, true, 0, opts.max_iters)
+    } else {
+        fit::Fitted {
+            kind: None,
+            variant: nominal.clone(),
+            chi2: baseline.chi2,
+            gap: baseline.gap,
+            bic: problem.bic(baseline.chi2, 0),
+            evaluations: 0,
+        }
     };
     let calibrated_eval = problem.evaluate(&current.variant, false);
     let k_cal = usize::from(opts.calibrate);
@@ -390,8 +417,10 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
             break;
         }
         use rayon::prelude::*;
-        let fits: Vec<fit::Fitted> =
-            remaining.par_iter().map(|&k| fit::fit_candidate(&problem, &current.variant, Some(k), opts.calibrate, k_used, opts.max_iters)).collect();
+        let fits: Vec<fit::Fitted> = remaining
+            .par_iter()
+            .map(|&k| fit::fit_candidate(&problem, &current.variant, Some(k), opts.calibrate, k_used, opts.max_iters))
+            .collect();
         for f in &fits {
             let k = f.kind.expect("candidate");
             let e = f.variant.effects.iter().find(|e| e.name() == k.name());
@@ -407,10 +436,8 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
             });
         }
         let gap_limit = (1.0 - opts.min_gap_reduction) * current.gap;
-        let (ok, rejected): (Vec<fit::Fitted>, Vec<fit::Fitted>) = fits
-            .into_iter()
-            .filter(|f| f.bic.is_finite())
-            .partition(|f| current.bic - f.bic > opts.bic_margin && f.gap <= gap_limit);
+        let (ok, rejected): (Vec<fit::Fitted>, Vec<fit::Fitted>) =
+            fits.into_iter().filter(|f| f.bic.is_finite()).partition(|f| current.bic - f.bic > opts.bic_margin && f.gap <= gap_limit);
         let best = ok.into_iter().min_by(|a, b| a.bic.total_cmp(&b.bic));
         let Some(best) = best else {
             let top = rejected.iter().min_by(|a, b| a.bic.total_cmp(&b.bic));
@@ -425,7 +452,13 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
         };
         let delta = current.bic - best.bic;
         let kind = best.kind.expect("candidate");
-        evidence.push(format!("round {round}: {} lowers the BIC by {:.1}; overall gap {:.4} → {:.4}", kind.name(), delta, current.gap, best.gap));
+        evidence.push(format!(
+            "round {round}: {} lowers the BIC by {:.1}; overall gap {:.4} → {:.4}",
+            kind.name(),
+            delta,
+            current.gap,
+            best.gap
+        ));
         let unc = fit::uncertainty(&problem, &best.variant, kind);
         let eff = best.variant.effects.iter().find(|e| e.name() == kind.name()).cloned().unwrap_or(Effect::ContactLoss);
         let parameters = eff
@@ -483,7 +516,13 @@ pub fn diagnose(dataset: &Path, config: Option<&Path>, out: Option<&Path>, force
 }
 
 /// [`diagnose`] with explicit options.
-pub fn diagnose_with(dataset: &Path, config: Option<&Path>, out: Option<&Path>, force: bool, opts: &DiagnoseOptions) -> Result<DiagnosisSummary, DiagnoseError> {
+pub fn diagnose_with(
+    dataset: &Path,
+    config: Option<&Path>,
+    out: Option<&Path>,
+    force: bool,
+    opts: &DiagnoseOptions,
+) -> Result<DiagnosisSummary, DiagnoseError> {
     let (ds, model) = load_dataset(dataset, config)?;
     let model = match &opts.stiffness_table {
         Some(t) => PairModel::new(model.config.clone(), Some(t))?,

@@ -4,7 +4,7 @@
 
 use super::compare::{is_tooth, RunData};
 use super::fit::Evaluation;
-use super::{ChannelGap, Diagnosis, DiagnoseError};
+use super::{ChannelGap, DiagnoseError, Diagnosis};
 use crate::analysis::PairModel;
 use crate::report::{save_figure, write_atomic, Grid, LinePlot, Page, Series, StagedDir};
 use std::f64::consts::PI;
@@ -75,7 +75,13 @@ pub fn cycle_parts(model: &PairModel, residual_bins: &[f64], phase: f64) -> Vec<
             continue;
         }
         let tau = ((j as f64 + 0.5) / b as f64 + phase).rem_euclid(1.0);
-        let part = if tau < sb { 0 } else if tau < sp { 1 } else { 2 };
+        let part = if tau < sb {
+            0
+        } else if tau < sp {
+            1
+        } else {
+            2
+        };
         acc[part].0 += v * v;
         acc[part].1 += 1;
     }
@@ -114,7 +120,11 @@ pub fn channel_gaps(runs: &[RunData], base: &Evaluation, cal: &Evaluation, fin: 
             };
             top.sort_by(|a, b| b.1.total_cmp(&a.1));
             top.truncate(4);
-            let parts = if is_tooth(cd.channel) || b.residual_bins.is_empty() { vec![] } else { cycle_parts(model, &folded, base.fits[i].phase_cycles) };
+            let parts = if is_tooth(cd.channel) || b.residual_bins.is_empty() {
+                vec![]
+            } else {
+                cycle_parts(model, &folded, base.fits[i].phase_cycles)
+            };
             out.push(ChannelGap {
                 run: r.file.clone(),
                 torque_nm: r.torque_nm,
@@ -182,7 +192,9 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
     let mut page = Page::new(format!("Diagnosis of {}", s.dataset));
     page = page.heading(2, "Result");
     if s.named_effects.is_empty() {
-        page = page.paragraph("No effect is needed: the calibrated nominal model explains the data within the noise and the model-form tolerance.");
+        page = page.paragraph(
+            "No effect is needed: the calibrated nominal model explains the data within the noise and the model-form tolerance.",
+        );
     } else {
         page = page.paragraph(format!("Named effect(s): {}.", s.named_effects.join(", ")));
     }
@@ -196,7 +208,8 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
         }
     }
     if !rows.is_empty() {
-        page = page.table(vec!["effect".into(), "parameter (SI)".into(), "value".into(), "std. uncertainty".into(), "BIC decrease".into()], rows);
+        page = page
+            .table(vec!["effect".into(), "parameter (SI)".into(), "value".into(), "std. uncertainty".into(), "BIC decrease".into()], rows);
     }
     page = page.paragraph(format!(
         "Calibration (not an effect): mesh-stiffness scale {:.4}; a DC offset per channel. Overall gap: nominal {:.4}, calibrated {:.4}, final {:.4}.",
@@ -206,10 +219,24 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
     let rows: Vec<Vec<String>> = s
         .per_channel
         .iter()
-        .map(|g| vec![g.run.clone(), format!("{:.1}", g.torque_nm), format!("{:.0}", g.speed_rpm), g.channel.clone(), fmt(g.gap_before), fmt(g.gap_calibrated), fmt(g.gap_after), fmt(g.noise_floor)])
+        .map(|g| {
+            vec![
+                g.run.clone(),
+                format!("{:.1}", g.torque_nm),
+                format!("{:.0}", g.speed_rpm),
+                g.channel.clone(),
+                fmt(g.gap_before),
+                fmt(g.gap_calibrated),
+                fmt(g.gap_after),
+                fmt(g.noise_floor),
+            ]
+        })
         .collect();
     page = page.table(
-        ["run", "torque N·m", "speed rpm", "channel", "gap nominal", "gap calibrated", "gap final", "noise floor"].iter().map(|x| x.to_string()).collect(),
+        ["run", "torque N·m", "speed rpm", "channel", "gap nominal", "gap calibrated", "gap final", "noise floor"]
+            .iter()
+            .map(|x| x.to_string())
+            .collect(),
         rows,
     );
     page = page.heading(2, "Evidence");
@@ -224,16 +251,37 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
                 format!("{} {}", g.run, g.channel),
                 g.top_harmonics.iter().map(|(h, a)| format!("{h}: {}", fmt(*a))).collect::<Vec<_>>().join("; "),
                 g.cycle_parts.iter().map(|(n, a)| format!("{n}: {}", fmt(*a))).collect::<Vec<_>>().join("; "),
-                if g.shaft_orders.is_empty() { "record < 1 rev".into() } else { g.shaft_orders.iter().map(|(k, a)| format!("{k:.0}: {}", fmt(*a))).collect::<Vec<_>>().join("; ") },
+                if g.shaft_orders.is_empty() {
+                    "record < 1 rev".into()
+                } else {
+                    g.shaft_orders.iter().map(|(k, a)| format!("{k:.0}: {}", fmt(*a))).collect::<Vec<_>>().join("; ")
+                },
             ]
         })
         .collect();
-    page = page.table(vec!["run / channel".into(), "top residual mesh harmonics".into(), "residual RMS by part of mesh cycle".into(), "top shaft orders".into()], rows);
+    page = page.table(
+        vec![
+            "run / channel".into(),
+            "top residual mesh harmonics".into(),
+            "residual RMS by part of mesh cycle".into(),
+            "top shaft orders".into(),
+        ],
+        rows,
+    );
     page = page.heading(2, "Candidates");
     let rows: Vec<Vec<String>> = s
         .candidates
         .iter()
-        .map(|c| vec![c.round.to_string(), c.name.clone(), c.parameters.iter().map(|(n, v)| format!("{n}={}", fmt(*v))).collect::<Vec<_>>().join(", "), fmt(c.mesh_stiffness_scale), fmt(c.delta_bic), fmt(c.gap)])
+        .map(|c| {
+            vec![
+                c.round.to_string(),
+                c.name.clone(),
+                c.parameters.iter().map(|(n, v)| format!("{n}={}", fmt(*v))).collect::<Vec<_>>().join(", "),
+                fmt(c.mesh_stiffness_scale),
+                fmt(c.delta_bic),
+                fmt(c.gap),
+            ]
+        })
         .collect();
     page = page.table(vec!["round".into(), "candidate".into(), "parameters".into(), "κ".into(), "BIC decrease".into(), "gap".into()], rows);
 
@@ -291,7 +339,9 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
     let idx: Vec<f64> = (0..s.per_channel.len()).map(|i| i as f64 + 1.0).collect();
     let gp = LinePlot::new("Gap per run and channel", "run/channel index (see table)", "normalised RMS residual")
         .with_series(Series::line("nominal", idx.clone(), s.per_channel.iter().map(|g| g.gap_before).collect()).with_markers())
-        .with_series(Series::line("calibrated", idx.clone(), s.per_channel.iter().map(|g| g.gap_calibrated).collect()).with_markers().dashed())
+        .with_series(
+            Series::line("calibrated", idx.clone(), s.per_channel.iter().map(|g| g.gap_calibrated).collect()).with_markers().dashed(),
+        )
         .with_series(Series::line("final", idx.clone(), s.per_channel.iter().map(|g| g.gap_after).collect()).with_markers())
         .with_series(Series::line("noise floor", idx, s.per_channel.iter().map(|g| g.noise_floor).collect()).dotted())
         .with_log_y();
@@ -309,7 +359,8 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
     let rel: Vec<PathBuf> = files.iter().filter_map(|f| f.file_name().map(|n| final_dir.join(n))).collect();
     summary.files = rel.clone();
     summary.files.push(final_dir.join("summary.json"));
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| DiagnoseError::Invalid { field: "summary".into(), message: e.to_string() })?;
+    let json =
+        serde_json::to_string_pretty(&summary).map_err(|e| DiagnoseError::Invalid { field: "summary".into(), message: e.to_string() })?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     staged.commit()?;
     Ok(summary.files)

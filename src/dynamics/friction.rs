@@ -39,13 +39,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// Allowed CLI / config names of the friction models, in [`FrictionModel::from_name`] order.
-pub const FRICTION_MODEL_NAMES: [&str; 5] = [
-    "none",
-    "coulomb",
-    "benedict-kelley",
-    "xu-kahraman",
-    "smooth",
-];
+pub const FRICTION_MODEL_NAMES: [&str; 5] = ["none", "coulomb", "benedict-kelley", "xu-kahraman", "smooth"];
 
 /// Roughness constant `C` of the Benedict & Kelley roughness factor `C/(C − S)` in µm,
 /// as printed in the seed's eq. (11): 1.13.
@@ -141,7 +135,9 @@ pub enum FrictionError {
     #[error("friction.phi must be > 0 and finite (1/m), got {0}")]
     InvalidPhi(f64),
     /// Lubricant data missing for a lubricant-dependent model.
-    #[error("friction model `{0}` needs the oil viscosity and composite surface roughness (friction.lubricant: viscosity_Pa_s, roughness_m)")]
+    #[error(
+        "friction model `{0}` needs the oil viscosity and composite surface roughness (friction.lubricant: viscosity_Pa_s, roughness_m)"
+    )]
     MissingLubricant(&'static str),
     /// Viscosity non-positive or non-finite.
     #[error("friction.lubricant.viscosity_Pa_s must be > 0 and finite, got {0}")]
@@ -185,10 +181,7 @@ impl Lubricant {
     /// Default for the NASA pair (`model.md`, stated assumption): 12 cP at
     /// 60 °C (140 °F) and 0.4 µm composite roughness.
     pub fn nasa_default() -> Self {
-        Lubricant {
-            viscosity_Pa_s: 12e-3,
-            roughness_m: 0.4e-6,
-        }
+        Lubricant { viscosity_Pa_s: 12e-3, roughness_m: 0.4e-6 }
     }
 
     /// Viscosity in centipoise (mPa·s).
@@ -398,12 +391,7 @@ impl FrictionModel {
     /// `benedict-kelley` gets the seed's C = 1.13 µm and
     /// `max_mu` = [`BENEDICT_KELLEY_DEFAULT_MAX_MU`]; `xu-kahraman` gets
     /// [`XU_KAHRAMAN_B`].
-    pub fn from_name(
-        name: &str,
-        mu: f64,
-        phi: f64,
-        lubricant: Option<Lubricant>,
-    ) -> Result<Self, FrictionError> {
+    pub fn from_name(name: &str, mu: f64, phi: f64, lubricant: Option<Lubricant>) -> Result<Self, FrictionError> {
         let model = match name {
             "none" => FrictionModel::None,
             "coulomb" => FrictionModel::Coulomb { mu_avg: mu },
@@ -412,14 +400,10 @@ impl FrictionModel {
                 roughness_constant_um: BENEDICT_KELLEY_SEED_ROUGHNESS_CONSTANT_UM,
                 max_mu: BENEDICT_KELLEY_DEFAULT_MAX_MU,
             },
-            "xu-kahraman" => FrictionModel::XuKahraman {
-                lubricant: lubricant.ok_or(FrictionError::MissingLubricant("xu-kahraman"))?,
-                b: XU_KAHRAMAN_B,
-            },
-            "smooth" => FrictionModel::Smooth {
-                mu_avg: mu,
-                phi_per_m: phi,
-            },
+            "xu-kahraman" => {
+                FrictionModel::XuKahraman { lubricant: lubricant.ok_or(FrictionError::MissingLubricant("xu-kahraman"))?, b: XU_KAHRAMAN_B }
+            }
+            "smooth" => FrictionModel::Smooth { mu_avg: mu, phi_per_m: phi },
             other => return Err(FrictionError::UnknownModel(other.to_string())),
         };
         check_mu(mu)?;
@@ -443,18 +427,11 @@ impl FrictionModel {
         match self {
             FrictionModel::None => Ok(()),
             FrictionModel::Coulomb { mu_avg } => check_mu(*mu_avg),
-            FrictionModel::BenedictKelley {
-                lubricant,
-                roughness_constant_um,
-                max_mu,
-            } => {
+            FrictionModel::BenedictKelley { lubricant, roughness_constant_um, max_mu } => {
                 lubricant.validate()?;
                 let s = lubricant.roughness_um();
                 if !(roughness_constant_um.is_finite() && *roughness_constant_um > s) {
-                    return Err(FrictionError::InvalidRoughnessConstant {
-                        constant_um: *roughness_constant_um,
-                        roughness_um: s,
-                    });
+                    return Err(FrictionError::InvalidRoughnessConstant { constant_um: *roughness_constant_um, roughness_um: s });
                 }
                 if !(max_mu.is_finite() && *max_mu > 0.0) {
                     return Err(FrictionError::InvalidMaxMu(*max_mu));
@@ -484,15 +461,11 @@ impl FrictionModel {
         let m = match self {
             FrictionModel::None => 0.0,
             FrictionModel::Coulomb { mu_avg } => coulomb_mu(*mu_avg, k.x_from_pitch_m),
-            FrictionModel::BenedictKelley {
-                lubricant,
-                roughness_constant_um,
-                max_mu,
-            } => benedict_kelley_mu(lubricant, *roughness_constant_um, *max_mu, k),
-            FrictionModel::XuKahraman { lubricant, b } => xu_kahraman_mu(lubricant, b, k),
-            FrictionModel::Smooth { mu_avg, phi_per_m } => {
-                smooth_mu(*mu_avg, *phi_per_m, k.x_from_pitch_m)
+            FrictionModel::BenedictKelley { lubricant, roughness_constant_um, max_mu } => {
+                benedict_kelley_mu(lubricant, *roughness_constant_um, *max_mu, k)
             }
+            FrictionModel::XuKahraman { lubricant, b } => xu_kahraman_mu(lubricant, b, k),
+            FrictionModel::Smooth { mu_avg, phi_per_m } => smooth_mu(*mu_avg, *phi_per_m, k.x_from_pitch_m),
         };
         if m.is_finite() {
             m
@@ -525,8 +498,7 @@ pub fn smooth_mu(mu_avg: f64, phi_per_m: f64, x_from_pitch_m: f64) -> f64 {
         return mu_avg * u.signum();
     }
     // clamp guards the |μ| ≤ μ_avg bound against rounding for |φx| ≳ 1e8
-    let normalized =
-        (std::f64::consts::FRAC_2_PI * (u.atan() + u / (1.0 + u * u))).clamp(-1.0, 1.0);
+    let normalized = (std::f64::consts::FRAC_2_PI * (u.atan() + u / (1.0 + u * u))).clamp(-1.0, 1.0);
     mu_avg * normalized
 }
 
@@ -549,12 +521,7 @@ pub fn smooth_mu(mu_avg: f64, phi_per_m: f64, x_from_pitch_m: f64) -> f64 {
 /// * v_r ≤ 0 (no entrainment) or non-positive viscosity → μ = 0;
 /// * `C ≤ S` (invalid, rejected by [`FrictionModel::validate`]) is treated as the
 ///   limit C/(C−S) → ∞, i.e. |μ| = `max_mu`.
-pub fn benedict_kelley_mu(
-    lubricant: &Lubricant,
-    roughness_constant_um: f64,
-    max_mu: f64,
-    k: &ContactKinematics,
-) -> f64 {
+pub fn benedict_kelley_mu(lubricant: &Lubricant, roughness_constant_um: f64, max_mu: f64, k: &ContactKinematics) -> f64 {
     let sign = sgn(k.x_from_pitch_m);
     if sign == 0.0 {
         return 0.0;
@@ -563,11 +530,7 @@ pub fn benedict_kelley_mu(
     let eta_cp = lubricant.viscosity_cp();
     let vs = k.sliding_velocity().abs();
     let vr = k.rolling_sum_velocity();
-    let cap = if max_mu.is_finite() && max_mu > 0.0 {
-        max_mu
-    } else {
-        BENEDICT_KELLEY_DEFAULT_MAX_MU
-    };
+    let cap = if max_mu.is_finite() && max_mu > 0.0 { max_mu } else { BENEDICT_KELLEY_DEFAULT_MAX_MU };
     let in_range = w_n_per_mm > 0.0 && eta_cp > 0.0 && vr > 0.0;
     if !in_range {
         return 0.0;
@@ -580,11 +543,7 @@ pub fn benedict_kelley_mu(
     }
     let denom = eta_cp * vs * vr * vr;
     let arg = BENEDICT_KELLEY_SEED_CONSTANT * w_n_per_mm / denom; // +∞ if v_s = 0
-    let log_arg = if arg.is_nan() {
-        0.0
-    } else {
-        arg.max(1.0).log10()
-    };
+    let log_arg = if arg.is_nan() { 0.0 } else { arg.max(1.0).log10() };
     let mag = (BENEDICT_KELLEY_LEADING * factor * log_arg).min(cap);
     sign * mag
 }
@@ -615,19 +574,13 @@ pub fn xu_kahraman_mu(lubricant: &Lubricant, b: &[f64; 9], k: &ContactKinematics
     let eta_cp = lubricant.viscosity_cp();
     let r = k.effective_radius();
     let s_um = lubricant.roughness_um();
-    let in_range =
-        ph_gpa > 0.0 && ph_gpa.is_finite() && sr > 0.0 && ve > 0.0 && eta_cp > 0.0 && r > 0.0;
+    let in_range = ph_gpa > 0.0 && ph_gpa.is_finite() && sr > 0.0 && ve > 0.0 && eta_cp > 0.0 && r > 0.0;
     if !in_range {
         return 0.0;
     }
     let q = sr * ph_gpa * eta_cp.log10();
     let f = b[0] + b[3] * q + b[4] * (-q).exp() + b[8] * s_um.exp();
-    let mag = f.exp()
-        * ph_gpa.powf(b[1])
-        * sr.powf(b[2])
-        * ve.powf(b[5])
-        * eta_cp.powf(b[6])
-        * r.powf(b[7]);
+    let mag = f.exp() * ph_gpa.powf(b[1]) * sr.powf(b[2]) * ve.powf(b[5]) * eta_cp.powf(b[6]) * r.powf(b[7]);
     if mag.is_finite() {
         sign * mag
     } else {

@@ -79,11 +79,11 @@ use crate::config::Rig;
 use crate::contact::MeshStiffnessProfile;
 use crate::geometry::GearPair;
 use crate::metrics::{DynamicMetrics, SignalStats};
+use excitation::KinematicError;
+pub use excitation::{excitation_period_cycles, kinematic_error_series, pair_teeth, Excitation};
 use friction::{FrictionError, FrictionModel};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-pub use excitation::{excitation_period_cycles, kinematic_error_series, pair_teeth, Excitation};
-use excitation::KinematicError;
 use solver::{LinearStart, Pass};
 use system::{build_steps, Coefs, Params};
 

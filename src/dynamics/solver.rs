@@ -232,7 +232,15 @@ pub(crate) fn output_pass(co: &Coefs, steps: &[Step], st: &[[Stage; 3]], z0: &[f
 
 /// As [`output_pass`] over the `ke.cycles` mesh cycles of the excitation period, with the
 /// kinematic error; `n_out` samples per mesh cycle.
-pub(crate) fn output_pass_ex(co: &Coefs, steps: &[Step], st: &[[Stage; 3]], ke: &KinematicError, z0: &[f64; 6], a0: f64, n_out: usize) -> Pass {
+pub(crate) fn output_pass_ex(
+    co: &Coefs,
+    steps: &[Step],
+    st: &[[Stage; 3]],
+    ke: &KinematicError,
+    z0: &[f64; 6],
+    a0: f64,
+    n_out: usize,
+) -> Pass {
     let p = co.p;
     let (wp, wg) = (p.kpy * p.inv_mp, p.kgy * p.inv_mg);
     let (dp, dg) = (p.cpy * p.inv_mp, p.cgy * p.inv_mg);
@@ -397,7 +405,14 @@ pub(crate) fn shoot_map(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start
         if res < TOL && ((a0_new - a0) / a0).abs() < 1e-12 {
             let mm = max_multiplier(&jac);
             if mm < 1.0 + 1e-6 {
-                return Shoot { z0: z, a0, status: SteadyStatus::Converged, method: SolveMethod::Shooting, iterations: it, max_multiplier: mm };
+                return Shoot {
+                    z0: z,
+                    a0,
+                    status: SteadyStatus::Converged,
+                    method: SolveMethod::Shooting,
+                    iterations: it,
+                    max_multiplier: mm,
+                };
             }
             break; // an unstable periodic orbit: not the state the rig settles to
         }
@@ -436,7 +451,14 @@ fn integrate_to_steady(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start:
     for it in 0..max_periods {
         let (pz, mbar) = map(&z, a0);
         if !finite(&pz) {
-            return Shoot { z0: z, a0, status: SteadyStatus::NonFinite, method: SolveMethod::Integration, iterations: it, max_multiplier: f64::NAN };
+            return Shoot {
+                z0: z,
+                a0,
+                status: SteadyStatus::NonFinite,
+                method: SolveMethod::Integration,
+                iterations: it,
+                max_multiplier: f64::NAN,
+            };
         }
         res = defect(p, &z, &pz);
         z = pz;
@@ -454,5 +476,12 @@ fn integrate_to_steady(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start:
             };
         }
     }
-    Shoot { z0: z, a0, status: SteadyStatus::NoPeriodicSolution { residual: res }, method: SolveMethod::Integration, iterations: max_periods, max_multiplier: f64::NAN }
+    Shoot {
+        z0: z,
+        a0,
+        status: SteadyStatus::NoPeriodicSolution { residual: res },
+        method: SolveMethod::Integration,
+        iterations: max_periods,
+        max_multiplier: f64::NAN,
+    }
 }

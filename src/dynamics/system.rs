@@ -90,7 +90,10 @@ fn check_mesh(pair: &GearPair, mesh: &MeshStiffnessProfile) -> Result<(), Dynami
     if !same_path {
         return Err(invalid(
             "mesh.path_length_m",
-            format!("{:.9e} m does not match the pair's path of contact Z = {z:.9e} m (profile built for another pair?)", mesh.path_length_m),
+            format!(
+                "{:.9e} m does not match the pair's path of contact Z = {z:.9e} m (profile built for another pair?)",
+                mesh.path_length_m
+            ),
         ));
     }
     let h = mesh.s_m[1] - mesh.s_m[0];

@@ -194,10 +194,16 @@ impl GearSpec {
             None => r - m * (positive(&f("dedendum_coefficient"), self.dedendum_coefficient)? - x),
         };
         if rf <= 0.0 || rf >= r {
-            return Err(Error::geometry(&f("root_diameter"), format!("root radius {rf:.6} m must lie inside the reference radius {r:.6} m")));
+            return Err(Error::geometry(
+                &f("root_diameter"),
+                format!("root radius {rf:.6} m must lie inside the reference radius {r:.6} m"),
+            ));
         }
         if ra <= r || ra > r + 2.5 * m {
-            return Err(Error::geometry(&f("outside_diameter"), format!("tip radius {ra:.6} m must lie between r = {r:.6} m and r + 2.5 m")));
+            return Err(Error::geometry(
+                &f("outside_diameter"),
+                format!("tip radius {ra:.6} m must lie between r = {r:.6} m and r + 2.5 m"),
+            ));
         }
         let s = self.tooth_thickness_m.unwrap_or(m * (PI / 2.0 + 2.0 * x * alpha.tan()));
         positive(&f("tooth_thickness"), s)?;
@@ -208,7 +214,10 @@ impl GearSpec {
         let alpha_a = (rb / ra).acos();
         let sa = 2.0 * ra * (s / (2.0 * r) + inv(alpha) - inv(alpha_a));
         if sa <= 0.0 {
-            return Err(Error::geometry(&f("outside_diameter"), format!("the tooth is pointed: tip thickness {sa:.3e} m ≤ 0; reduce the tip diameter or the profile shift")));
+            return Err(Error::geometry(
+                &f("outside_diameter"),
+                format!("the tooth is pointed: tip thickness {sa:.3e} m ≤ 0; reduce the tip diameter or the profile shift"),
+            ));
         }
         // Rack-generated form: the rack's straight flank ends ρ_fP(1 − sin α) above its tip line.
         let h_a0 = r + x * m - rf;
@@ -222,7 +231,10 @@ impl GearSpec {
         let form = (rb * rb + l_form * l_form).sqrt();
         positive(&f("bore_radius"), self.bore_radius_m)?;
         if self.bore_radius_m >= rf - m {
-            return Err(Error::geometry(&f("bore_radius"), format!("{:.6} m leaves a rim thinner than one module below the root radius {rf:.6} m", self.bore_radius_m)));
+            return Err(Error::geometry(
+                &f("bore_radius"),
+                format!("{:.6} m leaves a rim thinner than one module below the root radius {rf:.6} m", self.bore_radius_m),
+            ));
         }
         positive(&f("youngs_modulus"), self.youngs_modulus_pa)?;
         if !(self.poisson > 0.0 && self.poisson < 0.5) {
@@ -291,7 +303,10 @@ impl GearPair {
         for (who, a, other) in [("pinion", &p, &g), ("gear", &g, &p)] {
             let clearance = aw - a.tip_radius_m - other.root_radius_m;
             if clearance <= 0.0 {
-                return Err(Error::geometry(&format!("{who}.outside_diameter"), format!("tip clearance {clearance:.3e} m ≤ 0 against the mating root circle")));
+                return Err(Error::geometry(
+                    &format!("{who}.outside_diameter"),
+                    format!("tip clearance {clearance:.3e} m ≤ 0 against the mating root circle"),
+                ));
             }
         }
         let l_xy = aw * alpha_w.sin();
@@ -302,18 +317,29 @@ impl GearPair {
         for (who, a, l_start) in [("gear", &p, l_xa), ("pinion", &g, l_xy - l_xd)] {
             let l_form = (a.form_radius_m.powi(2) - a.base_radius_m.powi(2)).sqrt();
             if l_start < l_form {
-                return Err(Error::geometry(&format!("{who}.outside_diameter"), format!(
-                    "tip interference: the {who} tip reaches {:.3e} m below the mating involute form point along the line of action", l_form - l_start)));
+                return Err(Error::geometry(
+                    &format!("{who}.outside_diameter"),
+                    format!(
+                        "tip interference: the {who} tip reaches {:.3e} m below the mating involute form point along the line of action",
+                        l_form - l_start
+                    ),
+                ));
             }
         }
         let z = l_xd - l_xa;
         let base_pitch = PI * m * alpha.cos();
         let eps = z / base_pitch;
         if eps < 1.0 {
-            return Err(Error::geometry("outside_diameter", format!("contact ratio {eps:.4} < 1: the teeth lose contact; increase the tip diameters")));
+            return Err(Error::geometry(
+                "outside_diameter",
+                format!("contact ratio {eps:.4} < 1: the teeth lose contact; increase the tip diameters"),
+            ));
         }
         if eps >= 2.0 {
-            return Err(Error::geometry("outside_diameter", format!("contact ratio {eps:.4} ≥ 2: gearopt models low-contact-ratio pairs (1 ≤ σ < 2)")));
+            return Err(Error::geometry(
+                "outside_diameter",
+                format!("contact ratio {eps:.4} ≥ 2: gearopt models low-contact-ratio pairs (1 ≤ σ < 2)"),
+            ));
         }
         let l_ap = p.base_radius_m * alpha_w.tan() - l_xa;
         Ok(GearPair {

@@ -118,13 +118,20 @@ impl ReliefDesign {
                 _ => pair.s_p(),
             };
             if !(r.amount_m.is_finite() && r.amount_m >= 0.0 && r.amount_m <= 0.5 * pair.module_m / 10.0) {
-                return Err(Error::relief(&format!("{who}.amount"), format!(
-                    "must be within 0…{:.1} µm (deeper than 5 % of the module is not a tip relief), got {:.3} µm",
-                    0.05 * pair.module_m * 1e6, r.amount_m * 1e6)));
+                return Err(Error::relief(
+                    &format!("{who}.amount"),
+                    format!(
+                        "must be within 0…{:.1} µm (deeper than 5 % of the module is not a tip relief), got {:.3} µm",
+                        0.05 * pair.module_m * 1e6,
+                        r.amount_m * 1e6
+                    ),
+                ));
             }
             if !(r.length_m.is_finite() && r.length_m >= 0.0 && r.length_m <= max_len) {
-                return Err(Error::relief(&format!("{who}.length"), format!(
-                    "roll length must be within 0…{:.4} mm (tip to pitch point), got {:.4} mm", max_len * 1e3, r.length_m * 1e3)));
+                return Err(Error::relief(
+                    &format!("{who}.length"),
+                    format!("roll length must be within 0…{:.4} mm (tip to pitch point), got {:.4} mm", max_len * 1e3, r.length_m * 1e3),
+                ));
             }
         }
         Ok(())
@@ -144,11 +151,7 @@ pub enum LengthSpec {
 
 /// Convert a length spec into a roll length for the pinion (`pinion = true`) or gear.
 pub fn roll_length(pair: &GearPair, pinion: bool, spec: LengthSpec) -> Result<f64> {
-    let (g, l_tip) = if pinion {
-        (&pair.pinion, pair.l_xa_m + pair.path_length_m)
-    } else {
-        (&pair.gear, pair.l_ya_m)
-    };
+    let (g, l_tip) = if pinion { (&pair.pinion, pair.l_xa_m + pair.path_length_m) } else { (&pair.gear, pair.l_ya_m) };
     let who = if pinion { "pinion" } else { "gear" };
     let l_start = match spec {
         LengthSpec::Roll(l) => return Ok(l),
@@ -156,16 +159,25 @@ pub fn roll_length(pair: &GearPair, pinion: bool, spec: LengthSpec) -> Result<f6
         LengthSpec::StartDiameter(d) => {
             let r = d / 2.0;
             if !(r > g.base_radius_m && r <= g.tip_radius_m) {
-                return Err(Error::relief(&format!("{who}.start_diameter"), format!(
-                    "must lie between the base diameter {:.4} mm and the tip diameter {:.4} mm, got {:.4} mm",
-                    2e3 * g.base_radius_m, 2e3 * g.tip_radius_m, d * 1e3)));
+                return Err(Error::relief(
+                    &format!("{who}.start_diameter"),
+                    format!(
+                        "must lie between the base diameter {:.4} mm and the tip diameter {:.4} mm, got {:.4} mm",
+                        2e3 * g.base_radius_m,
+                        2e3 * g.tip_radius_m,
+                        d * 1e3
+                    ),
+                ));
             }
             (r * r - g.base_radius_m.powi(2)).sqrt()
         }
     };
     let len = l_tip - l_start;
     if len < 0.0 {
-        return Err(Error::relief(&format!("{who}.start_roll_angle"), format!("the relief start (roll angle {:.3}°) lies beyond the tip", (l_start / g.base_radius_m).to_degrees())));
+        return Err(Error::relief(
+            &format!("{who}.start_roll_angle"),
+            format!("the relief start (roll angle {:.3}°) lies beyond the tip", (l_start / g.base_radius_m).to_degrees()),
+        ));
     }
     Ok(len)
 }

@@ -7,20 +7,8 @@ use std::path::Path;
 use super::tomlio::{decode_utf8, truncate};
 use super::{Channel, MeasureError, Record, MAX_RELATIVE_JITTER, TIME_COLUMN};
 
-fn csv_err(
-    file: &Path,
-    line: Option<usize>,
-    column: Option<&str>,
-    column_number: Option<usize>,
-    message: String,
-) -> MeasureError {
-    MeasureError::Csv {
-        file: file.to_path_buf(),
-        line,
-        column: column.map(str::to_string),
-        column_number,
-        message,
-    }
+fn csv_err(file: &Path, line: Option<usize>, column: Option<&str>, column_number: Option<usize>, message: String) -> MeasureError {
+    MeasureError::Csv { file: file.to_path_buf(), line, column: column.map(str::to_string), column_number, message }
 }
 
 /// Split one CSV line into trimmed fields; double quotes may enclose a field
@@ -64,10 +52,7 @@ fn parse_cell(s: &str) -> Result<Option<f64>, String> {
     }
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(Some(v)),
-        Ok(_) => Err(format!(
-            "value \"{}\" is NaN or infinite (or overflows); values must be finite numbers",
-            truncate(s, 40)
-        )),
+        Ok(_) => Err(format!("value \"{}\" is NaN or infinite (or overflows); values must be finite numbers", truncate(s, 40))),
         Err(_) => Err(format!(
             "non-numeric value \"{}\"; expected a finite number such as 1.25e-6 (or an empty cell for \"not sampled\")",
             truncate(s, 40)
@@ -84,17 +69,17 @@ pub(crate) fn check_time(t: &[f64]) -> Result<(), (Option<usize>, String)> {
         return Err((None, "no data rows; a record needs samples (at least 2, spanning at least 8 mesh cycles)".to_string()));
     }
     if n == 1 {
-        return Err((Some(0), "only one sample; a record needs at least 2 uniformly spaced samples spanning at least 8 mesh cycles".to_string()));
+        return Err((
+            Some(0),
+            "only one sample; a record needs at least 2 uniformly spaced samples spanning at least 8 mesh cycles".to_string(),
+        ));
     }
     if let Some(i) = t.iter().position(|v| !v.is_finite()) {
         return Err((Some(i), format!("time {} is not a finite number", t[i])));
     }
     for i in 1..n {
         if t[i] <= t[i - 1] {
-            return Err((
-                Some(i),
-                format!("time must be strictly increasing: {} s follows {} s", t[i], t[i - 1]),
-            ));
+            return Err((Some(i), format!("time must be strictly increasing: {} s follows {} s", t[i], t[i - 1])));
         }
     }
     let t0 = t[0];
@@ -146,7 +131,13 @@ pub(crate) fn read_record(path: &Path, warnings: &mut Vec<String>) -> Result<Rec
 /// Parse and validate the bytes of a run CSV (see [`read_record`]).
 pub(crate) fn parse_record(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Result<Record, MeasureError> {
     let text = decode_utf8(bytes).map_err(|(line, col)| {
-        csv_err(path, Some(line), None, None, format!("not valid UTF-8 (invalid byte at character {col} of the line); the file must be UTF-8 text"))
+        csv_err(
+            path,
+            Some(line),
+            None,
+            None,
+            format!("not valid UTF-8 (invalid byte at character {col} of the line); the file must be UTF-8 text"),
+        )
     })?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
 
@@ -158,9 +149,13 @@ pub(crate) fn parse_record(path: &Path, bytes: &[u8], warnings: &mut Vec<String>
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
 
     let Some((header_line, header)) = lines.next() else {
-        return Err(csv_err(path, None, None, None, format!(
-            "no header line; the first non-comment line must name the columns, e.g. `{TIME_COLUMN},dte_m`"
-        )));
+        return Err(csv_err(
+            path,
+            None,
+            None,
+            None,
+            format!("no header line; the first non-comment line must name the columns, e.g. `{TIME_COLUMN},dte_m`"),
+        ));
     };
     let names = split_fields(header).map_err(|m| csv_err(path, Some(header_line), None, None, format!("header: {m}")))?;
     let ncols = names.len();
@@ -169,10 +164,22 @@ pub(crate) fn parse_record(path: &Path, bytes: &[u8], warnings: &mut Vec<String>
     let mut signal_cols: Vec<(usize, Channel)> = Vec::new();
     for (j, name) in names.iter().enumerate() {
         if name.is_empty() {
-            return Err(csv_err(path, Some(header_line), None, Some(j + 1), "empty column name in the header; every column needs a name".to_string()));
+            return Err(csv_err(
+                path,
+                Some(header_line),
+                None,
+                Some(j + 1),
+                "empty column name in the header; every column needs a name".to_string(),
+            ));
         }
         if names[..j].iter().any(|other| other == name) {
-            return Err(csv_err(path, Some(header_line), Some(name), Some(j + 1), "repeated column name; each column may appear only once".to_string()));
+            return Err(csv_err(
+                path,
+                Some(header_line),
+                Some(name),
+                Some(j + 1),
+                "repeated column name; each column may appear only once".to_string(),
+            ));
         }
         if name == TIME_COLUMN {
             time_col = Some(j);
@@ -194,19 +201,24 @@ pub(crate) fn parse_record(path: &Path, bytes: &[u8], warnings: &mut Vec<String>
             ));
         }
     }
-    let known_list = || {
-        Channel::all().iter().map(|c| c.column()).collect::<Vec<_>>().join(", ")
-    };
+    let known_list = || Channel::all().iter().map(|c| c.column()).collect::<Vec<_>>().join(", ");
     let Some(time_col) = time_col else {
-        return Err(csv_err(path, Some(header_line), None, None, format!(
-            "no `{TIME_COLUMN}` column in the header; `{TIME_COLUMN}` is required"
-        )));
+        return Err(csv_err(
+            path,
+            Some(header_line),
+            None,
+            None,
+            format!("no `{TIME_COLUMN}` column in the header; `{TIME_COLUMN}` is required"),
+        ));
     };
     if signal_cols.is_empty() {
-        return Err(csv_err(path, Some(header_line), None, None, format!(
-            "no signal column in the header; at least one of {} is required",
-            known_list()
-        )));
+        return Err(csv_err(
+            path,
+            Some(header_line),
+            None,
+            None,
+            format!("no signal column in the header; at least one of {} is required", known_list()),
+        ));
     }
 
     let mut time = Vec::new();
@@ -215,16 +227,27 @@ pub(crate) fn parse_record(path: &Path, bytes: &[u8], warnings: &mut Vec<String>
     for (line_no, line) in lines {
         let cells = split_fields(line).map_err(|m| csv_err(path, Some(line_no), None, None, m))?;
         if cells.len() != ncols {
-            return Err(csv_err(path, Some(line_no), None, None, format!(
-                "row has {} cells but the header has {ncols} columns; every row needs one cell per column (empty for \"not sampled\")",
-                cells.len()
-            )));
+            return Err(csv_err(
+                path,
+                Some(line_no),
+                None,
+                None,
+                format!(
+                    "row has {} cells but the header has {ncols} columns; every row needs one cell per column (empty for \"not sampled\")",
+                    cells.len()
+                ),
+            ));
         }
         let t = match parse_cell(&cells[time_col]) {
             Ok(Some(t)) => t,
             Ok(None) => {
-                return Err(csv_err(path, Some(line_no), Some(TIME_COLUMN), Some(time_col + 1),
-                    "empty time cell; every row needs a time".to_string()));
+                return Err(csv_err(
+                    path,
+                    Some(line_no),
+                    Some(TIME_COLUMN),
+                    Some(time_col + 1),
+                    "empty time cell; every row needs a time".to_string(),
+                ));
             }
             Err(m) => return Err(csv_err(path, Some(line_no), Some(TIME_COLUMN), Some(time_col + 1), m)),
         };

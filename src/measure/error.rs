@@ -70,9 +70,7 @@ impl MeasureError {
     /// The file (or directory) the error is about.
     pub fn file(&self) -> &std::path::Path {
         match self {
-            MeasureError::Io { file, .. }
-            | MeasureError::Toml { file, .. }
-            | MeasureError::Csv { file, .. } => file,
+            MeasureError::Io { file, .. } | MeasureError::Toml { file, .. } | MeasureError::Csv { file, .. } => file,
             MeasureError::AlreadyExists { dir } | MeasureError::InvalidDataset { dir, .. } => dir,
         }
     }

@@ -14,9 +14,9 @@ use std::collections::BTreeMap;
 mod csvio;
 mod error;
 mod read;
+pub mod timeseries;
 mod tomlio;
 mod write;
-pub mod timeseries;
 
 pub use error::MeasureError;
 pub use read::read_dataset;
@@ -148,9 +148,7 @@ impl Record {
     /// two samples.
     pub fn sample_step_s(&self) -> f64 {
         match (self.time_s.first(), self.time_s.last()) {
-            (Some(first), Some(last)) if self.time_s.len() >= 2 => {
-                (last - first) / (self.time_s.len() - 1) as f64
-            }
+            (Some(first), Some(last)) if self.time_s.len() >= 2 => (last - first) / (self.time_s.len() - 1) as f64,
             _ => 0.0,
         }
     }

@@ -71,11 +71,7 @@ impl<'a> TomlDoc<'a> {
     }
 
     fn wrong(&self, ctx: Ctx, key: &str, what: &str, v: &toml::Value) -> MeasureError {
-        self.error(
-            self.value_span(ctx, key),
-            Some(ctx.key_path(key)),
-            format!("must be {what}, got {}", describe(v)),
-        )
+        self.error(self.value_span(ctx, key), Some(ctx.key_path(key)), format!("must be {what}, got {}", describe(v)))
     }
 
     fn opt_str(&self, ctx: Ctx, key: &str) -> Result<Option<String>, MeasureError> {
@@ -144,10 +140,7 @@ impl<'a> TomlDoc<'a> {
 /// unknown TOML keys are ignored, with a message pushed to
 /// [`Dataset::warnings`]. Anything invalid is a [`MeasureError`] naming the file,
 /// and the line and column (or key) where applicable; no partial data is returned.
-pub fn read_dataset(
-    dir: &Path,
-    mesh_period_s: &dyn Fn(&str, f64) -> Result<f64, String>,
-) -> Result<Dataset, MeasureError> {
+pub fn read_dataset(dir: &Path, mesh_period_s: &dyn Fn(&str, f64) -> Result<f64, String>) -> Result<Dataset, MeasureError> {
     let toml_path = dir.join(DATASET_FILE);
     let bytes = std::fs::read(&toml_path).map_err(|e| MeasureError::Io {
         file: toml_path.clone(),
@@ -254,11 +247,7 @@ pub fn read_dataset(
         let note = doc.opt_str(ctx, "note")?;
         doc.warn_unknown(ctx, RUN_KEYS, &mut warnings);
         if raw_runs.iter().any(|r: &RawRun| r.file == file) {
-            warnings.push(format!(
-                "{}: {}file \"{file}\" is used by more than one run",
-                toml_path.display(),
-                ctx.prefix()
-            ));
+            warnings.push(format!("{}: {}file \"{file}\" is used by more than one run", toml_path.display(), ctx.prefix()));
         }
         raw_runs.push(RawRun { file, torque, speed, oil, note, path });
     }

@@ -134,10 +134,7 @@ impl<'a> TomlDoc<'a> {
 
     /// Span of the key `key` itself in a context.
     pub(crate) fn key_span(&self, ctx: Ctx, key: &str) -> Option<Range<usize>> {
-        self.de_table(ctx)?
-            .iter()
-            .find(|(k, _)| k.get_ref().as_ref() == key)
-            .map(|(k, _)| k.span())
+        self.de_table(ctx)?.iter().find(|(k, _)| k.get_ref().as_ref() == key).map(|(k, _)| k.span())
     }
 
     /// Span of the n-th `[[run]]` entry (its header for an array of tables).

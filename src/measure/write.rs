@@ -54,12 +54,7 @@ fn validate(dir: &Path, ds: &Dataset) -> Result<(), MeasureError> {
         let key = |k: &str| format!("run[{}].{k}", i + 1);
         let pre = format!("run {} (\"{}\"): ", i + 1, run.file);
         check_run_path(&run.file).map_err(|m| invalid(dir, key("file"), format!("{pre}{m}")))?;
-        let normalized: String = run
-            .file
-            .split(['/', '\\'])
-            .filter(|c| !c.is_empty() && *c != ".")
-            .collect::<Vec<_>>()
-            .join("/");
+        let normalized: String = run.file.split(['/', '\\']).filter(|c| !c.is_empty() && *c != ".").collect::<Vec<_>>().join("/");
         if normalized == DATASET_FILE {
             return Err(invalid(dir, key("file"), format!("{pre}a run file cannot be named {DATASET_FILE}")));
         }
@@ -86,16 +81,23 @@ fn validate(dir: &Path, ds: &Dataset) -> Result<(), MeasureError> {
         })?;
         for (ch, values) in &rec.channels {
             if values.len() != rec.time_s.len() {
-                return Err(invalid(dir, key("record"), format!(
-                    "{pre}channel `{}` has {} samples but `time_s` has {}; they must have the same length",
-                    ch.column(), values.len(), rec.time_s.len()
-                )));
+                return Err(invalid(
+                    dir,
+                    key("record"),
+                    format!(
+                        "{pre}channel `{}` has {} samples but `time_s` has {}; they must have the same length",
+                        ch.column(),
+                        values.len(),
+                        rec.time_s.len()
+                    ),
+                ));
             }
             if let Some(j) = values.iter().position(|v| v.is_some_and(|x| !x.is_finite())) {
-                return Err(invalid(dir, key("record"), format!(
-                    "{pre}channel `{}` sample {j} is not finite; values must be finite (None for \"not sampled\")",
-                    ch.column()
-                )));
+                return Err(invalid(
+                    dir,
+                    key("record"),
+                    format!("{pre}channel `{}` sample {j} is not finite; values must be finite (None for \"not sampled\")", ch.column()),
+                ));
             }
         }
     }
@@ -121,8 +123,8 @@ fn write_files(root: &Path, ds: &Dataset) -> Result<(), MeasureError> {
             })
             .collect(),
     };
-    let toml_text = toml::to_string(&out)
-        .map_err(|e| invalid(root, "dataset.toml".into(), format!("cannot serialize dataset.toml: {e}")))?;
+    let toml_text =
+        toml::to_string(&out).map_err(|e| invalid(root, "dataset.toml".into(), format!("cannot serialize dataset.toml: {e}")))?;
     let toml_path = root.join(DATASET_FILE);
     write_file(&toml_path, |w| w.write_all(toml_text.as_bytes()))?;
     for run in &ds.runs {
@@ -135,10 +137,7 @@ fn write_files(root: &Path, ds: &Dataset) -> Result<(), MeasureError> {
     Ok(())
 }
 
-fn write_file(
-    path: &Path,
-    body: impl FnOnce(&mut BufWriter<&fs::File>) -> std::io::Result<()>,
-) -> Result<(), MeasureError> {
+fn write_file(path: &Path, body: impl FnOnce(&mut BufWriter<&fs::File>) -> std::io::Result<()>) -> Result<(), MeasureError> {
     let file = fs::File::create_new(path).map_err(|e| io_err(path, "create the file", e))?;
     let mut w = BufWriter::new(&file);
     body(&mut w).map_err(|e| io_err(path, "write the file", e))?;

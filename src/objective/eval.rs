@@ -170,7 +170,13 @@ impl<'a> Evaluator<'a> {
 
     /// Metrics of `design` at `torques` (× the run's speeds), in order. `dynamic` forces
     /// the dynamic metrics; otherwise they are computed when the objective needs them.
-    pub fn points(&self, design: &ReliefDesign, torques: &[f64], weights: &[f64], dynamic: bool) -> std::result::Result<Vec<PointMetrics>, String> {
+    pub fn points(
+        &self,
+        design: &ReliefDesign,
+        torques: &[f64],
+        weights: &[f64],
+        dynamic: bool,
+    ) -> std::result::Result<Vec<PointMetrics>, String> {
         let model = self.model;
         let pair = model.pair();
         design.validate(pair).map_err(|e| e.to_string())?;
@@ -245,7 +251,11 @@ impl<'a> Evaluator<'a> {
             Reference::InputPower => input,
             Reference::Bound => self.spec.bounds.amount_m.1,
         };
-        if r.is_finite() { r.max(floor) } else { floor }
+        if r.is_finite() {
+            r.max(floor)
+        } else {
+            floor
+        }
     }
 
     /// Every metric as a duty-cycle mean, normalised by its (term's or default) reference.
@@ -299,7 +309,8 @@ impl<'a> Evaluator<'a> {
 
     /// Evaluate a design: nominal, tolerance band (if any), constraints, cost.
     pub fn evaluate(&self, design: &ReliefDesign) -> Evaluation {
-        let nan_terms: Vec<TermValue> = Metric::ALL.iter().map(|&m| TermValue { metric: m, normalised: f64::NAN, mean_si: f64::NAN }).collect();
+        let nan_terms: Vec<TermValue> =
+            Metric::ALL.iter().map(|&m| TermValue { metric: m, normalised: f64::NAN, mean_si: f64::NAN }).collect();
         let failed = |msg: String| Evaluation {
             design: design.clone(),
             terms: nan_terms.clone(),
@@ -341,7 +352,17 @@ impl<'a> Evaluator<'a> {
         } else {
             (objective, Status::Ok)
         };
-        Evaluation { design: design.clone(), terms, objective, nominal_objective: j, worst_objective: worst, violation, cost, status, points }
+        Evaluation {
+            design: design.clone(),
+            terms,
+            objective,
+            nominal_objective: j,
+            worst_objective: worst,
+            violation,
+            cost,
+            status,
+            points,
+        }
     }
 
     /// Value of a constraint's quantity (SI).
@@ -388,5 +409,9 @@ impl<'a> Evaluator<'a> {
 /// Mean relief amount of the relieved gears (m).
 pub fn mean_amount(d: &ReliefDesign) -> f64 {
     let a: Vec<f64> = [d.pinion, d.gear].iter().flatten().map(|r| r.amount_m).collect();
-    if a.is_empty() { 0.0 } else { a.iter().sum::<f64>() / a.len() as f64 }
+    if a.is_empty() {
+        0.0
+    } else {
+        a.iter().sum::<f64>() / a.len() as f64
+    }
 }

@@ -99,6 +99,6 @@ mod spec;
 
 pub use eval::{mean_amount, Evaluation, Evaluator, PointMetrics, Status, TermValue, FAILED_COST, INFEASIBLE_COST};
 pub use spec::{
-    Bounds, Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, OptimizerSettings, Reference,
-    RobustMode, Robustness, Term, TERM_NAMES,
+    Bounds, Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, OptimizerSettings, Reference, RobustMode,
+    Robustness, Term, TERM_NAMES,
 };

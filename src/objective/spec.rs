@@ -391,7 +391,9 @@ impl Ctx<'_> {
     fn weights(&self, field: &str, w: &Option<Vec<f64>>, n: usize) -> Result<Vec<f64>> {
         let w = match w {
             None => vec![1.0; n],
-            Some(w) if w.len() != n => return Err(self.err(field, format!("needs one weight per value: {} weights for {n} values", w.len()))),
+            Some(w) if w.len() != n => {
+                return Err(self.err(field, format!("needs one weight per value: {} weights for {n} values", w.len())))
+            }
             Some(w) => w.clone(),
         };
         for (i, &x) in w.iter().enumerate() {
@@ -446,7 +448,9 @@ impl ObjectiveSpec {
             None => None,
             Some(f) => {
                 if !FRICTION_MODELS.contains(&f.model.as_str()) {
-                    return Err(c.err("friction.model", format!("unknown friction model {:?}; allowed: {}", f.model, FRICTION_MODELS.join(", "))));
+                    return Err(
+                        c.err("friction.model", format!("unknown friction model {:?}; allowed: {}", f.model, FRICTION_MODELS.join(", ")))
+                    );
                 }
                 let mu = f.mu.unwrap_or(0.04);
                 if !(mu.is_finite() && (0.0..=0.5).contains(&mu)) {
@@ -473,7 +477,8 @@ impl ObjectiveSpec {
             other => return Err(c.err("design.coupling", format!("unknown coupling {other:?}; allowed: together, separate"))),
         };
         let bounds = Bounds { amount_m: c.bounds("design.amount", &d.amount)?, length_m: c.bounds("design.length", &d.length)? };
-        let constraints = raw.constraint.iter().enumerate().map(|(i, rc)| parse_constraint(&c, i, rc, &torques_nm)).collect::<Result<Vec<_>>>()?;
+        let constraints =
+            raw.constraint.iter().enumerate().map(|(i, rc)| parse_constraint(&c, i, rc, &torques_nm)).collect::<Result<Vec<_>>>()?;
         let robust = raw.robust.as_ref().map(|r| parse_robust(&c, r)).transpose()?;
         let optimizer = parse_optimizer(&c, raw.optimizer.as_ref())?;
         let dynamics = parse_dynamics(&c, raw.dynamics.as_ref())?;
@@ -507,15 +512,25 @@ impl ObjectiveSpec {
     pub fn check_against(&self, pair: &GearPair) -> Result<()> {
         let max_amount = 0.05 * pair.module_m;
         if self.bounds.amount_m.1 > max_amount {
-            return Err(self.error("design.amount[1]", format!(
-                "upper bound {:.2} µm exceeds 5 % of the module ({:.2} µm): deeper is not a tip relief",
-                self.bounds.amount_m.1 * 1e6, max_amount * 1e6)));
+            return Err(self.error(
+                "design.amount[1]",
+                format!(
+                    "upper bound {:.2} µm exceeds 5 % of the module ({:.2} µm): deeper is not a tip relief",
+                    self.bounds.amount_m.1 * 1e6,
+                    max_amount * 1e6
+                ),
+            ));
         }
         let max_len = (pair.path_length_m - pair.s_p()).min(pair.s_p());
         if self.bounds.length_m.1 > max_len {
-            return Err(self.error("design.length[1]", format!(
-                "upper bound {:.4} mm exceeds the roll length from tip to pitch point ({:.4} mm)",
-                self.bounds.length_m.1 * 1e3, max_len * 1e3)));
+            return Err(self.error(
+                "design.length[1]",
+                format!(
+                    "upper bound {:.4} mm exceeds the roll length from tip to pitch point ({:.4} mm)",
+                    self.bounds.length_m.1 * 1e3,
+                    max_len * 1e3
+                ),
+            ));
         }
         Ok(())
     }
@@ -577,9 +592,14 @@ fn parse_terms(c: &Ctx, t: &RawTerms) -> Result<Vec<Term>> {
         let reference = match &r.reference {
             None => allowed[0],
             Some(name) => *allowed.iter().find(|a| a.name() == name).ok_or_else(|| {
-                c.err(&format!("{key}.reference"), format!(
-                    "unknown reference {name:?} for {}; allowed: {}",
-                    metric.name(), allowed.iter().map(|a| a.name()).collect::<Vec<_>>().join(", ")))
+                c.err(
+                    &format!("{key}.reference"),
+                    format!(
+                        "unknown reference {name:?} for {}; allowed: {}",
+                        metric.name(),
+                        allowed.iter().map(|a| a.name()).collect::<Vec<_>>().join(", ")
+                    ),
+                )
             })?,
         };
         if r.weight > 0.0 {
@@ -596,7 +616,9 @@ type Load = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
 fn parse_load(c: &Ctx, l: &RawLoad) -> Result<Load> {
     let torques = match (&l.torques, &l.range) {
-        (Some(t), None) => t.iter().enumerate().map(|(i, s)| c.q(&format!("load.torques[{i}]"), s, Dimension::Torque)).collect::<Result<Vec<_>>>()?,
+        (Some(t), None) => {
+            t.iter().enumerate().map(|(i, s)| c.q(&format!("load.torques[{i}]"), s, Dimension::Torque)).collect::<Result<Vec<_>>>()?
+        }
         (None, Some(r)) => units::Range::parse(r, Dimension::Torque).map_err(|e| c.err("load.range", e.to_string()))?.values(),
         _ => return Err(c.err("load.torques", "give exactly one of `torques` (a list) and `range` (start:stop:step)")),
     };
@@ -618,10 +640,18 @@ fn parse_load(c: &Ctx, l: &RawLoad) -> Result<Load> {
         }
         Some(s) if s.is_empty() => return Err(c.err("load.speeds", "empty: give at least one speed or leave `speeds` out")),
         Some(s) => {
-            let v = s.iter().enumerate().map(|(i, x)| {
-                let w = c.q(&format!("load.speeds[{i}]"), x, Dimension::AngularSpeed)?;
-                if w > 0.0 { Ok(w) } else { Err(c.err(&format!("load.speeds[{i}]"), format!("must be > 0, got {x:?}"))) }
-            }).collect::<Result<Vec<_>>>()?;
+            let v = s
+                .iter()
+                .enumerate()
+                .map(|(i, x)| {
+                    let w = c.q(&format!("load.speeds[{i}]"), x, Dimension::AngularSpeed)?;
+                    if w > 0.0 {
+                        Ok(w)
+                    } else {
+                        Err(c.err(&format!("load.speeds[{i}]"), format!("must be > 0, got {x:?}")))
+                    }
+                })
+                .collect::<Result<Vec<_>>>()?;
             let w = c.weights("load.speed_weights", &l.speed_weights, v.len())?;
             (v, w)
         }
@@ -643,14 +673,17 @@ fn parse_constraint(c: &Ctx, i: usize, rc: &RawConstraint, torques: &[f64]) -> R
         ConstraintMetric::Amount | ConstraintMetric::Length => c.nonneg(&field, &rc.max, Dimension::Length)?,
         ConstraintMetric::Metric(m) => match m.dimension() {
             Some(d) => c.nonneg(&field, &rc.max, d)?,
-            None => parse_power(&rc.max).filter(|x| *x >= 0.0).ok_or_else(|| c.err(&field, format!("cannot read {:?} as a power ≥ 0: write a number and W, kW or mW", rc.max)))?,
+            None => parse_power(&rc.max)
+                .filter(|x| *x >= 0.0)
+                .ok_or_else(|| c.err(&field, format!("cannot read {:?} as a power ≥ 0: write a number and W, kW or mW", rc.max)))?,
         },
     };
     let load = match rc.load.as_deref() {
         None | Some("peak") => LoadSelector::Peak,
         Some("all") => LoadSelector::All,
         Some(t) => {
-            let tq = c.q(&format!("{key}.load"), t, Dimension::Torque)
+            let tq = c
+                .q(&format!("{key}.load"), t, Dimension::Torque)
                 .map_err(|_| c.err(&format!("{key}.load"), format!("{t:?} is neither \"peak\", \"all\" nor a torque with its unit")))?;
             if !torques.iter().any(|&x| (x - tq).abs() <= 1e-9 * x.max(1.0)) {
                 return Err(c.err(&format!("{key}.load"), format!("torque {t:?} is not in the load range")));

@@ -99,10 +99,13 @@ impl OptimizeResult {
     /// Best cost so far after each evaluation.
     pub fn best_so_far(&self) -> Vec<f64> {
         let mut b = f64::INFINITY;
-        self.records.iter().map(|r| {
-            b = b.min(r.eval.cost);
-            b
-        }).collect()
+        self.records
+            .iter()
+            .map(|r| {
+                b = b.min(r.eval.cost);
+                b
+            })
+            .collect()
     }
 }
 
@@ -201,10 +204,9 @@ pub fn variable_bounds(ev: &Evaluator) -> (Vec<f64>, Vec<f64>) {
     let b = ev.spec.bounds;
     match ev.spec.coupling {
         Coupling::Together => (vec![b.amount_m.0, b.length_m.0], vec![b.amount_m.1, b.length_m.1]),
-        Coupling::Separate => (
-            vec![b.amount_m.0, b.length_m.0, b.amount_m.0, b.length_m.0],
-            vec![b.amount_m.1, b.length_m.1, b.amount_m.1, b.length_m.1],
-        ),
+        Coupling::Separate => {
+            (vec![b.amount_m.0, b.length_m.0, b.amount_m.0, b.length_m.0], vec![b.amount_m.1, b.length_m.1, b.amount_m.1, b.length_m.1])
+        }
     }
 }
 
@@ -218,21 +220,21 @@ pub fn global_evaluations(ev: &Evaluator) -> usize {
 pub fn optimize(ev: &Evaluator, progress: &ProgressBar) -> OptimizeResult {
     let (lo, hi) = variable_bounds(ev);
     let n = lo.len();
-    let driver = Driver { ev, lo: lo.clone(), hi: hi.clone(), records: Mutex::new(Vec::new()), cache: Mutex::new(HashMap::new()), progress };
+    let driver =
+        Driver { ev, lo: lo.clone(), hi: hi.clone(), records: Mutex::new(Vec::new()), cache: Mutex::new(HashMap::new()), progress };
     let o = ev.spec.optimizer;
     let g = o.grid.max(2);
     let axis = |i: usize| (0..g).map(|k| lo[i] + (hi[i] - lo[i]) * k as f64 / (g - 1) as f64).collect::<Vec<f64>>();
     let (amounts, lengths) = (axis(0), axis(1));
     // Grid over (amount, length), length index outer so rows are lengths (heat-map order).
-    let grid_x: Vec<Vec<f64>> = lengths
-        .iter()
-        .flat_map(|&l| amounts.iter().map(move |&a| if n == 4 { vec![a, l, a, l] } else { vec![a, l] }))
-        .collect();
+    let grid_x: Vec<Vec<f64>> =
+        lengths.iter().flat_map(|&l| amounts.iter().map(move |&a| if n == 4 { vec![a, l, a, l] } else { vec![a, l] })).collect();
     let idx = driver.evaluate_all(Stage::Grid, grid_x);
     let grid_records: Vec<Vec<usize>> = idx.chunks(g).map(|c| c.to_vec()).collect();
     if o.random_samples > 0 {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(o.seed);
-        let xs: Vec<Vec<f64>> = (0..o.random_samples).map(|_| (0..n).map(|i| lo[i] + (hi[i] - lo[i]) * rng.random::<f64>()).collect()).collect();
+        let xs: Vec<Vec<f64>> =
+            (0..o.random_samples).map(|_| (0..n).map(|i| lo[i] + (hi[i] - lo[i]) * rng.random::<f64>()).collect()).collect();
         driver.evaluate_all(Stage::Random, xs);
     }
     let history = Arc::new(Mutex::new(Vec::new()));
@@ -245,7 +247,8 @@ pub fn optimize(ev: &Evaluator, progress: &ProgressBar) -> OptimizeResult {
         let mut u = u0;
         let mut best = driver.cost_at(driver.x_of(&u));
         for r in 0..=o.restarts {
-            let (step, iters) = if r == 0 { (h, o.local_iterations) } else { (h * 0.5f64.powi(r.min(3) as i32), o.local_iterations.div_ceil(2)) };
+            let (step, iters) =
+                if r == 0 { (h, o.local_iterations) } else { (h * 0.5f64.powi(r.min(3) as i32), o.local_iterations.div_ceil(2)) };
             if iters == 0 {
                 break;
             }
@@ -274,9 +277,8 @@ fn pick_starts(driver: &Driver, k: usize, min_dist: f64) -> Vec<Vec<f64>> {
     let Ok(recs) = driver.records.lock() else { return Vec::new() };
     let mut order: Vec<&Record> = recs.iter().collect();
     order.sort_by(|a, b| a.eval.cost.total_cmp(&b.eval.cost).then(a.index.cmp(&b.index)));
-    let to_u = |x: &[f64]| -> Vec<f64> {
-        x.iter().zip(driver.lo.iter().zip(&driver.hi)).map(|(x, (lo, hi))| (x - lo) / (hi - lo)).collect()
-    };
+    let to_u =
+        |x: &[f64]| -> Vec<f64> { x.iter().zip(driver.lo.iter().zip(&driver.hi)).map(|(x, (lo, hi))| (x - lo) / (hi - lo)).collect() };
     let mut starts: Vec<Vec<f64>> = Vec::new();
     for r in order {
         if starts.len() >= k {
@@ -313,7 +315,10 @@ fn nelder_mead(driver: &Driver, u0: &[f64], step: f64, iters: usize, tol: f64, o
 /// duty-cycle mean in SI), objective, cost, status.
 pub fn write_log_csv(result: &OptimizeResult) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header: Vec<String> = ["index", "stage", "amount_pinion_um", "length_pinion_mm", "amount_gear_um", "length_gear_mm"].iter().map(|s| s.to_string()).collect();
+    let mut header: Vec<String> = ["index", "stage", "amount_pinion_um", "length_pinion_mm", "amount_gear_um", "length_gear_mm"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     for m in Metric::ALL {
         header.push(format!("{}_normalised", m.name()));
         header.push(format!("{}_mean_{}", m.name(), si_unit(m)));
@@ -345,5 +350,9 @@ fn si_unit(m: Metric) -> &'static str {
 }
 
 fn fmt(v: f64) -> String {
-    if v.is_finite() { format!("{v:.9e}") } else { String::new() }
+    if v.is_finite() {
+        format!("{v:.9e}")
+    } else {
+        String::new()
+    }
 }

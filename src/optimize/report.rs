@@ -155,7 +155,7 @@ fn row(e: &Evaluation, ev: &Evaluator) -> DesignRow {
 /// config's peak design torque (static model only; relief_amount tie-break of weight
 /// 0.05, as `objectives/ste-only.toml`). Named `ste-only`.
 pub fn ste_only_optimum(ev: &Evaluator) -> Option<ReliefDesign> {
-    use crate::objective::{Term, Metric as M};
+    use crate::objective::{Metric as M, Term};
     let mut spec = ev.spec.clone();
     spec.terms = vec![
         Term { metric: M::StePp, weight: 1.0, reference: Reference::Involute },
@@ -204,7 +204,12 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         .spec
         .terms
         .iter()
-        .map(|t| (t.metric.name().to_string(), TermOut { weight: t.weight, reference: t.reference.name().into(), value: opt.term(t.metric).normalised }))
+        .map(|t| {
+            (
+                t.metric.name().to_string(),
+                TermOut { weight: t.weight, reference: t.reference.name().into(), value: opt.term(t.metric).normalised },
+            )
+        })
         .collect();
     let (speeds, _) = ev.spec.speeds(&ev.model.config);
     let band = ev.spec.robust.map_or(1, |r| r.offsets().len());
@@ -272,7 +277,11 @@ fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec:
             format!("{} µm over {:.3} mm of roll length on both gears", um(p.amount_m), p.length_m * 1e3)
         }
         (Some(p), Some(g)) => format!(
-            "pinion {} µm over {:.3} mm, gear {} µm over {:.3} mm", um(p.amount_m), p.length_m * 1e3, um(g.amount_m), g.length_m * 1e3
+            "pinion {} µm over {:.3} mm, gear {} µm over {:.3} mm",
+            um(p.amount_m),
+            p.length_m * 1e3,
+            um(g.amount_m),
+            g.length_m * 1e3
         ),
         _ => "no relief".into(),
     };
@@ -282,14 +291,20 @@ fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec:
         if c != rec {
             s.push_str(&format!(
                 ", {:.1} % below the best classical relief ({}, J = {:.4})",
-                100.0 * (e.objective - r.objective) / e.objective.abs().max(1e-12), e.design.name, e.objective
+                100.0 * (e.objective - r.objective) / e.objective.abs().max(1e-12),
+                e.design.name,
+                e.objective
             ));
         } else {
             s.push_str(" — the classical design is not improved on by the optimizer within its budget");
         }
     }
     if none.status == Status::Ok && rec != 0 {
-        s.push_str(&format!(" and {:.1} % below the perfect involute (J = {:.4})", 100.0 * (none.objective - r.objective) / none.objective.abs().max(1e-12), none.objective));
+        s.push_str(&format!(
+            " and {:.1} % below the perfect involute (J = {:.4})",
+            100.0 * (none.objective - r.objective) / none.objective.abs().max(1e-12),
+            none.objective
+        ));
     }
     s.push_str(". ");
     let m = |e: &Evaluation, k: Metric| e.term(k).mean_si;
@@ -301,7 +316,10 @@ fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec:
     }
     s.push_str(&format!(
         "mean p-p STE {} µm (involute {} µm), p-p STE at the peak torque {:.1} N·m {} µm.",
-        um(m(r, Metric::StePp)), um(m(none, Metric::StePp)), ev.spec.peak_torque_nm(), um(rows[rec].ste_pp_at_peak_m)
+        um(m(r, Metric::StePp)),
+        um(m(none, Metric::StePp)),
+        ev.spec.peak_torque_nm(),
+        um(rows[rec].ste_pp_at_peak_m)
     ));
     if let Some(i) = evals.iter().position(|e| e.design.name == "ste-only").filter(|&i| i != rec) {
         let so = &evals[i];
@@ -309,7 +327,11 @@ fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec:
         let design_load = ev.model.config.relief_peak_torque_nm;
         let ste_r = rows[rec].ste_pp_at_design_load_m;
         let ste_s = rows[i].ste_pp_at_design_load_m;
-        s.push_str(&format!(" Against the STE-only optimum ({}), the classical design for minimum p-p STE at {:.1} N·m,", desc(&so.design), design_load));
+        s.push_str(&format!(
+            " Against the STE-only optimum ({}), the classical design for minimum p-p STE at {:.1} N·m,",
+            desc(&so.design),
+            design_load
+        ));
         if m(r, Metric::OloaPp).is_finite() {
             s.push_str(&format!(
                 " the mean p-p OLOA bearing force is {:.1} N vs {:.1} N ({:+.1} %), the mean p-p LOA bearing force {:.1} N vs {:.1} N ({:+.1} %),",
@@ -319,13 +341,20 @@ fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec:
         }
         s.push_str(&format!(
             " and the p-p STE at {:.1} N·m is {} µm vs {} µm ({:+.1} %); objective J {:.4} vs {:.4}.",
-            design_load, um(ste_r), um(ste_s), pct(ste_r, ste_s), r.objective, so.objective
+            design_load,
+            um(ste_r),
+            um(ste_s),
+            pct(ste_r, ste_s),
+            r.objective,
+            so.objective
         ));
     }
     if let Some(rb) = ev.spec.robust {
         s.push_str(&format!(
             " Over the manufacturing band (±{} µm, ±{:.2} mm) its worst case is J = {:.4}, against {:.4} for the best classical design.",
-            um(rb.amount_tolerance_m), rb.length_tolerance_m * 1e3, r.worst_objective,
+            um(rb.amount_tolerance_m),
+            rb.length_tolerance_m * 1e3,
+            r.worst_objective,
             classical_best.map_or(f64::NAN, |c| evals[c].worst_objective)
         ));
     }
@@ -418,7 +447,18 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
     let z: Vec<Vec<f64>> = result
         .grid_records
         .iter()
-        .map(|row| row.iter().map(|&i| { let e = &result.records[i].eval; if e.status == Status::Ok { e.objective } else { f64::NAN } }).collect())
+        .map(|row| {
+            row.iter()
+                .map(|&i| {
+                    let e = &result.records[i].eval;
+                    if e.status == Status::Ok {
+                        e.objective
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect()
+        })
         .collect();
     let mut hm = HeatMap::new(
         format!("Objective J over relief amount and length ({})", ev.spec.name),
@@ -441,7 +481,8 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
             outside.push(format!("{} ({a:.1} µm, {l:.2} mm)", d.name));
         }
     }
-    let mut cap = "Objective J on the global grid (grey: infeasible or not evaluable), with the optimum and the classical designs marked".to_string();
+    let mut cap =
+        "Objective J on the global grid (grey: infeasible or not evaluable), with the optimum and the classical designs marked".to_string();
     if ev.spec.dimension() == 4 {
         cap.push_str("; pinion and gear relief equal on this slice");
     }
@@ -452,13 +493,21 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
     // 2. Convergence.
     let bsf = result.best_so_far();
     let xs: Vec<f64> = (1..=bsf.len()).map(|i| i as f64).collect();
-    let (fx, fy): (Vec<f64>, Vec<f64>) = result.records.iter().filter(|r| r.eval.status == Status::Ok).map(|r| ((r.index + 1) as f64, r.eval.cost)).unzip();
+    let (fx, fy): (Vec<f64>, Vec<f64>) =
+        result.records.iter().filter(|r| r.eval.status == Status::Ok).map(|r| ((r.index + 1) as f64, r.eval.cost)).unzip();
     let ngrid = result.grid_records.iter().map(Vec::len).sum::<usize>() as f64;
     let conv = scatter_all(LinePlot::new("Convergence", "evaluation (–)", "objective J (–)"), "evaluated designs (feasible)", fx, fy, 7)
         .with_series(Series::line("best so far", xs, bsf).with_color(0))
         .with_vline(ngrid + 0.5, "end of global grid");
     let conv = if best.eval.cost > 0.0 { conv.with_log_y() } else { conv };
-    save(conv.into(), "convergence", format!("Objective of every feasible evaluation and the best so far; {} evaluations, Nelder–Mead after the grid.", result.records.len()))?;
+    save(
+        conv.into(),
+        "convergence",
+        format!(
+            "Objective of every feasible evaluation and the best so far; {} evaluations, Nelder–Mead after the grid.",
+            result.records.len()
+        ),
+    )?;
     // 3. Metrics vs torque.
     let torques = sweep_torques(model, ev.spec.peak_torque_nm());
     let w = vec![1.0 / torques.len() as f64; torques.len()];
@@ -475,12 +524,16 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
         }
         p.with_vline(ev.spec.peak_torque_nm(), "peak of load range")
     };
-    let grid = Grid::new(format!("p-p responses vs torque at {:.0} rpm ({} friction)", speed * 30.0 / std::f64::consts::PI, ev.friction.name()), 2)
-        .with_panel(panel("p-p LOA bearing force", "p-p F_LOA (N)", &|p| p.loa_pp_n))
-        .with_panel(panel("p-p OLOA bearing force", "p-p F_OLOA (N)", &|p| p.oloa_pp_n))
-        .with_panel(panel("p-p static transmission error", "p-p STE (µm)", &|p| p.ste_pp_m * 1e6))
-        .with_panel(panel("p-p dynamic transmission error", "p-p DTE (µm)", &|p| p.dte_pp_m * 1e6));
-    let failed: Vec<String> = designs.iter().zip(&sweeps).filter_map(|(d, s)| s.as_ref().err().map(|e| format!("{}: {e}", d.name))).collect();
+    let grid = Grid::new(
+        format!("p-p responses vs torque at {:.0} rpm ({} friction)", speed * 30.0 / std::f64::consts::PI, ev.friction.name()),
+        2,
+    )
+    .with_panel(panel("p-p LOA bearing force", "p-p F_LOA (N)", &|p| p.loa_pp_n))
+    .with_panel(panel("p-p OLOA bearing force", "p-p F_OLOA (N)", &|p| p.oloa_pp_n))
+    .with_panel(panel("p-p static transmission error", "p-p STE (µm)", &|p| p.ste_pp_m * 1e6))
+    .with_panel(panel("p-p dynamic transmission error", "p-p DTE (µm)", &|p| p.dte_pp_m * 1e6));
+    let failed: Vec<String> =
+        designs.iter().zip(&sweeps).filter_map(|(d, s)| s.as_ref().err().map(|e| format!("{}: {e}", d.name))).collect();
     let mut cap = "p-p pinion bearing forces along and off the line of action, p-p STE and p-p DTE vs pinion torque for the perfect involute, the classical short, medium and long reliefs, the STE-only optimum and the optimum".to_string();
     if !failed.is_empty() {
         cap.push_str(&format!(" (not drawn: {})", failed.join("; ")));
@@ -495,24 +548,43 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
         let s = Series::line(d.name.clone(), ht.clone(), y).with_color(i);
         harris = harris.with_series(if d.name == "optimum" { s } else { s.dashed() });
     }
-    let harris = harris.with_vline(model.config.relief_peak_torque_nm, "classical peak design load").with_vline(ev.spec.peak_torque_nm(), "peak of load range");
-    save(harris.into(), "harris", "Harris map (p-p STE vs torque, static model) of the optimum (solid) and of the classical designs (dashed).".into())?;
+    let harris = harris
+        .with_vline(model.config.relief_peak_torque_nm, "classical peak design load")
+        .with_vline(ev.spec.peak_torque_nm(), "peak of load range");
+    save(
+        harris.into(),
+        "harris",
+        "Harris map (p-p STE vs torque, static model) of the optimum (solid) and of the classical designs (dashed).".into(),
+    )?;
     // 5. Pareto front.
     let pts: Vec<(f64, f64)> = result
         .records
         .iter()
-        .map(|r| if r.eval.status == Status::Ok { (r.eval.term(Metric::StePp).mean_si * 1e6, r.eval.term(Metric::OloaPp).mean_si) } else { (f64::NAN, f64::NAN) })
+        .map(|r| {
+            if r.eval.status == Status::Ok {
+                (r.eval.term(Metric::StePp).mean_si * 1e6, r.eval.term(Metric::OloaPp).mean_si)
+            } else {
+                (f64::NAN, f64::NAN)
+            }
+        })
         .collect();
     if pts.iter().any(|p| p.1.is_finite()) {
         let front = pareto_front(&pts);
         let (ax, ay): (Vec<f64>, Vec<f64>) = pts.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).cloned().unzip();
         let (px, py): (Vec<f64>, Vec<f64>) = front.iter().map(|&i| pts[i]).unzip();
-        let pf = LinePlot::new("Pareto front: p-p STE vs p-p OLOA bearing force", "duty-cycle mean p-p STE (µm)", "duty-cycle mean p-p OLOA bearing force (N)");
-        let mut pf = scatter_all(pf, "evaluations", ax, ay, 7)
-            .with_series(Series::line("non-dominated", px, py).with_color(0).with_markers());
+        let pf = LinePlot::new(
+            "Pareto front: p-p STE vs p-p OLOA bearing force",
+            "duty-cycle mean p-p STE (µm)",
+            "duty-cycle mean p-p OLOA bearing force (N)",
+        );
+        let mut pf =
+            scatter_all(pf, "evaluations", ax, ay, 7).with_series(Series::line("non-dominated", px, py).with_color(0).with_markers());
         for (i, e) in evals.iter().enumerate() {
             if e.status == Status::Ok && e.term(Metric::OloaPp).mean_si.is_finite() {
-                pf = pf.with_series(Series::scatter(e.design.name.clone(), vec![e.term(Metric::StePp).mean_si * 1e6], vec![e.term(Metric::OloaPp).mean_si]).with_color(i + 1));
+                pf = pf.with_series(
+                    Series::scatter(e.design.name.clone(), vec![e.term(Metric::StePp).mean_si * 1e6], vec![e.term(Metric::OloaPp).mean_si])
+                        .with_color(i + 1),
+                );
             }
         }
         save(pf.into(), "pareto", "Duty-cycle mean p-p STE vs p-p OLOA bearing force of every feasible evaluation, the non-dominated front, the classical designs and the optimum.".into())?;
@@ -522,19 +594,43 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
 
 fn mean_length(d: &ReliefDesign) -> f64 {
     let l: Vec<f64> = [d.pinion, d.gear].iter().flatten().map(|r| r.length_m).collect();
-    if l.is_empty() { 0.0 } else { l.iter().sum::<f64>() / l.len() as f64 }
+    if l.is_empty() {
+        0.0
+    } else {
+        l.iter().sum::<f64>() / l.len() as f64
+    }
 }
 
 fn f(x: f64, digits: usize) -> String {
-    if x.is_finite() { format!("{x:.digits$}") } else { "–".into() }
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "–".into()
+    }
 }
 
 fn design_table(summary: &Summary, ev: &Evaluator) -> (Vec<String>, Vec<Vec<String>>) {
-    let mut headers: Vec<String> = ["design", "amount p/g (µm)", "length p/g (mm)", "start roll angle p/g (deg)"].iter().map(|s| s.to_string()).collect();
+    let mut headers: Vec<String> =
+        ["design", "amount p/g (µm)", "length p/g (mm)", "start roll angle p/g (deg)"].iter().map(|s| s.to_string()).collect();
     for t in &ev.spec.terms {
         headers.push(format!("{} / ref (w = {})", t.metric.name(), t.weight));
     }
-    headers.extend(["mean p-p LOA (N)", "mean p-p OLOA (N)", "mean p-p STE (µm)", "p-p STE at peak of range (µm)", "p-p STE at design load (µm)", "mean p-p DTE (µm)", "friction loss (W)", "objective J", "worst J (band)", "status"].iter().map(|s| s.to_string()));
+    headers.extend(
+        [
+            "mean p-p LOA (N)",
+            "mean p-p OLOA (N)",
+            "mean p-p STE (µm)",
+            "p-p STE at peak of range (µm)",
+            "p-p STE at design load (µm)",
+            "mean p-p DTE (µm)",
+            "friction loss (W)",
+            "objective J",
+            "worst J (band)",
+            "status",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
     let rows = summary
         .designs
         .iter()
@@ -574,10 +670,17 @@ fn design_table(summary: &Summary, ev: &Evaluator) -> (Vec<String>, Vec<Vec<Stri
 
 /// Write the report folder: figures, `summary.json`, `evaluations.csv`, `report.md`,
 /// `index.html`; all into `staged` (commit is the caller's).
-pub fn write_report(ev: &Evaluator, result: &OptimizeResult, summary: &Summary, evals: &[Evaluation], staged: &StagedDir) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write_report(
+    ev: &Evaluator,
+    result: &OptimizeResult,
+    summary: &Summary,
+    evals: &[Evaluation],
+    staged: &StagedDir,
+) -> Result<Vec<PathBuf>, ReportError> {
     let dir = staged.path();
     let figs = figures(ev, result, evals, dir)?;
-    let json = serde_json::to_string_pretty(summary).map_err(|e| ReportError::Render { path: dir.join("summary.json"), message: e.to_string() })?;
+    let json = serde_json::to_string_pretty(summary)
+        .map_err(|e| ReportError::Render { path: dir.join("summary.json"), message: e.to_string() })?;
     write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())?;
     let csv = write_log_csv(result).map_err(|e| ReportError::Render { path: dir.join("evaluations.csv"), message: e.to_string() })?;
     write_atomic(&dir.join("evaluations.csv"), &csv)?;
@@ -611,10 +714,24 @@ pub fn write_report(ev: &Evaluator, result: &OptimizeResult, summary: &Summary, 
     );
     page = page.paragraph(format!(
         "Speeds: {}. Design box: amount {}…{} µm, length {:.3}…{:.3} mm.{}",
-        speeds.iter().zip(&sw).map(|(s, w)| format!("{:.0} rpm (weight {:.3})", s * 30.0 / std::f64::consts::PI, w)).collect::<Vec<_>>().join(", "),
-        um(spec.bounds.amount_m.0), um(spec.bounds.amount_m.1), spec.bounds.length_m.0 * 1e3, spec.bounds.length_m.1 * 1e3,
+        speeds
+            .iter()
+            .zip(&sw)
+            .map(|(s, w)| format!("{:.0} rpm (weight {:.3})", s * 30.0 / std::f64::consts::PI, w))
+            .collect::<Vec<_>>()
+            .join(", "),
+        um(spec.bounds.amount_m.0),
+        um(spec.bounds.amount_m.1),
+        spec.bounds.length_m.0 * 1e3,
+        spec.bounds.length_m.1 * 1e3,
         spec.robust.map_or(String::new(), |r| format!(
-            " Robustness: {:?} case over a {}×{} band of ±{} µm, ±{:.2} mm.", r.mode, r.points, r.points, um(r.amount_tolerance_m), r.length_tolerance_m * 1e3))
+            " Robustness: {:?} case over a {}×{} band of ±{} µm, ±{:.2} mm.",
+            r.mode,
+            r.points,
+            r.points,
+            um(r.amount_tolerance_m),
+            r.length_tolerance_m * 1e3
+        ))
     ));
     page = page.heading(2, "Figures");
     for (stem, cap) in &figs {

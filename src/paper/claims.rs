@@ -110,7 +110,15 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &TorqueSweep) -> Vec<C
     match med {
         Some(d) => {
             let o = dyn_opt(Some(d));
-            b.push("fig11-medium-300", "Fig. 11", st, format!("dynamic optimum within ±{TORQUE_TOL_LBIN} lb-in of 300 lb-in"), format!("{o:.0} lb-in (p-p ΣN {:.1} lb)", argmin(&n[d]).map_or(f64::NAN, |i| lb(n[d][i]))), near(o, 300.0), format!("static optimum {:.0} lb-in", stat_opt("medium")));
+            b.push(
+                "fig11-medium-300",
+                "Fig. 11",
+                st,
+                format!("dynamic optimum within ±{TORQUE_TOL_LBIN} lb-in of 300 lb-in"),
+                format!("{o:.0} lb-in (p-p ΣN {:.1} lb)", argmin(&n[d]).map_or(f64::NAN, |i| lb(n[d][i]))),
+                near(o, 300.0),
+                format!("static optimum {:.0} lb-in", stat_opt("medium")),
+            );
         }
         None => missing(&mut b, "fig11-medium-300", "Fig. 11", st, "medium"),
     }
@@ -118,7 +126,15 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &TorqueSweep) -> Vec<C
     match long {
         Some(d) => {
             let o = dyn_opt(Some(d));
-            b.push("fig11-long-400", "Fig. 11", st, format!("dynamic optimum within ±{TORQUE_TOL_LBIN} lb-in of 400 lb-in"), format!("{o:.0} lb-in (p-p ΣN {:.1} lb)", argmin(&n[d]).map_or(f64::NAN, |i| lb(n[d][i]))), near(o, 400.0), format!("static optimum {:.0} lb-in", stat_opt("long")));
+            b.push(
+                "fig11-long-400",
+                "Fig. 11",
+                st,
+                format!("dynamic optimum within ±{TORQUE_TOL_LBIN} lb-in of 400 lb-in"),
+                format!("{o:.0} lb-in (p-p ΣN {:.1} lb)", argmin(&n[d]).map_or(f64::NAN, |i| lb(n[d][i]))),
+                near(o, 400.0),
+                format!("static optimum {:.0} lb-in", stat_opt("long")),
+            );
         }
         None => missing(&mut b, "fig11-long-400", "Fig. 11", st, "long"),
     }
@@ -171,7 +187,12 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &TorqueSweep) -> Vec<C
         "Fig. 12",
         st,
         "median over torques of (max − min)/mean across designs ≤ 0.25".into(),
-        format!("median spread {:.0} % (range {:.0}–{:.0} %)", 100.0 * ms, 100.0 * spreads.iter().copied().fold(f64::INFINITY, f64::min), 100.0 * spreads.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
+        format!(
+            "median spread {:.0} % (range {:.0}–{:.0} %)",
+            100.0 * ms,
+            100.0 * spreads.iter().copied().fold(f64::INFINITY, f64::min),
+            100.0 * spreads.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        ),
         ms.is_finite() && ms <= 0.25,
         String::new(),
     );
@@ -190,7 +211,10 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &TorqueSweep) -> Vec<C
                 "involute has the smallest p-p F_pby at ≥ 80 % of the torques".into(),
                 format!("smallest at {count}/{nt} torques"),
                 frac >= 0.8,
-                format!("torque-mean p-p F_pby: {}", (0..sw.designs.len()).map(|d| format!("{} {:.1} lb", sw.designs[d], lb(mean(d)))).collect::<Vec<_>>().join(", ")),
+                format!(
+                    "torque-mean p-p F_pby: {}",
+                    (0..sw.designs.len()).map(|d| format!("{} {:.1} lb", sw.designs[d], lb(mean(d)))).collect::<Vec<_>>().join(", ")
+                ),
             );
             let st = "p-p OLOA bearing force grows with tip relief";
             let order: Vec<Option<usize>> = vec![inv, short, med, long];
@@ -340,7 +364,13 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
                 "Fig. 6",
                 st,
                 "p-p STE non-decreasing at every torque step".into(),
-                format!("{:.0} → {:.0} µin from {:.0} to {:.0} lb-in; {up}/{n} steps non-decreasing", uin(s.ste_pp_m.first().copied().unwrap_or(f64::NAN)), uin(s.ste_pp_m.last().copied().unwrap_or(f64::NAN)), lbin(s.torques_nm.first().copied().unwrap_or(f64::NAN)), lbin(s.torques_nm.last().copied().unwrap_or(f64::NAN))),
+                format!(
+                    "{:.0} → {:.0} µin from {:.0} to {:.0} lb-in; {up}/{n} steps non-decreasing",
+                    uin(s.ste_pp_m.first().copied().unwrap_or(f64::NAN)),
+                    uin(s.ste_pp_m.last().copied().unwrap_or(f64::NAN)),
+                    lbin(s.torques_nm.first().copied().unwrap_or(f64::NAN)),
+                    lbin(s.torques_nm.last().copied().unwrap_or(f64::NAN))
+                ),
                 up == n && n > 0,
                 String::new(),
             );
@@ -348,22 +378,61 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
         None => missing(&mut b, "fig06-involute-grows", "Fig. 6", st, "none"),
     }
     for (id, name, target, statement, note) in [
-        ("fig06-short-0", "short", 0.0, "short relief is optimal at 0 lb-in", "the classical short relief is the light-load design (amount W_peak/k at the tip, length 0.4 of the long one)"),
-        ("fig06-medium-400", "medium", 400.0, "medium (Munro) relief is optimal near 400 lb-in (75 % of the peak load)", "by construction: the amount is chosen (Harris) to minimise p-p STE at 0.75 × 550 = 412.5 lb-in"),
-        ("fig06-long-550", "long", 550.0, "long relief is optimal at 550 lb-in (peak design load)", "by construction: the amount is chosen (Harris) to minimise p-p STE at 550 lb-in"),
+        (
+            "fig06-short-0",
+            "short",
+            0.0,
+            "short relief is optimal at 0 lb-in",
+            "the classical short relief is the light-load design (amount W_peak/k at the tip, length 0.4 of the long one)",
+        ),
+        (
+            "fig06-medium-400",
+            "medium",
+            400.0,
+            "medium (Munro) relief is optimal near 400 lb-in (75 % of the peak load)",
+            "by construction: the amount is chosen (Harris) to minimise p-p STE at 0.75 × 550 = 412.5 lb-in",
+        ),
+        (
+            "fig06-long-550",
+            "long",
+            550.0,
+            "long relief is optimal at 550 lb-in (peak design load)",
+            "by construction: the amount is chosen (Harris) to minimise p-p STE at 550 lb-in",
+        ),
     ] {
         match by(name) {
             Some(s) => {
                 let o = lbin(s.optimal_torque_nm);
                 let mut note = note.to_string();
                 if target == 0.0 {
-                    let zero: Vec<String> = e.statics.iter().filter_map(|d| d.torques_nm.iter().position(|&t| t == 0.0).map(|i| format!("{} {:.1}", d.name, uin(d.ste_pp_m[i])))).collect();
-                    let light = s.torques_nm.iter().position(|&t| t > 0.0).map_or(String::new(), |i| format!("; at {:.0} lb-in its p-p STE is {:.1} µin vs the involute's {:.1}", lbin(s.torques_nm[i]), uin(s.ste_pp_m[i]), by("none").map_or(f64::NAN, |n| uin(n.ste_pp_m.get(i).copied().unwrap_or(f64::NAN)))));
+                    let zero: Vec<String> = e
+                        .statics
+                        .iter()
+                        .filter_map(|d| {
+                            d.torques_nm.iter().position(|&t| t == 0.0).map(|i| format!("{} {:.1}", d.name, uin(d.ste_pp_m[i])))
+                        })
+                        .collect();
+                    let light = s.torques_nm.iter().position(|&t| t > 0.0).map_or(String::new(), |i| {
+                        format!(
+                            "; at {:.0} lb-in its p-p STE is {:.1} µin vs the involute's {:.1}",
+                            lbin(s.torques_nm[i]),
+                            uin(s.ste_pp_m[i]),
+                            by("none").map_or(f64::NAN, |n| uin(n.ste_pp_m.get(i).copied().unwrap_or(f64::NAN)))
+                        )
+                    });
                     if !zero.is_empty() {
                         note = format!("{note}. Weak test: at 0 lb-in the static model gives p-p STE (µin) {} — with no load the STE is the unloaded relief geometry of the pair in contact, zero only where the relief stays within double contact{light}", zero.join(", "));
                     }
                 }
-                b.push(id, "Fig. 6", statement, format!("minimum p-p STE within ±{TORQUE_TOL_LBIN} lb-in of {target:.0} lb-in"), format!("{o:.0} lb-in ({:.1} µin)", uin(s.min_ste_pp_m)), near(o, target), note);
+                b.push(
+                    id,
+                    "Fig. 6",
+                    statement,
+                    format!("minimum p-p STE within ±{TORQUE_TOL_LBIN} lb-in of {target:.0} lb-in"),
+                    format!("{o:.0} lb-in ({:.1} µin)", uin(s.min_ste_pp_m)),
+                    near(o, target),
+                    note,
+                );
             }
             None => missing(&mut b, id, "Fig. 6", statement, name),
         }
@@ -371,7 +440,15 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
 
     // Fig. 9
     let tc = e.mesh_period_s * 1e3;
-    b.push("fig09-mesh-period", "Fig. 9", "t_c = 0.44 ms at 4875 rpm", "|t_c − 0.44 ms| ≤ 0.005 ms".into(), format!("{tc:.4} ms"), (tc - 0.44).abs() <= 0.005, String::new());
+    b.push(
+        "fig09-mesh-period",
+        "Fig. 9",
+        "t_c = 0.44 ms at 4875 rpm",
+        "|t_c − 0.44 ms| ≤ 0.005 ms".into(),
+        format!("{tc:.4} ms"),
+        (tc - 0.44).abs() <= 0.005,
+        String::new(),
+    );
     let sw = e.sweep;
     let j400 = sw.torques_nm.iter().position(|&t| (lbin(t) - 400.0).abs() < 1e-6);
     let st = "at 400 lb-in the p-p ΣN is minimised by the medium and long reliefs";
@@ -380,7 +457,15 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
             let n = sw.values(|m| m.normal_load_total.pp);
             let v = [n[i][j], n[s][j], n[m][j], n[l][j]];
             let holds = v[2].max(v[3]) < v[0].min(v[1]);
-            b.push("fig09-relief-reduces-normal-load", "Fig. 9", st, "max(medium, long) < min(involute, short)".into(), format!("involute {:.1}, short {:.1}, medium {:.1}, long {:.1} lb", lb(v[0]), lb(v[1]), lb(v[2]), lb(v[3])), holds, String::new());
+            b.push(
+                "fig09-relief-reduces-normal-load",
+                "Fig. 9",
+                st,
+                "max(medium, long) < min(involute, short)".into(),
+                format!("involute {:.1}, short {:.1}, medium {:.1}, long {:.1} lb", lb(v[0]), lb(v[1]), lb(v[2]), lb(v[3])),
+                holds,
+                String::new(),
+            );
         }
         _ => missing(&mut b, "fig09-relief-reduces-normal-load", "Fig. 9", st, "400 lb-in or a design"),
     }

@@ -74,18 +74,10 @@ impl Units {
     /// Conversion note for the figure.
     pub fn note(self) -> String {
         match self {
-            Units::Us => format!(
-                "SI: 1 lb = {:.4} N, 1 lb-in = {:.4} N·m, 1 µin = {:.4} µm",
-                N_PER_LBF,
-                NM_PER_LBIN,
-                M_PER_UIN * 1e6
-            ),
-            Units::Si => format!(
-                "US: 1 N = {:.4} lb, 1 N·m = {:.3} lb-in, 1 µm = {:.2} µin",
-                1.0 / N_PER_LBF,
-                1.0 / NM_PER_LBIN,
-                1e-6 / M_PER_UIN
-            ),
+            Units::Us => format!("SI: 1 lb = {:.4} N, 1 lb-in = {:.4} N·m, 1 µin = {:.4} µm", N_PER_LBF, NM_PER_LBIN, M_PER_UIN * 1e6),
+            Units::Si => {
+                format!("US: 1 N = {:.4} lb, 1 N·m = {:.3} lb-in, 1 µm = {:.2} µin", 1.0 / N_PER_LBF, 1.0 / NM_PER_LBIN, 1e-6 / M_PER_UIN)
+            }
         }
     }
     fn conv_force(self, v: &[f64]) -> Vec<f64> {
@@ -127,7 +119,12 @@ fn status_note(sol: &DynamicSolution) -> Option<String> {
 /// F_0, F_1, ΣF over the output window) and `fig10-dte-bearing-forces` (DTE, pinion LOA
 /// and OLOA bearing forces, one curve per run). `context` is appended to the titles
 /// (e.g. "400 lb-in, 4875 rpm, Coulomb μ = 0.04"). Returns the files written (SVG, PNG).
-pub fn write_simulation_figures(dir: &Path, runs: &[(&str, &DynamicSolution)], units: Units, context: &str) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write_simulation_figures(
+    dir: &Path,
+    runs: &[(&str, &DynamicSolution)],
+    units: Units,
+    context: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
     let fu = units.force_unit();
     let mut files = Vec::new();
     let mut g9 = Grid::new(format!("dynamic normal loads N_i and friction forces F_i (seed Fig. 9), {context}"), 2);
@@ -162,7 +159,8 @@ pub fn write_simulation_figures(dir: &Path, runs: &[(&str, &DynamicSolution)], u
         loa = loa.with_series(Series::line(*name, t.clone(), units.conv_force(&sol.bearing_pinion_loa_n)).with_style(style).with_color(i));
         oloa = oloa.with_series(Series::line(*name, t, units.conv_force(&sol.bearing_pinion_oloa_n)).with_style(style).with_color(i));
     }
-    let g10 = Grid::new(format!("DTE and pinion bearing forces (seed Fig. 10), {context}"), 1).with_panel(dte).with_panel(loa).with_panel(oloa);
+    let g10 =
+        Grid::new(format!("DTE and pinion bearing forces (seed Fig. 10), {context}"), 1).with_panel(dte).with_panel(loa).with_panel(oloa);
     files.extend(save_figure(&Figure::Grid(g10), &dir.join("fig10-dte-bearing-forces"), (1000, 1100))?);
     Ok(files)
 }
@@ -188,7 +186,14 @@ pub fn metrics_or_nan(points: &[Result<SweepPoint, DynamicsError>]) -> Vec<Dynam
         .collect()
 }
 
-fn pp_plot(title: &str, y_label: String, torques: &[f64], curves: &[SweepCurve], units: Units, f: &dyn Fn(&DynamicMetrics) -> f64) -> LinePlot {
+fn pp_plot(
+    title: &str,
+    y_label: String,
+    torques: &[f64],
+    curves: &[SweepCurve],
+    units: Units,
+    f: &dyn Fn(&DynamicMetrics) -> f64,
+) -> LinePlot {
     let x: Vec<f64> = torques.iter().map(|&t| units.torque(t)).collect();
     let mut p = LinePlot::new(title, format!("pinion torque T_p ({})", units.torque_unit()), y_label);
     for (i, c) in curves.iter().enumerate() {
@@ -211,10 +216,17 @@ fn ratio_of(a: f64, b: f64) -> f64 {
 /// `fig14-bearing-oloa-pp` (F_pby), `fig15-oloa-over-loa` (F_pby/F_pbx), `fig16-force-ratios`
 /// (F_pbx/ΣN and F_pby/ΣF) and `sweep-dte-pp` (DTE). `torques_nm` must have one value per
 /// metric of each curve (shorter curves are truncated). Returns the files written.
-pub fn write_sweep_figures(dir: &Path, torques_nm: &[f64], curves: &[SweepCurve], units: Units, context: &str) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write_sweep_figures(
+    dir: &Path,
+    torques_nm: &[f64],
+    curves: &[SweepCurve],
+    units: Units,
+    context: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
     let fu = units.force_unit();
     let n = units.note();
-    let curves: Vec<SweepCurve> = curves.iter().map(|c| SweepCurve { name: c.name, metrics: &c.metrics[..c.metrics.len().min(torques_nm.len())] }).collect();
+    let curves: Vec<SweepCurve> =
+        curves.iter().map(|c| SweepCurve { name: c.name, metrics: &c.metrics[..c.metrics.len().min(torques_nm.len())] }).collect();
     let t = &torques_nm[..torques_nm.len().min(curves.iter().map(|c| c.metrics.len()).max().unwrap_or(0))];
     let mut files = Vec::new();
     let mut save = |p: LinePlot, stem: &str| -> Result<(), ReportError> {
@@ -222,17 +234,83 @@ pub fn write_sweep_figures(dir: &Path, torques_nm: &[f64], curves: &[SweepCurve]
         Ok(())
     };
     let f = |m: &DynamicMetrics| units.force(m.normal_load_total.pp);
-    save(pp_plot(&format!("combined dynamic normal load ΣN, p-p (seed Fig. 11), {context}"), format!("p-p ΣN ({fu})"), t, &curves, units, &f).with_note(n.clone()), "fig11-normal-load-pp")?;
+    save(
+        pp_plot(
+            &format!("combined dynamic normal load ΣN, p-p (seed Fig. 11), {context}"),
+            format!("p-p ΣN ({fu})"),
+            t,
+            &curves,
+            units,
+            &f,
+        )
+        .with_note(n.clone()),
+        "fig11-normal-load-pp",
+    )?;
     let f = |m: &DynamicMetrics| units.force(m.friction_force_total.pp);
-    save(pp_plot(&format!("combined dynamic friction force ΣF, p-p (seed Fig. 12), {context}"), format!("p-p ΣF ({fu})"), t, &curves, units, &f).with_note(n.clone()), "fig12-friction-pp")?;
+    save(
+        pp_plot(
+            &format!("combined dynamic friction force ΣF, p-p (seed Fig. 12), {context}"),
+            format!("p-p ΣF ({fu})"),
+            t,
+            &curves,
+            units,
+            &f,
+        )
+        .with_note(n.clone()),
+        "fig12-friction-pp",
+    )?;
     let f = |m: &DynamicMetrics| units.force(m.bearing_pinion_loa.pp);
-    save(pp_plot(&format!("pinion LOA bearing force F_pbx, p-p (seed Fig. 13), {context}"), format!("p-p F_pbx ({fu})"), t, &curves, units, &f).with_note(n.clone()), "fig13-bearing-loa-pp")?;
+    save(
+        pp_plot(
+            &format!("pinion LOA bearing force F_pbx, p-p (seed Fig. 13), {context}"),
+            format!("p-p F_pbx ({fu})"),
+            t,
+            &curves,
+            units,
+            &f,
+        )
+        .with_note(n.clone()),
+        "fig13-bearing-loa-pp",
+    )?;
     let f = |m: &DynamicMetrics| units.force(m.bearing_pinion_oloa.pp);
-    save(pp_plot(&format!("pinion OLOA bearing force F_pby, p-p (seed Fig. 14), {context}"), format!("p-p F_pby ({fu})"), t, &curves, units, &f).with_note(n.clone()), "fig14-bearing-oloa-pp")?;
+    save(
+        pp_plot(
+            &format!("pinion OLOA bearing force F_pby, p-p (seed Fig. 14), {context}"),
+            format!("p-p F_pby ({fu})"),
+            t,
+            &curves,
+            units,
+            &f,
+        )
+        .with_note(n.clone()),
+        "fig14-bearing-oloa-pp",
+    )?;
     let f = |m: &DynamicMetrics| ratio_of(m.bearing_pinion_oloa.pp, m.bearing_pinion_loa.pp);
-    save(pp_plot(&format!("pinion bearing force ratio F_pby/F_pbx, p-p (seed Fig. 15), {context}"), "p-p F_pby / p-p F_pbx".into(), t, &curves, units, &f).with_note(n.clone()), "fig15-oloa-over-loa")?;
+    save(
+        pp_plot(
+            &format!("pinion bearing force ratio F_pby/F_pbx, p-p (seed Fig. 15), {context}"),
+            "p-p F_pby / p-p F_pbx".into(),
+            t,
+            &curves,
+            units,
+            &f,
+        )
+        .with_note(n.clone()),
+        "fig15-oloa-over-loa",
+    )?;
     let f = |m: &DynamicMetrics| units.length(m.dte.pp);
-    save(pp_plot(&format!("dynamic transmission error, p-p, {context}"), format!("p-p DTE ({})", units.length_unit()), t, &curves, units, &f).with_note(n.clone()), "sweep-dte-pp")?;
+    save(
+        pp_plot(
+            &format!("dynamic transmission error, p-p, {context}"),
+            format!("p-p DTE ({})", units.length_unit()),
+            t,
+            &curves,
+            units,
+            &f,
+        )
+        .with_note(n.clone()),
+        "sweep-dte-pp",
+    )?;
     let fa = |m: &DynamicMetrics| ratio_of(m.bearing_pinion_loa.pp, m.normal_load_total.pp);
     let fb = |m: &DynamicMetrics| ratio_of(m.bearing_pinion_oloa.pp, m.friction_force_total.pp);
     let a = pp_plot("(a) p-p F_pbx / p-p ΣN", "ratio".into(), t, &curves, units, &fa);

@@ -26,7 +26,7 @@ use crate::dynamics::{DynamicSettings, DynamicsError};
 use crate::geometry::relief::{Classical, ReliefDesign};
 use crate::geometry::GearPair;
 use crate::report::{ReportError, StagedDir};
-use crate::units::us::{NM_PER_LBIN, M_PER_IN};
+use crate::units::us::{M_PER_IN, NM_PER_LBIN};
 use claims::Claim;
 use modal::{Mode, Resonance};
 use serde::Serialize;
@@ -151,7 +151,9 @@ impl PaperSettings {
             return bad("speeds_rpm", "need ≥ 2 speeds, all finite and > 0");
         }
         let s = &self.sensitivity;
-        for (name, v) in [("inertia_scales", &s.inertia_scales), ("mass_scales", &s.mass_scales), ("bore_radii_in", &s.bore_radii_in), ("mus", &s.mus)] {
+        for (name, v) in
+            [("inertia_scales", &s.inertia_scales), ("mass_scales", &s.mass_scales), ("bore_radii_in", &s.bore_radii_in), ("mus", &s.mus)]
+        {
             if v.iter().any(|x| !x.is_finite() || *x <= 0.0) {
                 return bad(&format!("sensitivity.{name}"), "values must be finite and > 0");
             }
@@ -289,7 +291,11 @@ fn compute(config: &Path, s: &PaperSettings) -> Result<Results, PaperError> {
     let speed_rpm = speed_rad_s * 30.0 / std::f64::consts::PI;
     let fd = model.config.friction.clone();
     let fd = &fd;
-    let lubricant = model.config.lubricant.as_ref().map_or(Lubricant::nasa_default(), |l| Lubricant { viscosity_Pa_s: l.viscosity_pa_s, roughness_m: l.roughness_m });
+    let lubricant = model
+        .config
+        .lubricant
+        .as_ref()
+        .map_or(Lubricant::nasa_default(), |l| Lubricant { viscosity_Pa_s: l.viscosity_pa_s, roughness_m: l.roughness_m });
     let friction = FrictionModel::from_name(&fd.model, fd.mu, fd.phi_per_m, Some(lubricant))?;
     let settings = DynamicSettings { steps_per_cycle: s.steps_per_cycle, ..DynamicSettings::default() };
     let r = Rigging { model: &model, pair: &pair, rig: &rig, friction: &friction, settings: &settings };
@@ -335,7 +341,16 @@ fn compute(config: &Path, s: &PaperSettings) -> Result<Results, PaperError> {
     // Sensitivity.
     let mut variants = Vec::new();
     let sp = &s.sensitivity;
-    let mut run_variant = |assumption: &str, value: f64, lab: String, m: &PairModel, ds: &[ReliefDesign], st: &[crate::analysis::StaticDesignResult], p: &GearPair, rg: &Rig, fr: &FrictionModel| -> Result<(), PaperError> {
+    let mut run_variant = |assumption: &str,
+                           value: f64,
+                           lab: String,
+                           m: &PairModel,
+                           ds: &[ReliefDesign],
+                           st: &[crate::analysis::StaticDesignResult],
+                           p: &GearPair,
+                           rg: &Rig,
+                           fr: &FrictionModel|
+     -> Result<(), PaperError> {
         let rv = Rigging { model: m, pair: p, rig: rg, friction: fr, settings: &settings };
         let sw = studies::torque_sweep(&rv, ds, &torques, speed_rad_s)?;
         let cl = claims::dynamic_claims(st, &sw);

@@ -140,7 +140,11 @@ pub fn natural_modes(pair: &GearPair, rig: &Rig, k_mean: f64) -> Vec<Mode> {
             let delta: f64 = (0..3).map(|r| vdir[r] * q[r]).sum();
             let total: f64 = (0..3).map(|i| (0..3).map(|j| q[i] * k[i][j] * q[j]).sum::<f64>()).sum();
             let frac = if total > 0.0 { (k_mean * delta * delta / total).clamp(0.0, 1.0) } else { f64::NAN };
-            modes.push(Mode { name: format!("LOA-{}", c + 1), frequency_hz: vals[c].max(0.0).sqrt() / (2.0 * std::f64::consts::PI), mesh_energy_fraction: frac });
+            modes.push(Mode {
+                name: format!("LOA-{}", c + 1),
+                frequency_hz: vals[c].max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+                mesh_energy_fraction: frac,
+            });
         }
     }
     let osc = |kk: f64, mm: f64| (kk / mm).sqrt() / (2.0 * std::f64::consts::PI);

@@ -56,7 +56,10 @@ fn mode(res: &Results, name: &str) -> f64 {
 /// Optimal torque (lb-in) of map design `d` at each speed.
 fn map_optima(res: &Results, name: &str) -> Vec<f64> {
     let t = &res.sweep.torques_nm;
-    res.map_designs.iter().position(|n| n == name).map_or_else(|| vec![f64::NAN; res.speed.speeds_rpm.len()], |d| res.map[d].iter().map(|row| argmin(row).map_or(f64::NAN, |i| lbin(t[i]))).collect())
+    res.map_designs.iter().position(|n| n == name).map_or_else(
+        || vec![f64::NAN; res.speed.speeds_rpm.len()],
+        |d| res.map[d].iter().map(|row| argmin(row).map_or(f64::NAN, |i| lbin(t[i]))).collect(),
+    )
 }
 
 struct Investigation {
@@ -79,7 +82,8 @@ fn investigation(res: &Results) -> Investigation {
 fn resonance_text(res: &Results) -> String {
     let f1 = mode(res, "LOA-1");
     let fm = mesh_hz(res);
-    let rs: Vec<String> = res.resonances.iter().filter(|r| r.mode == "LOA-1").map(|r| format!("{}f_m at {:.0} rpm", r.harmonic, r.speed_rpm)).collect();
+    let rs: Vec<String> =
+        res.resonances.iter().filter(|r| r.mode == "LOA-1").map(|r| format!("{}f_m at {:.0} rpm", r.harmonic, r.speed_rpm)).collect();
     format!(
         "the mesh mode LOA-1 of the mean-stiffness system (k̄ = {:.3e} N/m, m_e = {:.4} kg) is at {:.0} Hz = {:.2} × f_mesh ({:.0} Hz at {:.0} rpm); its mesh-harmonic resonances are {}",
         res.k_mean,
@@ -97,7 +101,8 @@ fn sensitivity_text(res: &Results, id: &str) -> String {
     if n == 0 {
         return String::new();
     }
-    let holds: Vec<&str> = res.variants.iter().filter(|(v, _)| v.claims.iter().any(|c| c.id == id && c.holds)).map(|(v, _)| v.label.as_str()).collect();
+    let holds: Vec<&str> =
+        res.variants.iter().filter(|(v, _)| v.claims.iter().any(|c| c.id == id && c.holds)).map(|(v, _)| v.label.as_str()).collect();
     if holds.is_empty() {
         format!("Sensitivity: holds in none of the {n} variants.")
     } else {
@@ -110,8 +115,14 @@ fn sensitivity_text(res: &Results, id: &str) -> String {
 /// the sensitivity variants in which it holds.
 pub(crate) fn claims_with_reasons(res: &Results) -> Vec<Claim> {
     let pair = res.model.pair();
-    let fpp: Vec<(String, f64)> = res.friction_runs.iter().map(|(n, s)| (model_label(n).to_string(), s.metrics.normal_load_total.pp)).collect();
-    let e = Evidence { statics: &res.statics, sweep: &res.sweep, mesh_period_s: pair.mesh_period_s(res.speed_rpm * std::f64::consts::PI / 30.0), friction_model_normal_pp: &fpp };
+    let fpp: Vec<(String, f64)> =
+        res.friction_runs.iter().map(|(n, s)| (model_label(n).to_string(), s.metrics.normal_load_total.pp)).collect();
+    let e = Evidence {
+        statics: &res.statics,
+        sweep: &res.sweep,
+        mesh_period_s: pair.mesh_period_s(res.speed_rpm * std::f64::consts::PI / 30.0),
+        friction_model_normal_pp: &fpp,
+    };
     let mut cl = claims::evaluate(&e);
     let inv = investigation(res);
     let sw = &res.sweep;
@@ -213,18 +224,40 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
     ));
 
     // Claims table.
-    let rows: Vec<Vec<String>> = sum.claims.iter().map(|c| vec![c.id.clone(), c.figure.clone(), c.statement.clone(), c.value.clone(), if c.holds { "holds".into() } else { "does not hold".into() }, format!("{} — {}", c.criterion, c.note)]).collect();
-    pg = pg.heading(2, "Claims").table(vec!["id".into(), "figure".into(), "paper".into(), "gearopt".into(), "result".into(), "criterion — evidence / reason".into()], rows).paragraph(format!(
-        "Tolerances: torque locations ±{TORQUE_TOL_LBIN} lb-in, stated ranges widened by ×{} on each bound, \"about x\" within ×{}.",
-        claims::RANGE_FACTOR,
-        claims::ABOUT_FACTOR
-    ));
+    let rows: Vec<Vec<String>> = sum
+        .claims
+        .iter()
+        .map(|c| {
+            vec![
+                c.id.clone(),
+                c.figure.clone(),
+                c.statement.clone(),
+                c.value.clone(),
+                if c.holds { "holds".into() } else { "does not hold".into() },
+                format!("{} — {}", c.criterion, c.note),
+            ]
+        })
+        .collect();
+    pg = pg
+        .heading(2, "Claims")
+        .table(
+            vec!["id".into(), "figure".into(), "paper".into(), "gearopt".into(), "result".into(), "criterion — evidence / reason".into()],
+            rows,
+        )
+        .paragraph(format!(
+            "Tolerances: torque locations ±{TORQUE_TOL_LBIN} lb-in, stated ranges widened by ×{} on each bound, \"about x\" within ×{}.",
+            claims::RANGE_FACTOR,
+            claims::ABOUT_FACTOR
+        ));
 
     // Figures.
     pg = pg.heading(2, "Figures");
     let fr = &res.friction_runs;
     let mus: Vec<f64> = fr.iter().map(|(_, s)| mean_abs(&rolling_mu(s).1)).collect();
-    let bk_peak = fr.iter().find(|(n, _)| n == "benedict-kelley").map_or(f64::NAN, |(_, s)| rolling_mu(s).1.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+    let bk_peak = fr
+        .iter()
+        .find(|(n, _)| n == "benedict-kelley")
+        .map_or(f64::NAN, |(_, s)| rolling_mu(s).1.iter().fold(0.0f64, |a, v| a.max(v.abs())));
     pg = pg.figure(
         "fig02-friction-models",
         &format!(
@@ -246,12 +279,22 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             format!("{v:.0} rpm: peak N {:.0} lb, peak |F| {:.2} lb", lb(nmax), lb(fmax))
         })
         .collect();
-    pg = pg.figure("fig04-rebbechi-prediction", &format!("Fig. 4 (prediction only, the measured points of Rebbechi et al. are not available): Model III at 700 lb-in gives {}.", rb.join("; ")));
+    pg = pg.figure(
+        "fig04-rebbechi-prediction",
+        &format!(
+            "Fig. 4 (prediction only, the measured points of Rebbechi et al. are not available): Model III at 700 lb-in gives {}.",
+            rb.join("; ")
+        ),
+    );
     for s in &res.statics {
         let v = |x: f64| at(&s.torques_nm, x).map_or(f64::NAN, |i| uin(s.ste_pp_m[i]));
         pg = pg.figure(&format!("fig05-harris-map-{}", s.name), &format!("Fig. 5 ({}): p-p STE {:.0} / {:.0} / {:.0} µin at 100 / 550 / 900 lb-in (curves: STE(t) at 100, 300, 550, 700, 900 lb-in).", label(&s.name), v(100.0), v(550.0), v(900.0)));
     }
-    let opt: Vec<String> = res.statics.iter().map(|s| format!("{} {:.0} lb-in ({:.0} µin)", label(&s.name), lbin(s.optimal_torque_nm), uin(s.min_ste_pp_m))).collect();
+    let opt: Vec<String> = res
+        .statics
+        .iter()
+        .map(|s| format!("{} {:.0} lb-in ({:.0} µin)", label(&s.name), lbin(s.optimal_torque_nm), uin(s.min_ste_pp_m)))
+        .collect();
     pg = pg.figure("fig06-ste-pp-vs-torque", &format!("Fig. 6: minimum p-p STE — {}.", opt.join(", ")));
     let km: Vec<f64> = res.statics.iter().map(|s| s.mesh_stiffness_mean_n_per_m * 1e-6).collect();
     pg = pg.figure("fig07-single-pair-stiffness", &format!("Fig. 7: effective single-pair stiffness k_i = N_i/δ at 400 lb-in; the mean combined stiffness is {} N/µm (involute, short, medium, long): relief removes stiffness near the tips.", join(&km, 1)));
@@ -273,37 +316,105 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
     let loa = sw.values(|m| m.bearing_pinion_loa.pp);
     let oloa = sw.values(|m| m.bearing_pinion_oloa.pp);
     let dte = sw.values(|m| m.dte.pp);
-    pg = pg.figure("fig09-tooth-loads", &format!("Fig. 9: at 400 lb-in, {:.0} rpm (t_c = {:.3} ms) p-p ΣN is {} lb and p-p ΣF {} lb for {}.", res.speed_rpm, 1e3 * pair.mesh_period_s(res.speed_rpm * std::f64::consts::PI / 30.0), join(&col(&n, &lb), 1), join(&col(&f, &lb), 1), names.join(", ")));
-    pg = pg.figure("fig10-dte-bearing-forces", &format!("Fig. 10: p-p DTE {} µin, p-p F_pbx {} lb, p-p F_pby {} lb (same order).", join(&col(&dte, &uin), 0), join(&col(&loa, &lb), 1), join(&col(&oloa, &lb), 1)));
+    pg = pg.figure(
+        "fig09-tooth-loads",
+        &format!(
+            "Fig. 9: at 400 lb-in, {:.0} rpm (t_c = {:.3} ms) p-p ΣN is {} lb and p-p ΣF {} lb for {}.",
+            res.speed_rpm,
+            1e3 * pair.mesh_period_s(res.speed_rpm * std::f64::consts::PI / 30.0),
+            join(&col(&n, &lb), 1),
+            join(&col(&f, &lb), 1),
+            names.join(", ")
+        ),
+    );
+    pg = pg.figure(
+        "fig10-dte-bearing-forces",
+        &format!(
+            "Fig. 10: p-p DTE {} µin, p-p F_pbx {} lb, p-p F_pby {} lb (same order).",
+            join(&col(&dte, &uin), 0),
+            join(&col(&loa, &lb), 1),
+            join(&col(&oloa, &lb), 1)
+        ),
+    );
     let dopt: Vec<String> = (0..sw.designs.len()).map(|d| format!("{} {:.0}", names[d], claims::optimum_lbin(t, &n[d]))).collect();
-    pg = pg.figure("fig11-normal-load-pp", &format!("Fig. 11: torque of minimum p-p ΣN — {} lb-in (paper: medium 300, long 400).", dopt.join(", ")));
-    let fr_span: Vec<String> = (0..sw.designs.len()).map(|d| format!("{} {:.1}→{:.1}", names[d], lb(f[d][0]), lb(f[d][t.len() - 1]))).collect();
-    pg = pg.figure("fig12-friction-pp", &format!("Fig. 12: p-p ΣF from {:.0} to {:.0} lb-in — {} lb: it grows with load for every design.", lbin(t[0]), lbin(t[t.len() - 1]), fr_span.join(", ")));
-    pg = pg.figure("fig13-bearing-loa-pp", &format!("Fig. 13: p-p F_pbx at 400 lb-in is {} lb; it follows p-p ΣN (Fig. 11).", join(&col(&loa, &lb), 1)));
+    pg = pg.figure(
+        "fig11-normal-load-pp",
+        &format!("Fig. 11: torque of minimum p-p ΣN — {} lb-in (paper: medium 300, long 400).", dopt.join(", ")),
+    );
+    let fr_span: Vec<String> =
+        (0..sw.designs.len()).map(|d| format!("{} {:.1}→{:.1}", names[d], lb(f[d][0]), lb(f[d][t.len() - 1]))).collect();
+    pg = pg.figure(
+        "fig12-friction-pp",
+        &format!(
+            "Fig. 12: p-p ΣF from {:.0} to {:.0} lb-in — {} lb: it grows with load for every design.",
+            lbin(t[0]),
+            lbin(t[t.len() - 1]),
+            fr_span.join(", ")
+        ),
+    );
+    pg = pg.figure(
+        "fig13-bearing-loa-pp",
+        &format!("Fig. 13: p-p F_pbx at 400 lb-in is {} lb; it follows p-p ΣN (Fig. 11).", join(&col(&loa, &lb), 1)),
+    );
     let inv = sw.design("none");
     let count = inv.map_or(0, |i| (0..t.len()).filter(|&k| (0..sw.designs.len()).all(|d| oloa[i][k] <= oloa[d][k])).count());
-    pg = pg.figure("fig14-bearing-oloa-pp", &format!("Fig. 14: p-p F_pby at 400 lb-in is {} lb; the involute has the smallest at {count}/{} torques.", join(&col(&oloa, &lb), 1), t.len()));
+    pg = pg.figure(
+        "fig14-bearing-oloa-pp",
+        &format!(
+            "Fig. 14: p-p F_pby at 400 lb-in is {} lb; the involute has the smallest at {count}/{} torques.",
+            join(&col(&oloa, &lb), 1),
+            t.len()
+        ),
+    );
     let r15: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&oloa[d], &loa[d])).collect();
     let r15max = r15.iter().copied().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
-    pg = pg.figure("fig15-oloa-over-loa", &format!("Fig. 15: p-p F_pby/F_pbx has median {:.2} and maximum {:.2} (paper: 0.3–0.5 away from the optimum, up to ≈ 6 near it).", median(&r15), r15max));
+    pg = pg.figure(
+        "fig15-oloa-over-loa",
+        &format!(
+            "Fig. 15: p-p F_pby/F_pbx has median {:.2} and maximum {:.2} (paper: 0.3–0.5 away from the optimum, up to ≈ 6 near it).",
+            median(&r15),
+            r15max
+        ),
+    );
     let r16a: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&loa[d], &n[d])).filter(|v| v.is_finite()).collect();
     let long_peak = sw.design("long").map_or(String::from("n/a"), |d| {
         let r = ratio(&oloa[d], &f[d]);
         argmax(&r).map_or("n/a".into(), |k| format!("{:.2} at {:.0} lb-in", r[k], lbin(t[k])))
     });
-    pg = pg.figure("fig16-force-ratios", &format!("Fig. 16: p-p F_pbx/ΣN spans {:.2}–{:.2} (paper 0.05–0.2); the long relief's p-p F_pby/ΣF peaks at {long_peak}.", r16a.iter().copied().fold(f64::INFINITY, f64::min), r16a.iter().copied().fold(f64::NEG_INFINITY, f64::max)));
+    pg = pg.figure(
+        "fig16-force-ratios",
+        &format!(
+            "Fig. 16: p-p F_pbx/ΣN spans {:.2}–{:.2} (paper 0.05–0.2); the long relief's p-p F_pby/ΣF peaks at {long_peak}.",
+            r16a.iter().copied().fold(f64::INFINITY, f64::min),
+            r16a.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        ),
+    );
     let dopt2: Vec<String> = (0..sw.designs.len()).map(|d| format!("{} {:.0}", names[d], claims::optimum_lbin(t, &dte[d]))).collect();
-    pg = pg.figure("sweep-dte-pp", &format!("p-p DTE vs torque (the seed's \"results not shown\"): minimum at {} lb-in.", dopt2.join(", ")));
+    pg =
+        pg.figure("sweep-dte-pp", &format!("p-p DTE vs torque (the seed's \"results not shown\"): minimum at {} lb-in.", dopt2.join(", ")));
 
     // Investigation.
     let sp = &res.speed;
     let inv_i = sp.designs.iter().position(|d| d == "none").unwrap_or(0);
     let k_peak = argmax(&sp.dte_pp_m[inv_i]);
-    let k_paper = sp.speeds_rpm.iter().enumerate().min_by(|a, b| (a.1 - res.speed_rpm).abs().total_cmp(&(b.1 - res.speed_rpm).abs())).map(|(i, _)| i);
+    let k_paper =
+        sp.speeds_rpm.iter().enumerate().min_by(|a, b| (a.1 - res.speed_rpm).abs().total_cmp(&(b.1 - res.speed_rpm).abs())).map(|(i, _)| i);
     let low = sp.dte_pp_m[inv_i].first().copied().unwrap_or(f64::NAN);
     let iv = investigation(res);
-    let mrows: Vec<Vec<String>> = res.modes.iter().map(|m| vec![m.name.clone(), format!("{:.0}", m.frequency_hz), format!("{:.2}", m.frequency_hz / mesh_hz(res)), format!("{:.2}", m.mesh_energy_fraction)]).collect();
-    let rrows: Vec<Vec<String>> = res.resonances.iter().map(|r| vec![r.mode.clone(), r.harmonic.to_string(), format!("{:.0}", r.speed_rpm)]).collect();
+    let mrows: Vec<Vec<String>> = res
+        .modes
+        .iter()
+        .map(|m| {
+            vec![
+                m.name.clone(),
+                format!("{:.0}", m.frequency_hz),
+                format!("{:.2}", m.frequency_hz / mesh_hz(res)),
+                format!("{:.2}", m.mesh_energy_fraction),
+            ]
+        })
+        .collect();
+    let rrows: Vec<Vec<String>> =
+        res.resonances.iter().map(|r| vec![r.mode.clone(), r.harmonic.to_string(), format!("{:.0}", r.speed_rpm)]).collect();
     pg = pg
         .heading(2, "Investigation: where the mesh resonance sits")
         .paragraph(format!("With the stated rig assumptions {}.", resonance_text(res)))
@@ -333,7 +444,9 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             .iter()
             .map(|(v, _)| {
                 let mut r = vec![v.label.clone(), format!("{:.0}", v.mesh_mode_hz), format!("{:.0}", v.oloa_mode_hz)];
-                r.extend(ids.iter().map(|id| v.claims.iter().find(|c| &c.id == id).map_or("–".into(), |c| if c.holds { "✓".to_string() } else { "✗".to_string() })));
+                r.extend(ids.iter().map(|id| {
+                    v.claims.iter().find(|c| &c.id == id).map_or("–".into(), |c| if c.holds { "✓".to_string() } else { "✗".to_string() })
+                }));
                 r
             })
             .collect();
@@ -341,7 +454,9 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             .variants
             .iter()
             .map(|(v, s)| {
-                let o = s.design("long").map_or(f64::NAN, |d| claims::optimum_lbin(&s.torques_nm, &s.metrics[d].iter().map(|m| m.normal_load_total.pp).collect::<Vec<_>>()));
+                let o = s.design("long").map_or(f64::NAN, |d| {
+                    claims::optimum_lbin(&s.torques_nm, &s.metrics[d].iter().map(|m| m.normal_load_total.pp).collect::<Vec<_>>())
+                });
                 format!("{} → {o:.0}", v.label)
             })
             .collect();

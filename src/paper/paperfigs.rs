@@ -54,13 +54,25 @@ fn save(files: &mut Vec<PathBuf>, fig: Figure, dir: &Path, stem: &str, size: (u3
 }
 
 fn fig02(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Result<(), ReportError> {
-    let mut p = LinePlot::new("normalised friction coefficient of one tooth pair (seed Fig. 2): pair #1 for 0–1, pair #0 for 1–2", "normalised time t/t_c", "μ_i(t) / ⟨|μ_i|⟩");
+    let mut p = LinePlot::new(
+        "normalised friction coefficient of one tooth pair (seed Fig. 2): pair #1 for 0–1, pair #0 for 1–2",
+        "normalised time t/t_c",
+        "μ_i(t) / ⟨|μ_i|⟩",
+    );
     for (i, (name, sol)) in res.friction_runs.iter().enumerate() {
         let (t, mu) = rolling_mu(sol);
         let m = mean_abs(&mu);
-        p = p.with_series(Series::line(format!("{} ⟨|μ|⟩ = {:.4}", model_label(name), m), t, mu.iter().map(|v| v / m).collect()).with_style(STYLES[i % 4]).with_color(i));
+        p = p.with_series(
+            Series::line(format!("{} ⟨|μ|⟩ = {:.4}", model_label(name), m), t, mu.iter().map(|v| v / m).collect())
+                .with_style(STYLES[i % 4])
+                .with_color(i),
+        );
     }
-    p = p.with_note(format!("perfect involute, 500 lb-in ({:.1} N·m), {:.0} rpm; each model normalised by its mean |μ| over the contact", 500.0 * NM_PER_LBIN, res.speed_rpm));
+    p = p.with_note(format!(
+        "perfect involute, 500 lb-in ({:.1} N·m), {:.0} rpm; each model normalised by its mean |μ| over the contact",
+        500.0 * NM_PER_LBIN,
+        res.speed_rpm
+    ));
     save(files, p.into(), dir, "fig02-friction-models", (1000, 600))
 }
 
@@ -70,10 +82,20 @@ fn fig03(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Result<(), Repo
     for (i, (name, sol)) in res.friction_runs.iter().enumerate() {
         let t = normalised_time(sol);
         let st = STYLES[i % 4];
-        pn = pn.with_series(Series::line(model_label(name), t.clone(), sol.normal_load_total_n.iter().map(|&v| U.force(v)).collect()).with_style(st).with_color(i));
-        pf = pf.with_series(Series::line(model_label(name), t, sol.friction_force_total_n.iter().map(|&v| U.force(v)).collect()).with_style(st).with_color(i));
+        pn = pn.with_series(
+            Series::line(model_label(name), t.clone(), sol.normal_load_total_n.iter().map(|&v| U.force(v)).collect())
+                .with_style(st)
+                .with_color(i),
+        );
+        pf = pf.with_series(
+            Series::line(model_label(name), t, sol.friction_force_total_n.iter().map(|&v| U.force(v)).collect())
+                .with_style(st)
+                .with_color(i),
+        );
     }
-    let g = Grid::new(format!("friction models I–IV (seed Fig. 3): perfect involute, 500 lb-in, {:.0} rpm", res.speed_rpm), 1).with_panel(pn).with_panel(pf);
+    let g = Grid::new(format!("friction models I–IV (seed Fig. 3): perfect involute, 500 lb-in, {:.0} rpm", res.speed_rpm), 1)
+        .with_panel(pn)
+        .with_panel(pf);
     save(files, g.into(), dir, "fig03-friction-models-loads", (1000, 900))
 }
 
@@ -108,7 +130,8 @@ fn resonance_lines(res: &Results) -> Vec<(f64, String)> {
                 continue;
             }
         }
-        let significant = res.modes.iter().find(|m| m.name == r.mode).is_none_or(|m| !m.name.starts_with("LOA") || m.mesh_energy_fraction > 0.01);
+        let significant =
+            res.modes.iter().find(|m| m.name == r.mode).is_none_or(|m| !m.name.starts_with("LOA") || m.mesh_energy_fraction > 0.01);
         if significant {
             out.push((r.speed_rpm, lab));
         }
@@ -125,7 +148,11 @@ fn speed_sweep(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Result<()
         LinePlot::new("p-p pinion OLOA bearing force", "pinion speed (rpm)", "p-p F_pby (lb)"),
     ];
     for (d, name) in s.designs.iter().enumerate() {
-        let data = [s.dte_pp_m[d].iter().map(|&v| U.length(v)).collect::<Vec<_>>(), s.normal_pp_n[d].iter().map(|&v| U.force(v)).collect(), s.oloa_pp_n[d].iter().map(|&v| U.force(v)).collect()];
+        let data = [
+            s.dte_pp_m[d].iter().map(|&v| U.length(v)).collect::<Vec<_>>(),
+            s.normal_pp_n[d].iter().map(|&v| U.force(v)).collect(),
+            s.oloa_pp_n[d].iter().map(|&v| U.force(v)).collect(),
+        ];
         for (p, y) in panels.iter_mut().zip(data) {
             *p = std::mem::take(p).with_series(Series::line(label(name), s.speeds_rpm.clone(), y).with_style(STYLES[d % 4]).with_color(d));
         }
@@ -137,7 +164,11 @@ fn speed_sweep(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Result<()
         }
         p = p.with_vline(res.speed_rpm, format!("paper {:.0} rpm", res.speed_rpm));
         if i == 2 {
-            p = p.with_note(format!("modes of the mean-stiffness LTI system, k̄ = {:.3e} N/m (involute, 400 lb-in); {}", res.k_mean, U.note()));
+            p = p.with_note(format!(
+                "modes of the mean-stiffness LTI system, k̄ = {:.3e} N/m (involute, 400 lb-in); {}",
+                res.k_mean,
+                U.note()
+            ));
         }
         g = g.with_panel(p);
     }
@@ -153,15 +184,32 @@ fn optimum_vs_speed(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Resu
         p = p.with_series(Series::line(format!("{} (dynamic)", label(name)), speeds.clone(), y).with_markers().with_color(d + 2));
         if let Some(st) = res.statics.iter().find(|s| &s.name == name) {
             let v = st.optimal_torque_nm / NM_PER_LBIN;
-            p = p.with_series(Series::line(format!("{} static optimum", label(name)), vec![speeds[0], speeds[speeds.len() - 1]], vec![v, v]).dashed().with_color(d + 2));
+            p = p.with_series(
+                Series::line(format!("{} static optimum", label(name)), vec![speeds[0], speeds[speeds.len() - 1]], vec![v, v])
+                    .dashed()
+                    .with_color(d + 2),
+            );
         }
         let paper = if name == "medium" { 300.0 } else { 400.0 };
-        p = p.with_series(Series::line(format!("paper, {}: {paper:.0} lb-in", label(name)), vec![speeds[0], speeds[speeds.len() - 1]], vec![paper, paper]).dotted().with_color(d + 2));
+        p = p.with_series(
+            Series::line(
+                format!("paper, {}: {paper:.0} lb-in", label(name)),
+                vec![speeds[0], speeds[speeds.len() - 1]],
+                vec![paper, paper],
+            )
+            .dotted()
+            .with_color(d + 2),
+        );
     }
     for (x, l) in resonance_lines(res) {
         p = p.with_vline(x, l);
     }
-    p = p.with_vline(res.speed_rpm, format!("paper {:.0} rpm", res.speed_rpm)).with_note(format!("torque grid {:.0}–{:.0} lb-in; Coulomb μ = {}", t[0] / NM_PER_LBIN, t[t.len() - 1] / NM_PER_LBIN, res.mu));
+    p = p.with_vline(res.speed_rpm, format!("paper {:.0} rpm", res.speed_rpm)).with_note(format!(
+        "torque grid {:.0}–{:.0} lb-in; Coulomb μ = {}",
+        t[0] / NM_PER_LBIN,
+        t[t.len() - 1] / NM_PER_LBIN,
+        res.mu
+    ));
     save(files, p.into(), dir, "fig11-optimum-vs-speed", (1100, 650))
 }
 
@@ -199,13 +247,21 @@ fn sensitivity(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Result<()
         return Ok(());
     }
     let size = (1350, 900);
-    let g = sens_grid(res, "sensitivity: p-p ΣN of the long relief (Fig. 11) under each assumption", "p-p ΣN (lb)", "long", &|m| U.force(m.normal_load_total.pp));
+    let g = sens_grid(res, "sensitivity: p-p ΣN of the long relief (Fig. 11) under each assumption", "p-p ΣN (lb)", "long", &|m| {
+        U.force(m.normal_load_total.pp)
+    });
     save(files, g.into(), dir, "sens-normal-load-long", size)?;
-    let g = sens_grid(res, "sensitivity: p-p F_pby of the perfect involute (Fig. 14)", "p-p F_pby (lb)", "none", &|m| U.force(m.bearing_pinion_oloa.pp));
+    let g = sens_grid(res, "sensitivity: p-p F_pby of the perfect involute (Fig. 14)", "p-p F_pby (lb)", "none", &|m| {
+        U.force(m.bearing_pinion_oloa.pp)
+    });
     save(files, g.into(), dir, "sens-oloa-involute", size)?;
-    let g = sens_grid(res, "sensitivity: p-p F_pby / F_pbx of the long relief (Fig. 15)", "ratio", "long", &|m| ratio(m.bearing_pinion_oloa.pp, m.bearing_pinion_loa.pp));
+    let g = sens_grid(res, "sensitivity: p-p F_pby / F_pbx of the long relief (Fig. 15)", "ratio", "long", &|m| {
+        ratio(m.bearing_pinion_oloa.pp, m.bearing_pinion_loa.pp)
+    });
     save(files, g.into(), dir, "sens-oloa-over-loa-long", size)?;
-    let g = sens_grid(res, "sensitivity: p-p F_pbx / ΣN of the perfect involute (Fig. 16a)", "ratio", "none", &|m| ratio(m.bearing_pinion_loa.pp, m.normal_load_total.pp));
+    let g = sens_grid(res, "sensitivity: p-p F_pbx / ΣN of the perfect involute (Fig. 16a)", "ratio", "none", &|m| {
+        ratio(m.bearing_pinion_loa.pp, m.normal_load_total.pp)
+    });
     save(files, g.into(), dir, "sens-loa-over-n-involute", size)?;
     Ok(())
 }

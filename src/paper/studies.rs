@@ -128,7 +128,15 @@ pub fn speed_sweep(r: &Rigging<'_>, designs: &[ReliefDesign], speeds_rpm: &[f64]
     let sols: Vec<Result<DynamicMetrics, DynamicsError>> = cases
         .par_iter()
         .map(|&(d, s)| {
-            dynamics::simulate(r.pair, r.rig, &profiles[d], r.friction, &OperatingPoint { torque_nm, speed_rad_s: rpm(speeds_rpm[s]) }, r.settings).map(|sol| {
+            dynamics::simulate(
+                r.pair,
+                r.rig,
+                &profiles[d],
+                r.friction,
+                &OperatingPoint { torque_nm, speed_rad_s: rpm(speeds_rpm[s]) },
+                r.settings,
+            )
+            .map(|sol| {
                 let mut m = sol.metrics;
                 if !sol.status.is_converged() {
                     m = DynamicMetrics::nan();
@@ -191,7 +199,12 @@ pub fn median(v: &[f64]) -> f64 {
 
 /// p-p ΣN over a torque × speed grid: `[design][speed][torque]` (N), NaN where no stable
 /// steady state. One mesh profile per (design, torque), reused over the speeds.
-pub fn torque_speed_map(r: &Rigging<'_>, designs: &[ReliefDesign], torques_nm: &[f64], speeds_rpm: &[f64]) -> Result<Vec<Vec<Vec<f64>>>, DynamicsError> {
+pub fn torque_speed_map(
+    r: &Rigging<'_>,
+    designs: &[ReliefDesign],
+    torques_nm: &[f64],
+    speeds_rpm: &[f64],
+) -> Result<Vec<Vec<Vec<f64>>>, DynamicsError> {
     let pairs: Vec<(usize, usize)> = (0..designs.len()).flat_map(|d| (0..torques_nm.len()).map(move |t| (d, t))).collect();
     let profiles: Vec<_> = pairs.par_iter().map(|&(d, t)| r.model.mesh_profile(&designs[d], torques_nm[t])).collect();
     let cases: Vec<(usize, usize)> = (0..pairs.len()).flat_map(|p| (0..speeds_rpm.len()).map(move |s| (p, s))).collect();
@@ -199,8 +212,15 @@ pub fn torque_speed_map(r: &Rigging<'_>, designs: &[ReliefDesign], torques_nm: &
         .par_iter()
         .map(|&(p, s)| {
             let (_, t) = pairs[p];
-            dynamics::simulate(r.pair, r.rig, &profiles[p], r.friction, &OperatingPoint { torque_nm: torques_nm[t], speed_rad_s: rpm(speeds_rpm[s]) }, r.settings)
-                .map(|sol| if sol.status.is_converged() { sol.metrics.normal_load_total.pp } else { f64::NAN })
+            dynamics::simulate(
+                r.pair,
+                r.rig,
+                &profiles[p],
+                r.friction,
+                &OperatingPoint { torque_nm: torques_nm[t], speed_rad_s: rpm(speeds_rpm[s]) },
+                r.settings,
+            )
+            .map(|sol| if sol.status.is_converged() { sol.metrics.normal_load_total.pp } else { f64::NAN })
         })
         .collect();
     let mut out = vec![vec![vec![f64::NAN; torques_nm.len()]; speeds_rpm.len()]; designs.len()];

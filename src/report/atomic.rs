@@ -34,10 +34,7 @@ pub(crate) fn file_name_of(path: &Path) -> Result<String, ReportError> {
     path.file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .filter(|n| !n.is_empty() && n != "." && n != "..")
-        .ok_or_else(|| ReportError::InvalidInput {
-            path: path.to_path_buf(),
-            message: "path has no file name".to_string(),
-        })
+        .ok_or_else(|| ReportError::InvalidInput { path: path.to_path_buf(), message: "path has no file name".to_string() })
 }
 
 /// A temporary sibling path of `path`: `<dir>/.<name>.tmp-<pid>-<n><ext>`.
@@ -50,10 +47,7 @@ pub(crate) fn temp_sibling(path: &Path, ext: &str) -> Result<PathBuf, ReportErro
 pub(crate) fn finish_atomic(tmp: &Path, path: &Path) -> Result<(), ReportError> {
     fs::rename(tmp, path).map_err(|source| {
         let _ = fs::remove_file(tmp);
-        ReportError::Io {
-            path: path.to_path_buf(),
-            source,
-        }
+        ReportError::Io { path: path.to_path_buf(), source }
     })
 }
 
@@ -72,10 +66,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
     })();
     if let Err(source) = result {
         let _ = fs::remove_file(&tmp);
-        return Err(ReportError::Io {
-            path: path.to_path_buf(),
-            source,
-        });
+        return Err(ReportError::Io { path: path.to_path_buf(), source });
     }
     finish_atomic(&tmp, path)
 }
@@ -103,29 +94,16 @@ impl StagedDir {
     pub fn create(final_dir: &Path, force: bool) -> Result<StagedDir, ReportError> {
         let name = file_name_of(final_dir)?;
         if final_dir.exists() && !force {
-            return Err(ReportError::AlreadyExists {
-                path: final_dir.to_path_buf(),
-            });
+            return Err(ReportError::AlreadyExists { path: final_dir.to_path_buf() });
         }
         let parent = parent_dir(final_dir);
-        fs::create_dir_all(&parent).map_err(|source| ReportError::Io {
-            path: parent.clone(),
-            source,
-        })?;
+        fs::create_dir_all(&parent).map_err(|source| ReportError::Io { path: parent.clone(), source })?;
         let tmp_dir = parent.join(format!(".{name}.tmp-{}", unique_suffix()));
         if tmp_dir.exists() {
             let _ = fs::remove_dir_all(&tmp_dir);
         }
-        fs::create_dir(&tmp_dir).map_err(|source| ReportError::Io {
-            path: tmp_dir.clone(),
-            source,
-        })?;
-        Ok(StagedDir {
-            final_dir: final_dir.to_path_buf(),
-            tmp_dir,
-            force,
-            committed: false,
-        })
+        fs::create_dir(&tmp_dir).map_err(|source| ReportError::Io { path: tmp_dir.clone(), source })?;
+        Ok(StagedDir { final_dir: final_dir.to_path_buf(), tmp_dir, force, committed: false })
     }
 
     /// The temporary directory to write the report files into.
@@ -152,29 +130,16 @@ impl StagedDir {
         if exists {
             let name = file_name_of(&final_dir)?;
             let old = parent_dir(&final_dir).join(format!(".{name}.old-{}", unique_suffix()));
-            fs::rename(&final_dir, &old).map_err(|source| ReportError::Io {
-                path: final_dir.clone(),
-                source,
-            })?;
+            fs::rename(&final_dir, &old).map_err(|source| ReportError::Io { path: final_dir.clone(), source })?;
             if let Err(source) = fs::rename(&self.tmp_dir, &final_dir) {
                 let _ = fs::rename(&old, &final_dir);
-                return Err(ReportError::Io {
-                    path: final_dir,
-                    source,
-                });
+                return Err(ReportError::Io { path: final_dir, source });
             }
             self.committed = true;
-            let removed = if old.is_dir() {
-                fs::remove_dir_all(&old)
-            } else {
-                fs::remove_file(&old)
-            };
+            let removed = if old.is_dir() { fs::remove_dir_all(&old) } else { fs::remove_file(&old) };
             removed.map_err(|source| ReportError::Io { path: old, source })?;
         } else {
-            fs::rename(&self.tmp_dir, &final_dir).map_err(|source| ReportError::Io {
-                path: final_dir.clone(),
-                source,
-            })?;
+            fs::rename(&self.tmp_dir, &final_dir).map_err(|source| ReportError::Io { path: final_dir.clone(), source })?;
             self.committed = true;
         }
         Ok(final_dir)

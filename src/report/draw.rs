@@ -36,12 +36,7 @@ pub(crate) struct PxRect {
 
 impl PxRect {
     pub fn new(x0: i32, y0: i32, x1: i32, y1: i32) -> PxRect {
-        PxRect {
-            x0: x0.min(x1),
-            y0: y0.min(y1),
-            x1: x0.max(x1),
-            y1: y0.max(y1),
-        }
+        PxRect { x0: x0.min(x1), y0: y0.min(y1), x1: x0.max(x1), y1: y0.max(y1) }
     }
     pub fn w(&self) -> i32 {
         self.x1 - self.x0
@@ -72,13 +67,7 @@ pub(crate) struct Fonts {
 impl Fonts {
     pub fn for_size(w: i32, h: i32) -> Fonts {
         let s = (w.min(h * 3 / 2) as f64 / 900.0 * 16.0).clamp(13.0, 16.0);
-        Fonts {
-            title: s + 4.0,
-            label: s + 1.0,
-            tick: s - 1.0,
-            legend: s - 1.5,
-            note: s - 2.5,
-        }
+        Fonts { title: s + 4.0, label: s + 1.0, tick: s - 1.0, legend: s - 1.5, note: s - 2.5 }
     }
 }
 
@@ -87,11 +76,7 @@ fn font(size: f64) -> FontDesc<'static> {
 }
 
 /// Width and height of `text` in pixels.
-pub(crate) fn text_size<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    text: &str,
-    size: f64,
-) -> DResult<(i32, i32)> {
+pub(crate) fn text_size<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, text: &str, size: f64) -> DResult<(i32, i32)> {
     if text.is_empty() {
         return Ok((0, 0));
     }
@@ -124,27 +109,13 @@ pub(crate) fn text<DB: DrawingBackend>(
 }
 
 /// Fill a rectangle.
-pub(crate) fn fill_rect<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    r: PxRect,
-    c: RGBAColor,
-) -> DResult<()> {
-    root.draw(&Rectangle::new([(r.x0, r.y0), (r.x1, r.y1)], c.filled()))
-        .map_err(de)
+pub(crate) fn fill_rect<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: PxRect, c: RGBAColor) -> DResult<()> {
+    root.draw(&Rectangle::new([(r.x0, r.y0), (r.x1, r.y1)], c.filled())).map_err(de)
 }
 
 /// Outline a rectangle.
-pub(crate) fn stroke_rect<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    r: PxRect,
-    c: RGBColor,
-    width: u32,
-) -> DResult<()> {
-    root.draw(&Rectangle::new(
-        [(r.x0, r.y0), (r.x1, r.y1)],
-        c.stroke_width(width),
-    ))
-    .map_err(de)
+pub(crate) fn stroke_rect<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: PxRect, c: RGBColor, width: u32) -> DResult<()> {
+    root.draw(&Rectangle::new([(r.x0, r.y0), (r.x1, r.y1)], c.stroke_width(width))).map_err(de)
 }
 
 /// Straight line segment.
@@ -155,20 +126,14 @@ pub(crate) fn line<DB: DrawingBackend>(
     c: RGBColor,
     width: u32,
 ) -> DResult<()> {
-    root.draw(&PathElement::new(vec![a, b], c.stroke_width(width)))
-        .map_err(de)
+    root.draw(&PathElement::new(vec![a, b], c.stroke_width(width))).map_err(de)
 }
 
 /// Clip segment p–q to `r` (Liang–Barsky). Returns the visible part.
 fn clip(p: (f64, f64), q: (f64, f64), r: &PxRect) -> Option<((f64, f64), (f64, f64))> {
     let (dx, dy) = (q.0 - p.0, q.1 - p.1);
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    let checks = [
-        (-dx, p.0 - r.x0 as f64),
-        (dx, r.x1 as f64 - p.0),
-        (-dy, p.1 - r.y0 as f64),
-        (dy, r.y1 as f64 - p.1),
-    ];
+    let checks = [(-dx, p.0 - r.x0 as f64), (dx, r.x1 as f64 - p.0), (-dy, p.1 - r.y0 as f64), (dy, r.y1 as f64 - p.1)];
     for (pp, qq) in checks {
         if pp == 0.0 {
             if qq < 0.0 {
@@ -186,10 +151,7 @@ fn clip(p: (f64, f64), q: (f64, f64), r: &PxRect) -> Option<((f64, f64), (f64, f
             }
         }
     }
-    Some((
-        (p.0 + t0 * dx, p.1 + t0 * dy),
-        (p.0 + t1 * dx, p.1 + t1 * dy),
-    ))
+    Some(((p.0 + t0 * dx, p.1 + t0 * dy), (p.0 + t1 * dx, p.1 + t1 * dy)))
 }
 
 /// Split pixel-space points (NaN = gap) into visible polylines clipped to `r`.
@@ -208,9 +170,7 @@ pub(crate) fn clip_polyline(pts: &[(f64, f64)], r: &PxRect) -> Vec<Vec<(f64, f64
         }
         match clip(p, q, r) {
             Some((a, b)) => {
-                let continues = cur
-                    .last()
-                    .is_some_and(|l| (l.0 - a.0).abs() < 1e-6 && (l.1 - a.1).abs() < 1e-6);
+                let continues = cur.last().is_some_and(|l| (l.0 - a.0).abs() < 1e-6 && (l.1 - a.1).abs() < 1e-6);
                 if !continues {
                     if cur.len() > 1 {
                         out.push(std::mem::take(&mut cur));
@@ -278,16 +238,9 @@ pub(crate) fn dash(pl: &[(i32, i32)], pattern: &[f64]) -> Vec<Vec<(i32, i32)>> {
     let mut cur: Vec<(f64, f64)> = Vec::new();
     let (mut k, mut left) = (0usize, pattern[0]);
     let mut on = true;
-    let to_i = |v: &Vec<(f64, f64)>| {
-        v.iter()
-            .map(|p| (p.0.round() as i32, p.1.round() as i32))
-            .collect::<Vec<_>>()
-    };
+    let to_i = |v: &Vec<(f64, f64)>| v.iter().map(|p| (p.0.round() as i32, p.1.round() as i32)).collect::<Vec<_>>();
     for w in pl.windows(2) {
-        let (mut a, b) = (
-            (w[0].0 as f64, w[0].1 as f64),
-            (w[1].0 as f64, w[1].1 as f64),
-        );
+        let (mut a, b) = ((w[0].0 as f64, w[0].1 as f64), (w[1].0 as f64, w[1].1 as f64));
         if on && cur.is_empty() {
             cur.push(a);
         }
@@ -335,14 +288,9 @@ pub(crate) fn stroke<DB: DrawingBackend>(
     if style == LineStyle::NoLine || pl.len() < 2 {
         return Ok(());
     }
-    let scale: Vec<f64> = style
-        .pattern()
-        .iter()
-        .map(|p| p * width.max(1) as f64 * 1.5)
-        .collect();
+    let scale: Vec<f64> = style.pattern().iter().map(|p| p * width.max(1) as f64 * 1.5).collect();
     for piece in dash(pl, &scale) {
-        root.draw(&PathElement::new(piece, color.stroke_width(width)))
-            .map_err(de)?;
+        root.draw(&PathElement::new(piece, color.stroke_width(width))).map_err(de)?;
     }
     Ok(())
 }
@@ -359,23 +307,9 @@ pub(crate) fn marker<DB: DrawingBackend>(
     let st = color.filled();
     match shape % 4 {
         0 => root.draw(&Circle::new(p, r, st)),
-        1 => root.draw(&Rectangle::new(
-            [(x - r + 1, y - r + 1), (x + r - 1, y + r - 1)],
-            st,
-        )),
-        2 => root.draw(&Polygon::new(
-            vec![(x, y - r - 1), (x + r + 1, y + r), (x - r - 1, y + r)],
-            st,
-        )),
-        _ => root.draw(&Polygon::new(
-            vec![
-                (x, y - r - 1),
-                (x + r + 1, y),
-                (x, y + r + 1),
-                (x - r - 1, y),
-            ],
-            st,
-        )),
+        1 => root.draw(&Rectangle::new([(x - r + 1, y - r + 1), (x + r - 1, y + r - 1)], st)),
+        2 => root.draw(&Polygon::new(vec![(x, y - r - 1), (x + r + 1, y + r), (x - r - 1, y + r)], st)),
+        _ => root.draw(&Polygon::new(vec![(x, y - r - 1), (x + r + 1, y), (x, y + r + 1), (x - r - 1, y)], st)),
     }
     .map_err(de)
 }
@@ -418,8 +352,7 @@ pub(crate) fn layout_axes<DB: DrawingBackend>(
     let (_, tickh) = text_size(root, "0", fonts.tick)?;
     let (_, labh) = text_size(root, "Ag", fonts.label)?;
     let top = outer.y0 + pad + if title.is_empty() { 4 } else { th + pad };
-    let bottom =
-        outer.y1 - pad - bottom_extra - tickh - 8 - if x_label.is_empty() { 0 } else { labh + 6 };
+    let bottom = outer.y1 - pad - bottom_extra - tickh - 8 - if x_label.is_empty() { 0 } else { labh + 6 };
     let yticks_max = (((bottom - top) / (tickh * 3).max(1)) as usize).clamp(2, 8);
     let yticks = ticks(ya, yticks_max);
     let mut tw = 0;
@@ -443,11 +376,7 @@ pub(crate) fn layout_axes<DB: DrawingBackend>(
         }
         n -= 1;
     };
-    Ok(AxesLayout {
-        plot,
-        xticks,
-        yticks,
-    })
+    Ok(AxesLayout { plot, xticks, yticks })
 }
 
 /// Draw grid lines, frame, ticks, tick labels, axis labels and the title.
@@ -483,107 +412,43 @@ pub(crate) fn draw_axes<DB: DrawingBackend>(
     for (v, l) in &lay.xticks {
         let x = px(xa, &p, *v).round() as i32;
         line(root, (x, p.y1), (x, p.y1 + 5), FRAME, 1)?;
-        text(
-            root,
-            l,
-            (x, p.y1 + 8),
-            fonts.tick,
-            &BLACK_TEXT,
-            HPos::Center,
-            VPos::Top,
-            false,
-        )?;
+        text(root, l, (x, p.y1 + 8), fonts.tick, &BLACK_TEXT, HPos::Center, VPos::Top, false)?;
     }
     for (v, l) in &lay.yticks {
         let y = py(ya, &p, *v).round() as i32;
         line(root, (p.x0 - 5, y), (p.x0, y), FRAME, 1)?;
-        text(
-            root,
-            l,
-            (p.x0 - 8, y),
-            fonts.tick,
-            &BLACK_TEXT,
-            HPos::Right,
-            VPos::Center,
-            false,
-        )?;
+        text(root, l, (p.x0 - 8, y), fonts.tick, &BLACK_TEXT, HPos::Right, VPos::Center, false)?;
     }
     let (_, tickh) = text_size(root, "0", fonts.tick)?;
     if !x_label.is_empty() {
         let y = p.y1 + 8 + tickh + 6;
-        text(
-            root,
-            x_label,
-            ((p.x0 + p.x1) / 2, y),
-            fonts.label,
-            &BLACK_TEXT,
-            HPos::Center,
-            VPos::Top,
-            false,
-        )?;
+        text(root, x_label, ((p.x0 + p.x1) / 2, y), fonts.label, &BLACK_TEXT, HPos::Center, VPos::Top, false)?;
     }
     if !y_label.is_empty() {
         let (_, labh) = text_size(root, "Ag", fonts.label)?;
         let x = outer.x0 + 8 + labh / 2;
-        text(
-            root,
-            y_label,
-            (x, (p.y0 + p.y1) / 2),
-            fonts.label,
-            &BLACK_TEXT,
-            HPos::Center,
-            VPos::Center,
-            true,
-        )?;
+        text(root, y_label, (x, (p.y0 + p.y1) / 2), fonts.label, &BLACK_TEXT, HPos::Center, VPos::Center, true)?;
     }
     if !title.is_empty() {
-        text(
-            root,
-            title,
-            ((p.x0 + p.x1) / 2, outer.y0 + 8),
-            fonts.title,
-            &BLACK_TEXT,
-            HPos::Center,
-            VPos::Top,
-            false,
-        )?;
+        text(root, title, ((p.x0 + p.x1) / 2, outer.y0 + 8), fonts.title, &BLACK_TEXT, HPos::Center, VPos::Top, false)?;
     }
     Ok(())
 }
 
 /// Multi-line small grey note at the bottom-left of `outer`; returns nothing.
-pub(crate) fn draw_note<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    outer: PxRect,
-    x: i32,
-    note: &str,
-    size: f64,
-) -> DResult<()> {
+pub(crate) fn draw_note<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, outer: PxRect, x: i32, note: &str, size: f64) -> DResult<()> {
     let lines: Vec<&str> = note.lines().collect();
     let (_, h) = text_size(root, "Ag", size)?;
     let mut y = outer.y1 - 6 - (lines.len() as i32) * (h + 2);
     for l in lines {
-        text(
-            root,
-            l,
-            (x, y),
-            size,
-            &GREY_TEXT,
-            HPos::Left,
-            VPos::Top,
-            false,
-        )?;
+        text(root, l, (x, y), size, &GREY_TEXT, HPos::Left, VPos::Top, false)?;
         y += h + 2;
     }
     Ok(())
 }
 
 /// Height a note needs.
-pub(crate) fn note_height<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    note: Option<&str>,
-    size: f64,
-) -> DResult<i32> {
+pub(crate) fn note_height<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, note: Option<&str>, size: f64) -> DResult<i32> {
     match note {
         Some(n) if !n.trim().is_empty() => {
             let (_, h) = text_size(root, "Ag", size)?;
@@ -632,11 +497,7 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
     let mut best = (i64::MAX, 0usize);
     for (i, c) in candidates.iter().enumerate() {
         let grown = PxRect::new(c.x0 - 4, c.y0 - 4, c.x1 + 4, c.y1 + 4);
-        let mut score: i64 = obstacles
-            .iter()
-            .filter(|p| grown.contains(p.0 as f64, p.1 as f64))
-            .count() as i64
-            * 10;
+        let mut score: i64 = obstacles.iter().filter(|p| grown.contains(p.0 as f64, p.1 as f64)).count() as i64 * 10;
         score += avoid.iter().map(|a| a.overlap(&grown)).sum::<i64>();
         if score < best.0 {
             best = (score, i);
@@ -654,37 +515,14 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
         if let Some(shape) = e.marker {
             marker(root, ((sx0 + sx1) / 2, cy), shape, 3, e.color)?;
         }
-        text(
-            root,
-            &e.label,
-            (sx1 + 8, cy),
-            size,
-            &BLACK_TEXT,
-            HPos::Left,
-            VPos::Center,
-            false,
-        )?;
+        text(root, &e.label, (sx1 + 8, cy), size, &BLACK_TEXT, HPos::Left, VPos::Center, false)?;
     }
     Ok(())
 }
 
 /// "no data" placeholder in the middle of `plot`.
-pub(crate) fn no_data<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    plot: PxRect,
-    size: f64,
-    msg: &str,
-) -> DResult<()> {
-    text(
-        root,
-        msg,
-        ((plot.x0 + plot.x1) / 2, (plot.y0 + plot.y1) / 2),
-        size,
-        &GREY_TEXT,
-        HPos::Center,
-        VPos::Center,
-        false,
-    )
+pub(crate) fn no_data<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, plot: PxRect, size: f64, msg: &str) -> DResult<()> {
+    text(root, msg, ((plot.x0 + plot.x1) / 2, (plot.y0 + plot.y1) / 2), size, &GREY_TEXT, HPos::Center, VPos::Center, false)
 }
 
 #[cfg(test)]
@@ -694,13 +532,7 @@ mod tests {
     #[test]
     fn clipping_and_gaps() {
         let r = PxRect::new(0, 0, 10, 10);
-        let pts = [
-            (-5.0, 5.0),
-            (5.0, 5.0),
-            (f64::NAN, 1.0),
-            (5.0, 5.0),
-            (15.0, 5.0),
-        ];
+        let pts = [(-5.0, 5.0), (5.0, 5.0), (f64::NAN, 1.0), (5.0, 5.0), (15.0, 5.0)];
         let out = clip_polyline(&pts, &r);
         assert_eq!(out.len(), 2);
         assert_eq!(out[0], vec![(0.0, 5.0), (5.0, 5.0)]);
@@ -719,9 +551,7 @@ mod tests {
 
     #[test]
     fn decimation_keeps_extremes() {
-        let pl: Vec<(f64, f64)> = (0..1000)
-            .map(|i| (i as f64 / 100.0, (i % 7) as f64))
-            .collect();
+        let pl: Vec<(f64, f64)> = (0..1000).map(|i| (i as f64 / 100.0, (i % 7) as f64)).collect();
         let d = decimate(&pl);
         assert!(d.len() <= 4 * 11);
         assert!(d.iter().any(|p| p.1 == 6) && d.iter().any(|p| p.1 == 0));

@@ -33,7 +33,9 @@ pub fn write_sweep_figures(dir: &Path, rows: &[SweepRow]) -> Result<Vec<PathBuf>
             let mut p = LinePlot::new(title, "pinion torque T_p (N·m)", y);
             for d in &designs {
                 let sel: Vec<&SweepRow> = rows.iter().filter(|r| r.design == *d && (r.speed_rpm - speed).abs() < 1e-9).collect();
-                p = p.with_series(Series::line(*d, sel.iter().map(|r| r.torque_nm).collect(), sel.iter().map(|r| f(r)).collect()).with_markers());
+                p = p.with_series(
+                    Series::line(*d, sel.iter().map(|r| r.torque_nm).collect(), sel.iter().map(|r| f(r)).collect()).with_markers(),
+                );
             }
             g = g.with_panel(p);
         }

@@ -31,26 +31,12 @@ pub struct Series {
 impl Series {
     /// A solid line.
     pub fn line(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Series {
-        Series {
-            label: label.into(),
-            x,
-            y,
-            style: LineStyle::Solid,
-            markers: false,
-            color: None,
-        }
+        Series { label: label.into(), x, y, style: LineStyle::Solid, markers: false, color: None }
     }
 
     /// Markers only, no connecting line (e.g. measured points).
     pub fn scatter(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Series {
-        Series {
-            label: label.into(),
-            x,
-            y,
-            style: LineStyle::NoLine,
-            markers: true,
-            color: None,
-        }
+        Series { label: label.into(), x, y, style: LineStyle::NoLine, markers: true, color: None }
     }
 
     /// Use a dashed line.
@@ -115,17 +101,8 @@ pub struct LinePlot {
 
 impl LinePlot {
     /// An empty plot with title and axis labels.
-    pub fn new(
-        title: impl Into<String>,
-        x_label: impl Into<String>,
-        y_label: impl Into<String>,
-    ) -> LinePlot {
-        LinePlot {
-            title: title.into(),
-            x_label: x_label.into(),
-            y_label: y_label.into(),
-            ..Default::default()
-        }
+    pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>) -> LinePlot {
+        LinePlot { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), ..Default::default() }
     }
 
     /// Add a series.
@@ -179,11 +156,7 @@ pub struct Grid {
 impl Grid {
     /// A grid with `cols` columns.
     pub fn new(title: impl Into<String>, cols: usize) -> Grid {
-        Grid {
-            title: title.into(),
-            cols,
-            panels: Vec::new(),
-        }
+        Grid { title: title.into(), cols, panels: Vec::new() }
     }
 
     /// Add a panel.
@@ -209,11 +182,7 @@ fn cleaned(s: &Series, log_y: bool) -> Vec<(f64, f64)> {
 }
 
 /// Draw a line plot inside `outer` of `root`.
-pub(crate) fn draw_line_plot<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    outer: PxRect,
-    p: &LinePlot,
-) -> DResult<()> {
+pub(crate) fn draw_line_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, outer: PxRect, p: &LinePlot) -> DResult<()> {
     let fonts = Fonts::for_size(outer.w(), outer.h());
     let data: Vec<Vec<(f64, f64)>> = p.series.iter().map(|s| cleaned(s, p.log_y)).collect();
     let finite = || data.iter().flatten().filter(|q| q.0.is_finite());
@@ -228,13 +197,9 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(
     };
     let note = p.note.as_deref();
     let nh = note_height(root, note, fonts.note)?;
-    let lay = layout_axes(
-        root, outer, &fonts, &p.title, &p.x_label, &p.y_label, &xa, &ya, nh, 0,
-    )?;
+    let lay = layout_axes(root, outer, &fonts, &p.title, &p.x_label, &p.y_label, &xa, &ya, nh, 0)?;
     let plot = lay.plot;
-    draw_axes(
-        root, outer, &lay, &fonts, &p.title, &p.x_label, &p.y_label, &xa, &ya, true,
-    )?;
+    draw_axes(root, outer, &lay, &fonts, &p.title, &p.x_label, &p.y_label, &xa, &ya, true)?;
 
     // Vertical markers (behind the data).
     let mut avoid = Vec::new();
@@ -244,38 +209,19 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(
             continue;
         }
         let xp = px(&xa, &plot, *x).round() as i32;
-        stroke(
-            root,
-            &[(xp, plot.y0), (xp, plot.y1)],
-            LineStyle::Dashed,
-            RGBColor(0x66, 0x66, 0x66),
-            1,
-        )?;
+        stroke(root, &[(xp, plot.y0), (xp, plot.y1)], LineStyle::Dashed, RGBColor(0x66, 0x66, 0x66), 1)?;
         if !label.is_empty() {
             let (tw, _) = text_size(root, label, fonts.legend)?;
             let y = plot.y0 + 4 + (i as i32 % 3) * (lh + 3);
             let right_side = xp + 4 + tw < plot.x1 - 2;
-            let (tx, h) = if right_side {
-                (xp + 4, HPos::Left)
-            } else {
-                (xp - 4, HPos::Right)
-            };
+            let (tx, h) = if right_side { (xp + 4, HPos::Left) } else { (xp - 4, HPos::Right) };
             let r = if right_side {
                 PxRect::new(tx - 1, y - 1, tx + tw + 1, y + lh + 1)
             } else {
                 PxRect::new(tx - tw - 1, y - 1, tx + 1, y + lh + 1)
             };
             fill_rect(root, r, RGBColor(255, 255, 255).mix(0.8))?;
-            text(
-                root,
-                label,
-                (tx, y),
-                fonts.legend,
-                &GREY_TEXT,
-                h,
-                VPos::Top,
-                false,
-            )?;
+            text(root, label, (tx, y), fonts.legend, &GREY_TEXT, h, VPos::Top, false)?;
             avoid.push(r);
         }
     }
@@ -288,16 +234,8 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(
     for (i, (s, pts)) in p.series.iter().zip(&data).enumerate() {
         let ci = s.color.unwrap_or(i);
         let color = rgb(palette_color(ci));
-        let pix: Vec<(f64, f64)> = pts
-            .iter()
-            .map(|&(x, y)| {
-                if x.is_finite() {
-                    (px(&xa, &plot, x), py(&ya, &plot, y))
-                } else {
-                    (f64::NAN, f64::NAN)
-                }
-            })
-            .collect();
+        let pix: Vec<(f64, f64)> =
+            pts.iter().map(|&(x, y)| if x.is_finite() { (px(&xa, &plot, x), py(&ya, &plot, y)) } else { (f64::NAN, f64::NAN) }).collect();
         if s.style != LineStyle::NoLine {
             for pl in clip_polyline(&pix, &plot) {
                 let d = decimate(&pl);
@@ -316,11 +254,8 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(
                 }
             }
         }
-        let visible: Vec<(i32, i32)> = pix
-            .iter()
-            .filter(|q| q.0.is_finite() && plot.contains(q.0, q.1))
-            .map(|q| (q.0.round() as i32, q.1.round() as i32))
-            .collect();
+        let visible: Vec<(i32, i32)> =
+            pix.iter().filter(|q| q.0.is_finite() && plot.contains(q.0, q.1)).map(|q| (q.0.round() as i32, q.1.round() as i32)).collect();
         any |= !visible.is_empty();
         if s.markers {
             let max_markers = (plot.w() / 9).max(1) as usize;
@@ -331,20 +266,11 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(
             obstacles.extend(visible.iter().step_by(stride));
         }
         if !s.label.is_empty() {
-            entries.push(LegendEntry {
-                label: s.label.clone(),
-                color,
-                style: s.style,
-                marker: s.markers.then_some(ci),
-            });
+            entries.push(LegendEntry { label: s.label.clone(), color, style: s.style, marker: s.markers.then_some(ci) });
         }
     }
     if !any {
-        let msg = if data.iter().flatten().any(|q| q.0.is_finite()) {
-            "no data in range"
-        } else {
-            "no data"
-        };
+        let msg = if data.iter().flatten().any(|q| q.0.is_finite()) { "no data in range" } else { "no data" };
         no_data(root, plot, fonts.label, msg)?;
     }
     draw_legend(root, plot, &entries, fonts.legend, &obstacles, &avoid)?;
@@ -355,52 +281,24 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(
 }
 
 /// Draw a grid of panels filling `outer`.
-pub(crate) fn draw_grid<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    outer: PxRect,
-    g: &Grid,
-) -> DResult<()> {
+pub(crate) fn draw_grid<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, outer: PxRect, g: &Grid) -> DResult<()> {
     let mut top = outer.y0;
     if !g.title.is_empty() {
         let size = Fonts::for_size(outer.w(), outer.h()).title + 2.0;
         let (_, th) = text_size(root, "Ag", size)?;
-        text(
-            root,
-            &g.title,
-            ((outer.x0 + outer.x1) / 2, outer.y0 + 10),
-            size,
-            &BLACK_TEXT,
-            HPos::Center,
-            VPos::Top,
-            false,
-        )?;
+        text(root, &g.title, ((outer.x0 + outer.x1) / 2, outer.y0 + 10), size, &BLACK_TEXT, HPos::Center, VPos::Top, false)?;
         top += th + 14;
     }
     let n = g.panels.len();
     if n == 0 {
-        return no_data(
-            root,
-            PxRect::new(outer.x0, top, outer.x1, outer.y1),
-            16.0,
-            "no panels",
-        );
+        return no_data(root, PxRect::new(outer.x0, top, outer.x1, outer.y1), 16.0, "no panels");
     }
-    let cols = if g.cols == 0 {
-        (n as f64).sqrt().ceil() as usize
-    } else {
-        g.cols.min(n)
-    }
-    .max(1);
+    let cols = if g.cols == 0 { (n as f64).sqrt().ceil() as usize } else { g.cols.min(n) }.max(1);
     let rows = n.div_ceil(cols);
     let (w, h) = (outer.w() / cols as i32, (outer.y1 - top) / rows as i32);
     for (i, panel) in g.panels.iter().enumerate() {
         let (r, c) = ((i / cols) as i32, (i % cols) as i32);
-        let cell = PxRect::new(
-            outer.x0 + c * w,
-            top + r * h,
-            outer.x0 + (c + 1) * w,
-            top + (r + 1) * h,
-        );
+        let cell = PxRect::new(outer.x0 + c * w, top + r * h, outer.x0 + (c + 1) * w, top + (r + 1) * h);
         draw_line_plot(root, cell, panel)?;
     }
     Ok(())

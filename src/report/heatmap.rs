@@ -67,57 +67,28 @@ impl HeatMap {
 
     /// Check the shape and coordinates; `path` is used for error context.
     pub fn validate(&self, path: &Path) -> Result<(), ReportError> {
-        let err = |m: String| {
-            Err(ReportError::InvalidInput {
-                path: path.to_path_buf(),
-                message: m,
-            })
-        };
+        let err = |m: String| Err(ReportError::InvalidInput { path: path.to_path_buf(), message: m });
         if self.x.is_empty() || self.y.is_empty() {
             if self.z.iter().all(|r| r.is_empty()) {
                 return Ok(()); // empty map: "no data" plot
             }
-            return err(format!(
-                "heat map '{}': z has data but x or y is empty",
-                self.title
-            ));
+            return err(format!("heat map '{}': z has data but x or y is empty", self.title));
         }
         for (name, v) in [("x", &self.x), ("y", &self.y)] {
             if !v.iter().all(|a| usable(*a)) {
-                return err(format!(
-                    "heat map '{}': {name} contains non-finite values",
-                    self.title
-                ));
+                return err(format!("heat map '{}': {name} contains non-finite values", self.title));
             }
             let inc = v.windows(2).all(|w| w[1] > w[0]);
             let dec = v.windows(2).all(|w| w[1] < w[0]);
             if !(inc || dec) {
-                return err(format!(
-                    "heat map '{}': {name} must be strictly monotonic",
-                    self.title
-                ));
+                return err(format!("heat map '{}': {name} must be strictly monotonic", self.title));
             }
         }
         if self.z.len() != self.y.len() {
-            return err(format!(
-                "heat map '{}': z has {} rows, y has {} values",
-                self.title,
-                self.z.len(),
-                self.y.len()
-            ));
+            return err(format!("heat map '{}': z has {} rows, y has {} values", self.title, self.z.len(), self.y.len()));
         }
-        if let Some((iy, r)) = self
-            .z
-            .iter()
-            .enumerate()
-            .find(|(_, r)| r.len() != self.x.len())
-        {
-            return err(format!(
-                "heat map '{}': z[{iy}] has {} values, x has {}",
-                self.title,
-                r.len(),
-                self.x.len()
-            ));
+        if let Some((iy, r)) = self.z.iter().enumerate().find(|(_, r)| r.len() != self.x.len()) {
+            return err(format!("heat map '{}': z[{iy}] has {} values, x has {}", self.title, r.len(), self.x.len()));
         }
         Ok(())
     }
@@ -146,11 +117,7 @@ fn edges(c: &[f64]) -> Vec<f64> {
 const MISSING: RGBColor = RGBColor(0xd9, 0xd9, 0xd9);
 
 /// Draw a (validated) heat map inside `outer`.
-pub(crate) fn draw_heatmap<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    outer: PxRect,
-    m: &HeatMap,
-) -> DResult<()> {
+pub(crate) fn draw_heatmap<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, outer: PxRect, m: &HeatMap) -> DResult<()> {
     let fonts = Fonts::for_size(outer.w(), outer.h());
     let (ex, ey) = (edges(&m.x), edges(&m.y));
     let xa = linear_axis(ex.iter().copied(), 0.0, None);
@@ -168,27 +135,8 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
     }
     let (_, labh) = text_size(root, "Ag", fonts.label)?;
     let bar_w = 18;
-    let right_extra = 24
-        + bar_w
-        + 8
-        + ztw
-        + if m.colorbar_label.is_empty() {
-            0
-        } else {
-            10 + labh
-        };
-    let lay = layout_axes(
-        root,
-        outer,
-        &fonts,
-        &m.title,
-        &m.x_label,
-        &m.y_label,
-        &xa,
-        &ya,
-        0,
-        right_extra,
-    )?;
+    let right_extra = 24 + bar_w + 8 + ztw + if m.colorbar_label.is_empty() { 0 } else { 10 + labh };
+    let lay = layout_axes(root, outer, &fonts, &m.title, &m.x_label, &m.y_label, &xa, &ya, 0, right_extra)?;
     let plot = lay.plot;
 
     // Cells.
@@ -197,17 +145,8 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         let (ya0, ya1) = (py(&ya, &plot, ey[iy]), py(&ya, &plot, ey[iy + 1]));
         for (ix, &v) in row.iter().enumerate().take(nx) {
             let (xa0, xa1) = (px(&xa, &plot, ex[ix]), px(&xa, &plot, ex[ix + 1]));
-            let r = PxRect::new(
-                xa0.round() as i32,
-                ya0.round() as i32,
-                xa1.round() as i32,
-                ya1.round() as i32,
-            );
-            let c = if usable(v) {
-                colormap(za.frac(v))
-            } else {
-                MISSING
-            };
+            let r = PxRect::new(xa0.round() as i32, ya0.round() as i32, xa1.round() as i32, ya1.round() as i32);
+            let c = if usable(v) { colormap(za.frac(v)) } else { MISSING };
             fill_rect(root, r, c.to_rgba())?;
         }
     }
@@ -215,9 +154,7 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         no_data(root, plot, fonts.label, "no data")?;
     }
     // Axes on top of the cells (no grid lines over the colours).
-    draw_axes(
-        root, outer, &lay, &fonts, &m.title, &m.x_label, &m.y_label, &xa, &ya, false,
-    )?;
+    draw_axes(root, outer, &lay, &fonts, &m.title, &m.x_label, &m.y_label, &xa, &ya, false)?;
 
     // Markers.
     let (_, lh) = text_size(root, "Ag", fonts.legend)?;
@@ -225,13 +162,9 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         if !(xa.contains(*x) && ya.contains(*y)) {
             continue;
         }
-        let p = (
-            px(&xa, &plot, *x).round() as i32,
-            py(&ya, &plot, *y).round() as i32,
-        );
+        let p = (px(&xa, &plot, *x).round() as i32, py(&ya, &plot, *y).round() as i32);
         root.draw(&Circle::new(p, 6, WHITE.filled())).map_err(de)?;
-        root.draw(&Circle::new(p, 6, BLACK.stroke_width(2)))
-            .map_err(de)?;
+        root.draw(&Circle::new(p, 6, BLACK.stroke_width(2))).map_err(de)?;
         root.draw(&Circle::new(p, 2, BLACK.filled())).map_err(de)?;
         if !label.is_empty() {
             let (tw, _) = text_size(root, label, fonts.legend)?;
@@ -242,16 +175,7 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
             let r = PxRect::new(tx - 3, ty - 2, tx + tw + 3, ty + lh + 2);
             fill_rect(root, r, WHITE.mix(0.85))?;
             stroke_rect(root, r, RGBColor(0x99, 0x99, 0x99), 1)?;
-            text(
-                root,
-                label,
-                (tx, ty),
-                fonts.legend,
-                &BLACK_TEXT,
-                HPos::Left,
-                VPos::Top,
-                false,
-            )?;
+            text(root, label, (tx, ty), fonts.legend, &BLACK_TEXT, HPos::Left, VPos::Top, false)?;
         }
     }
 
@@ -263,60 +187,25 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         let y1 = bar.y1 - (bar.h() * k) / steps;
         let y0 = bar.y1 - (bar.h() * (k + 1)) / steps;
         let t = (k as f64 + 0.5) / steps as f64;
-        fill_rect(
-            root,
-            PxRect::new(bar.x0, y0, bar.x1, y1),
-            colormap(t).to_rgba(),
-        )?;
+        fill_rect(root, PxRect::new(bar.x0, y0, bar.x1, y1), colormap(t).to_rgba())?;
     }
     stroke_rect(root, bar, FRAME, 1)?;
-    let zaxis = Axis {
-        lo: za.lo,
-        hi: za.hi,
-        log: false,
-    };
+    let zaxis = Axis { lo: za.lo, hi: za.hi, log: false };
     for (v, l) in &ztk {
         let y = py(&zaxis, &bar, *v).round() as i32;
         line(root, (bar.x1, y), (bar.x1 + 4, y), FRAME, 1)?;
-        text(
-            root,
-            l,
-            (bar.x1 + 7, y),
-            fonts.tick,
-            &BLACK_TEXT,
-            HPos::Left,
-            VPos::Center,
-            false,
-        )?;
+        text(root, l, (bar.x1 + 7, y), fonts.tick, &BLACK_TEXT, HPos::Left, VPos::Center, false)?;
     }
     if !m.colorbar_label.is_empty() {
         let x = bar.x1 + 8 + ztw + 8 + labh / 2;
-        text(
-            root,
-            &m.colorbar_label,
-            (x, (bar.y0 + bar.y1) / 2),
-            fonts.label,
-            &BLACK_TEXT,
-            HPos::Center,
-            VPos::Center,
-            true,
-        )?;
+        text(root, &m.colorbar_label, (x, (bar.y0 + bar.y1) / 2), fonts.label, &BLACK_TEXT, HPos::Center, VPos::Center, true)?;
     }
     if has_missing {
         let y = plot.y1 + 10;
         let sw = PxRect::new(bar.x0, y, bar.x1, y + 12);
         fill_rect(root, sw, MISSING.to_rgba())?;
         stroke_rect(root, sw, FRAME, 1)?;
-        text(
-            root,
-            "no data",
-            (bar.x1 + 6, y + 6),
-            fonts.note,
-            &GREY_TEXT,
-            HPos::Left,
-            VPos::Center,
-            false,
-        )?;
+        text(root, "no data", (bar.x1 + 6, y + 6), fonts.note, &GREY_TEXT, HPos::Left, VPos::Center, false)?;
     }
     Ok(())
 }

@@ -16,11 +16,11 @@
 
 mod atomic;
 mod draw;
+pub mod dynamic;
 mod figure;
 mod heatmap;
 mod page;
 mod style;
-pub mod dynamic;
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -140,10 +140,7 @@ fn check(fig: &Figure, size: (u32, u32), path: &Path) -> Result<(), ReportError>
     Ok(())
 }
 
-fn draw_figure<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    fig: &Figure,
-) -> Result<(), String> {
+fn draw_figure<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), String> {
     root.fill(&WHITE).map_err(draw::de)?;
     let (w, h) = root.dim_in_pixel();
     let outer = draw::PxRect::new(0, 0, w as i32, h as i32);
@@ -159,43 +156,27 @@ fn draw_figure<DB: DrawingBackend>(
 pub fn render_svg(fig: &Figure, size: (u32, u32)) -> Result<String, ReportError> {
     let ctx = Path::new("<svg>");
     check(fig, size, ctx)?;
-    ensure_font().map_err(|message| ReportError::Render {
-        path: ctx.into(),
-        message,
-    })?;
+    ensure_font().map_err(|message| ReportError::Render { path: ctx.into(), message })?;
     let mut buf = String::new();
     {
         let root = SVGBackend::with_string(&mut buf, size).into_drawing_area();
-        draw_figure(&root, fig).map_err(|message| ReportError::Render {
-            path: ctx.into(),
-            message,
-        })?;
+        draw_figure(&root, fig).map_err(|message| ReportError::Render { path: ctx.into(), message })?;
     }
     Ok(buf)
 }
 
 /// Write `fig` as `stem.svg` and `stem.png` (both atomically) and return the
 /// two paths, SVG first. The parent directory must exist.
-pub fn save_figure(
-    fig: &Figure,
-    stem: &Path,
-    size: (u32, u32),
-) -> Result<Vec<PathBuf>, ReportError> {
+pub fn save_figure(fig: &Figure, stem: &Path, size: (u32, u32)) -> Result<Vec<PathBuf>, ReportError> {
     let svg_path = with_ext(stem, "svg");
     let png_path = with_ext(stem, "png");
     check(fig, size, &svg_path)?;
-    ensure_font().map_err(|message| ReportError::Render {
-        path: svg_path.clone(),
-        message,
-    })?;
+    ensure_font().map_err(|message| ReportError::Render { path: svg_path.clone(), message })?;
 
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw_figure(&root, fig).map_err(|message| ReportError::Render {
-            path: svg_path.clone(),
-            message,
-        })?;
+        draw_figure(&root, fig).map_err(|message| ReportError::Render { path: svg_path.clone(), message })?;
     }
     write_atomic(&svg_path, svg.as_bytes())?;
 
@@ -208,16 +189,10 @@ pub fn save_figure(
     };
     if let Err(message) = drawn {
         let _ = std::fs::remove_file(&tmp);
-        return Err(ReportError::Render {
-            path: png_path,
-            message,
-        });
+        return Err(ReportError::Render { path: png_path, message });
     }
     if !tmp.exists() {
-        return Err(ReportError::Render {
-            path: png_path,
-            message: "PNG encoder produced no file".into(),
-        });
+        return Err(ReportError::Render { path: png_path, message: "PNG encoder produced no file".into() });
     }
     atomic::finish_atomic(&tmp, &png_path)?;
     Ok(vec![svg_path, png_path])

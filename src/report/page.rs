@@ -46,10 +46,7 @@ pub struct Page {
 impl Page {
     /// An empty page.
     pub fn new(title: impl Into<String>) -> Page {
-        Page {
-            title: title.into(),
-            blocks: Vec::new(),
-        }
+        Page { title: title.into(), blocks: Vec::new() }
     }
 
     /// Append any block.
@@ -60,8 +57,7 @@ impl Page {
 
     /// Append a heading (level 1–6).
     pub fn heading(mut self, level: u8, text: impl Into<String>) -> Page {
-        self.blocks
-            .push(Block::Heading(level.clamp(1, 6), text.into()));
+        self.blocks.push(Block::Heading(level.clamp(1, 6), text.into()));
         self
     }
 
@@ -79,10 +75,7 @@ impl Page {
 
     /// Append a figure referring to `stem_name.png` / `stem_name.svg` in the page folder.
     pub fn figure(mut self, stem_name: &str, caption: &str) -> Page {
-        self.blocks.push(Block::Figure {
-            stem: stem_name.to_string(),
-            caption: caption.to_string(),
-        });
+        self.blocks.push(Block::Figure { stem: stem_name.to_string(), caption: caption.to_string() });
         self
     }
 
@@ -99,12 +92,7 @@ impl Page {
         for b in &self.blocks {
             match b {
                 Block::Heading(l, t) => {
-                    let _ = writeln!(
-                        s,
-                        "{} {}\n",
-                        "#".repeat((*l).clamp(1, 6) as usize),
-                        md_inline(t)
-                    );
+                    let _ = writeln!(s, "{} {}\n", "#".repeat((*l).clamp(1, 6) as usize), md_inline(t));
                 }
                 Block::Paragraph(t) => {
                     let _ = writeln!(s, "{}\n", t.trim_end());
@@ -179,21 +167,13 @@ impl Page {
                     }
                     s.push_str("<div class=\"table\"><table>\n<thead><tr>");
                     for i in 0..n {
-                        let _ = write!(
-                            s,
-                            "<th>{}</th>",
-                            esc(headers.get(i).map(String::as_str).unwrap_or(""))
-                        );
+                        let _ = write!(s, "<th>{}</th>", esc(headers.get(i).map(String::as_str).unwrap_or("")));
                     }
                     s.push_str("</tr></thead>\n<tbody>\n");
                     for r in rows {
                         s.push_str("<tr>");
                         for i in 0..n {
-                            let _ = write!(
-                                s,
-                                "<td>{}</td>",
-                                esc(r.get(i).map(String::as_str).unwrap_or(""))
-                            );
+                            let _ = write!(s, "<td>{}</td>", esc(r.get(i).map(String::as_str).unwrap_or("")));
                         }
                         s.push_str("</tr>\n");
                     }
@@ -201,18 +181,10 @@ impl Page {
                 }
                 Block::Figure { stem, caption } => {
                     let body = inline_figure(dir, stem, caption)?;
-                    let _ = writeln!(
-                        s,
-                        "<figure>\n{body}\n<figcaption>{}</figcaption>\n</figure>",
-                        esc(caption)
-                    );
+                    let _ = writeln!(s, "<figure>\n{body}\n<figcaption>{}</figcaption>\n</figure>", esc(caption));
                 }
                 Block::Code(t) => {
-                    let _ = writeln!(
-                        s,
-                        "<pre><code>{}</code></pre>",
-                        esc(t.trim_end_matches('\n'))
-                    );
+                    let _ = writeln!(s, "<pre><code>{}</code></pre>", esc(t.trim_end_matches('\n')));
                 }
             }
         }
@@ -243,11 +215,7 @@ figcaption{color:#555;font-size:.92em;margin-top:.4em}\n\
 pre{background:#f3f3f3;border:1px solid #ddd;padding:10px;overflow-x:auto;font-size:.88em}\n";
 
 fn table_cols(headers: &[String], rows: &[Vec<String>]) -> usize {
-    rows.iter()
-        .map(Vec::len)
-        .chain(std::iter::once(headers.len()))
-        .max()
-        .unwrap_or(0)
+    rows.iter().map(Vec::len).chain(std::iter::once(headers.len())).max().unwrap_or(0)
 }
 
 /// Escape text for HTML element content and attribute values.
@@ -273,9 +241,7 @@ fn md_inline(t: &str) -> String {
 
 /// Markdown table cell: pipes escaped, newlines as `<br>`.
 fn md_cell(t: &str) -> String {
-    t.replace('|', "\\|")
-        .replace("\r\n", "<br>")
-        .replace('\n', "<br>")
+    t.replace('|', "\\|").replace("\r\n", "<br>").replace('\n', "<br>")
 }
 
 /// The SVG (or PNG data URI) for a figure stem in `dir`.
@@ -292,23 +258,13 @@ fn inline_figure(dir: &Path, stem: &str, caption: &str) -> Result<String, Report
     match std::fs::read_to_string(&svg) {
         Ok(text) => return Ok(strip_xml_prolog(&text).to_string()),
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-            return Err(ReportError::Io {
-                path: svg,
-                source: e,
-            });
+            return Err(ReportError::Io { path: svg, source: e });
         }
         Err(_) => {}
     }
     let png = dir.join(format!("{stem}.png"));
-    let bytes = std::fs::read(&png).map_err(|source| ReportError::Io {
-        path: png.clone(),
-        source,
-    })?;
-    Ok(format!(
-        "<img alt=\"{}\" src=\"data:image/png;base64,{}\">",
-        esc(caption),
-        base64(&bytes)
-    ))
+    let bytes = std::fs::read(&png).map_err(|source| ReportError::Io { path: png.clone(), source })?;
+    Ok(format!("<img alt=\"{}\" src=\"data:image/png;base64,{}\">", esc(caption), base64(&bytes)))
 }
 
 /// Drop a leading BOM, `<?xml …?>` declaration and `<!DOCTYPE …>`.
@@ -334,16 +290,8 @@ fn base64(bytes: &[u8]) -> String {
         let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
         o.push(A[(n >> 18) as usize & 63] as char);
         o.push(A[(n >> 12) as usize & 63] as char);
-        o.push(if ch.len() > 1 {
-            A[(n >> 6) as usize & 63] as char
-        } else {
-            '='
-        });
-        o.push(if ch.len() > 2 {
-            A[n as usize & 63] as char
-        } else {
-            '='
-        });
+        o.push(if ch.len() > 1 { A[(n >> 6) as usize & 63] as char } else { '=' });
+        o.push(if ch.len() > 2 { A[n as usize & 63] as char } else { '=' });
     }
     o
 }
@@ -358,10 +306,7 @@ mod tests {
         assert_eq!(base64(b"Ma"), "TWE=");
         assert_eq!(base64(b"M"), "TQ==");
         assert_eq!(esc("<a & \"b\">"), "&lt;a &amp; &quot;b&quot;&gt;");
-        assert_eq!(
-            strip_xml_prolog("<?xml version=\"1.0\"?>\n<svg/>"),
-            "<svg/>"
-        );
+        assert_eq!(strip_xml_prolog("<?xml version=\"1.0\"?>\n<svg/>"), "<svg/>");
         assert_eq!(md_cell("a|b\nc"), "a\\|b<br>c");
     }
 }

@@ -70,20 +70,12 @@ const VIRIDIS: [(u8, u8, u8); 11] = [
 
 /// Perceptually uniform colour for `t` in [0, 1] (clamped; NaN gives the low end).
 pub(crate) fn colormap(t: f64) -> RGBColor {
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
     let pos = t * (VIRIDIS.len() - 1) as f64;
     let i = (pos.floor() as usize).min(VIRIDIS.len() - 2);
     let f = pos - i as f64;
     let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
-    let lerp = |p: u8, q: u8| {
-        (p as f64 + (q as f64 - p as f64) * f)
-            .round()
-            .clamp(0.0, 255.0) as u8
-    };
+    let lerp = |p: u8, q: u8| (p as f64 + (q as f64 - p as f64) * f).round().clamp(0.0, 255.0) as u8;
     RGBColor(lerp(a.0, b.0), lerp(a.1, b.1), lerp(a.2, b.2))
 }
 
@@ -134,22 +126,14 @@ fn widen_linear(lo: f64, hi: f64) -> (f64, f64) {
     if hi - lo > min_span && hi - lo > f64::MIN_POSITIVE * 1e6 {
         return (lo, hi);
     }
-    let half = if mid != 0.0 {
-        (mid.abs() * 0.1).max(1e-300)
-    } else {
-        1.0
-    };
+    let half = if mid != 0.0 { (mid.abs() * 0.1).max(1e-300) } else { 1.0 };
     (mid - half, mid + half)
 }
 
 /// Linear axis from data values (non-finite skipped), with a relative `margin`.
 ///
 /// `fixed` (if valid: finite and lo != hi, swapped if reversed) wins over the data.
-pub(crate) fn linear_axis(
-    values: impl Iterator<Item = f64>,
-    margin: f64,
-    fixed: Option<(f64, f64)>,
-) -> Axis {
+pub(crate) fn linear_axis(values: impl Iterator<Item = f64>, margin: f64, fixed: Option<(f64, f64)>) -> Axis {
     if let Some((a, b)) = fixed {
         if usable(a) && usable(b) && a != b {
             let (lo, hi) = widen_linear(a.min(b), a.max(b));
@@ -162,35 +146,19 @@ pub(crate) fn linear_axis(
         hi = hi.max(v);
     }
     if lo > hi {
-        return Axis {
-            lo: 0.0,
-            hi: 1.0,
-            log: false,
-        };
+        return Axis { lo: 0.0, hi: 1.0, log: false };
     }
     let (lo, hi) = widen_linear(lo, hi);
     let m = (hi - lo) * margin;
-    Axis {
-        lo: lo - m,
-        hi: hi + m,
-        log: false,
-    }
+    Axis { lo: lo - m, hi: hi + m, log: false }
 }
 
 /// Logarithmic axis from data values (non-positive and non-finite skipped).
-pub(crate) fn log_axis(
-    values: impl Iterator<Item = f64>,
-    margin: f64,
-    fixed: Option<(f64, f64)>,
-) -> Axis {
+pub(crate) fn log_axis(values: impl Iterator<Item = f64>, margin: f64, fixed: Option<(f64, f64)>) -> Axis {
     let ok = |v: f64| (1e-300..=MAX_ABS).contains(&v);
     if let Some((a, b)) = fixed {
         if ok(a) && ok(b) && a != b {
-            return Axis {
-                lo: a.min(b),
-                hi: a.max(b),
-                log: true,
-            };
+            return Axis { lo: a.min(b), hi: a.max(b), log: true };
         }
     }
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -199,22 +167,14 @@ pub(crate) fn log_axis(
         hi = hi.max(v.log10());
     }
     if lo > hi {
-        return Axis {
-            lo: 0.1,
-            hi: 10.0,
-            log: true,
-        };
+        return Axis { lo: 0.1, hi: 10.0, log: true };
     }
     if hi - lo < 1e-6 {
         lo -= 0.5;
         hi += 0.5;
     }
     let m = (hi - lo) * margin;
-    Axis {
-        lo: 10f64.powf(lo - m),
-        hi: 10f64.powf(hi + m),
-        log: true,
-    }
+    Axis { lo: 10f64.powf(lo - m), hi: 10f64.powf(hi + m), log: true }
 }
 
 /// A "nice" step (1, 2, 2.5 or 5 × 10^k) close to `raw`.
@@ -245,10 +205,7 @@ pub(crate) fn ticks(axis: &Axis, max_ticks: usize) -> Vec<(f64, String)> {
         let decades = (k1 - k0 + 1).max(0) as usize;
         let decade_ticks = || {
             let stride = decades.div_ceil(max_ticks).max(1) as i64;
-            (k0..=k1)
-                .filter(|k| (k - k0) % stride == 0)
-                .map(|k| (10f64.powi(k as i32), fmt_decade(k)))
-                .collect::<Vec<_>>()
+            (k0..=k1).filter(|k| (k - k0) % stride == 0).map(|k| (10f64.powi(k as i32), fmt_decade(k))).collect::<Vec<_>>()
         };
         if decades >= 4 {
             return decade_ticks();
@@ -270,11 +227,7 @@ pub(crate) fn ticks(axis: &Axis, max_ticks: usize) -> Vec<(f64, String)> {
             return decade_ticks();
         }
         // Very narrow range: linear ticks within it.
-        let lin = Axis {
-            lo: axis.lo,
-            hi: axis.hi,
-            log: false,
-        };
+        let lin = Axis { lo: axis.lo, hi: axis.hi, log: false };
         return ticks(&lin, max_ticks.min(4));
     }
     let span = axis.hi - axis.lo;
@@ -347,11 +300,7 @@ fn fmt_tick(v: f64, step: f64, sci: bool) -> String {
     }
     let step_exp = step.log10().floor() as i32;
     // 2.5 × 10^k steps need one more digit.
-    let extra = if (step / 10f64.powi(step_exp) - 2.5).abs() < 1e-9 {
-        1
-    } else {
-        0
-    };
+    let extra = if (step / 10f64.powi(step_exp) - 2.5).abs() < 1e-9 { 1 } else { 0 };
     if sci {
         let e = v.abs().log10().floor() as i32;
         let dec = (e - step_exp + extra).clamp(0, 6) as usize;
@@ -375,33 +324,12 @@ mod tests {
 
     #[test]
     fn ticks_are_nice() {
-        let t = ticks(
-            &Axis {
-                lo: 0.0,
-                hi: 10.0,
-                log: false,
-            },
-            6,
-        );
+        let t = ticks(&Axis { lo: 0.0, hi: 10.0, log: false }, 6);
         let l: Vec<_> = t.iter().map(|x| x.1.as_str()).collect();
         assert_eq!(l, ["0", "2", "4", "6", "8", "10"]);
-        let t = ticks(
-            &Axis {
-                lo: 0.0,
-                hi: 3e-4,
-                log: false,
-            },
-            4,
-        );
+        let t = ticks(&Axis { lo: 0.0, hi: 3e-4, log: false }, 4);
         assert_eq!(t[1].1, "1e-4");
-        let t = ticks(
-            &Axis {
-                lo: 1e-3,
-                hi: 1e2,
-                log: true,
-            },
-            8,
-        );
+        let t = ticks(&Axis { lo: 1e-3, hi: 1e2, log: true }, 8);
         assert_eq!(t.first().unwrap().1, "0.001");
         assert_eq!(t.last().unwrap().1, "100");
     }

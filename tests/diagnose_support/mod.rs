@@ -70,7 +70,11 @@ pub fn uniform(r: &mut impl Rng, lo: f64, hi: f64) -> f64 {
 
 /// A scale away from 1: in [lo_a, hi_a) or [lo_b, hi_b) with equal probability.
 pub fn away(r: &mut impl Rng, a: (f64, f64), b: (f64, f64)) -> f64 {
-    if r.random::<bool>() { uniform(r, a.0, a.1) } else { uniform(r, b.0, b.1) }
+    if r.random::<bool>() {
+        uniform(r, a.0, a.1)
+    } else {
+        uniform(r, b.0, b.1)
+    }
 }
 
 /// Relative error.
@@ -122,8 +126,15 @@ pub fn draws(
         let ratio = d.summary.gap_before / d.summary.gap_after.max(1e-12);
         println!(
             "{label} draw {i}: hidden {:?} → named {:?} params {:?} κ {:.4} gap {:.4} → {:.4} (×{:.1}) max param err {:.3} ({:.1} s)",
-            e, d.summary.named_effects, d.summary.parameters, d.summary.calibration.mesh_stiffness_scale,
-            d.summary.gap_before, d.summary.gap_after, ratio, max_err, t.elapsed().as_secs_f64()
+            e,
+            d.summary.named_effects,
+            d.summary.parameters,
+            d.summary.calibration.mesh_stiffness_scale,
+            d.summary.gap_before,
+            d.summary.gap_after,
+            ratio,
+            max_err,
+            t.elapsed().as_secs_f64()
         );
         if !hit {
             for c in &d.summary.candidates {
@@ -133,12 +144,20 @@ pub fn draws(
                 println!("    {ev}");
             }
         }
-        out.push(Draw { named: d.summary.named_effects.clone(), hit, max_param_error: max_err, gap_ratio: ratio, seconds: t.elapsed().as_secs_f64() });
+        out.push(Draw {
+            named: d.summary.named_effects.clone(),
+            hit,
+            max_param_error: max_err,
+            gap_ratio: ratio,
+            seconds: t.elapsed().as_secs_f64(),
+        });
     }
     let hits = out.iter().filter(|d| d.hit).count();
-    println!("{label}: {hits}/{n} named; max param error over hits {:.3}; min gap ratio {:.1}",
+    println!(
+        "{label}: {hits}/{n} named; max param error over hits {:.3}; min gap ratio {:.1}",
         out.iter().filter(|d| d.hit).map(|d| d.max_param_error).fold(0.0, f64::max),
-        out.iter().map(|d| d.gap_ratio).fold(f64::INFINITY, f64::min));
+        out.iter().map(|d| d.gap_ratio).fold(f64::INFINITY, f64::min)
+    );
     out
 }
 

@@ -35,8 +35,15 @@ pub fn draws_rev(
         let ratio = d.summary.gap_before / d.summary.gap_after.max(1e-12);
         println!(
             "{label} draw {i}: hidden {:?} → named {:?} params {:?} κ {:.4} gap {:.4} → {:.4} (×{:.1}) errs {:?} ({:.1} s)",
-            e.parameters(), d.summary.named_effects, d.summary.parameters, d.summary.calibration.mesh_stiffness_scale,
-            d.summary.gap_before, d.summary.gap_after, ratio, errs, t.elapsed().as_secs_f64()
+            e.parameters(),
+            d.summary.named_effects,
+            d.summary.parameters,
+            d.summary.calibration.mesh_stiffness_scale,
+            d.summary.gap_before,
+            d.summary.gap_after,
+            ratio,
+            errs,
+            t.elapsed().as_secs_f64()
         );
         for c in &d.summary.candidates {
             println!("    cand r{} {} {:?} dBIC {:.1} gap {:.4}", c.round, c.name, c.parameters, c.delta_bic, c.gap);
@@ -46,7 +53,13 @@ pub fn draws_rev(
                 println!("    {ev}");
             }
         }
-        out.push(Draw { named: d.summary.named_effects.clone(), hit, max_param_error: max_err, gap_ratio: ratio, seconds: t.elapsed().as_secs_f64() });
+        out.push(Draw {
+            named: d.summary.named_effects.clone(),
+            hit,
+            max_param_error: max_err,
+            gap_ratio: ratio,
+            seconds: t.elapsed().as_secs_f64(),
+        });
     }
     let hits = out.iter().filter(|d| d.hit).count();
     println!(

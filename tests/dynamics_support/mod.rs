@@ -74,7 +74,13 @@ pub fn share(k: &[f64], e: &[f64], w: f64) -> (f64, Vec<f64>) {
 
 /// Mesh profile from a single-pair stiffness k(s) and separation e(s), solving the static
 /// load sharing at `torque_nm` on the grid s_j = j λ/n.
-pub fn profile_from(pair: &GearPair, torque_nm: f64, n: usize, k_of: &dyn Fn(f64) -> f64, e_of: &dyn Fn(f64) -> f64) -> MeshStiffnessProfile {
+pub fn profile_from(
+    pair: &GearPair,
+    torque_nm: f64,
+    n: usize,
+    k_of: &dyn Fn(f64) -> f64,
+    e_of: &dyn Fn(f64) -> f64,
+) -> MeshStiffnessProfile {
     let lambda = pair.base_pitch_m;
     let z = pair.path_length_m;
     let h = lambda / n as f64;
