@@ -86,7 +86,7 @@ const UNITS: &[(&str, Dimension, f64)] = &[
     ("lbin", Dimension::Torque, LBF * INCH),
     ("lb-in", Dimension::Torque, LBF * INCH),
     ("lbfin", Dimension::Torque, LBF * INCH),
-    ("rpm", Dimension::AngularSpeed, std::f64::consts::PI / 30.0),
+    ("rpm", Dimension::AngularSpeed, RAD_S_PER_RPM),
     ("rad/s", Dimension::AngularSpeed, 1.0),
     ("Pa", Dimension::Pressure, 1.0),
     ("kPa", Dimension::Pressure, 1e3),
@@ -229,6 +229,19 @@ impl Range {
         let n = ((self.stop - self.start) / self.step + 1e-9).floor() as usize;
         (0..=n).map(|i| self.start + i as f64 * self.step).collect()
     }
+}
+
+/// rad/s per rpm (π/30): the one place the conversion lives.
+pub const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
+
+/// Angular speed in rpm → rad/s.
+pub fn rpm_to_rad_s(rpm: f64) -> f64 {
+    rpm * std::f64::consts::PI / 30.0
+}
+
+/// Angular speed in rad/s → rpm.
+pub fn rad_s_to_rpm(rad_s: f64) -> f64 {
+    rad_s * 30.0 / std::f64::consts::PI
 }
 
 /// SI → US customary helpers for reports that follow the paper's units.
