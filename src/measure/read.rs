@@ -70,8 +70,13 @@ impl<'a> TomlDoc<'a> {
         )
     }
 
+    /// An error at the value of `key` in a context, naming its key path.
+    fn error_at(&self, ctx: Ctx, key: &str, message: String) -> MeasureError {
+        self.error(self.value_span(ctx, key), Some(ctx.key_path(key)), message)
+    }
+
     fn wrong(&self, ctx: Ctx, key: &str, what: &str, v: &toml::Value) -> MeasureError {
-        self.error(self.value_span(ctx, key), Some(ctx.key_path(key)), format!("must be {what}, got {}", describe(v)))
+        self.error_at(ctx, key, format!("must be {what}, got {}", describe(v)))
     }
 
     fn opt_str(&self, ctx: Ctx, key: &str) -> Result<Option<String>, MeasureError> {
@@ -99,11 +104,7 @@ impl<'a> TomlDoc<'a> {
         let what = format!("a finite number > 0 ({unit})");
         let x = self.opt_num(ctx, key, &what)?.ok_or_else(|| self.missing(ctx, key, &what))?;
         if !(x.is_finite() && x > 0.0) {
-            return Err(self.error(
-                self.value_span(ctx, key),
-                Some(ctx.key_path(key)),
-                format!("must be > 0 and finite ({unit}), got {x}"),
-            ));
+            return Err(self.error_at(ctx, key, format!("must be > 0 and finite ({unit}), got {x}")));
         }
         Ok(x)
     }
@@ -158,7 +159,25 @@ pub fn read_dataset(dir: &Path, mesh_period_s: &dyn Fn(&str, f64) -> Result<f64,
     let doc = TomlDoc::parse(&toml_path, text)?;
     let mut warnings = Vec::new();
 
-    // format
+    let top = read_top_level(&doc, &mut warnings)?;
+    let raw_runs = read_run_entries(&doc, dir, &mut warnings)?;
+    // Gear pair → mesh period for every run (before reading any CSV).
+    let periods = mesh_periods(&doc, &top.gear_pair, &raw_runs, mesh_period_s)?;
+    let runs = read_run_records(raw_runs, periods, &mut warnings)?;
+
+    Ok(Dataset { name: top.name, description: top.description, gear_pair: top.gear_pair, runs, warnings })
+}
+
+/// The top-level keys of `dataset.toml` other than the runs.
+struct TopLevel {
+    name: String,
+    description: Option<String>,
+    gear_pair: String,
+}
+
+/// Check `format` and read `name`, `gear_pair` and `description`; unknown
+/// top-level keys are pushed to `warnings`.
+fn read_top_level(doc: &TomlDoc<'_>, warnings: &mut Vec<String>) -> Result<TopLevel, MeasureError> {
     let top = Ctx::Top;
     match doc.get(top, "format") {
         None => {
@@ -166,26 +185,26 @@ pub fn read_dataset(dir: &Path, mesh_period_s: &dyn Fn(&str, f64) -> Result<f64,
         }
         Some(toml::Value::String(s)) if s == FORMAT => {}
         Some(v) => {
-            return Err(doc.error(
-                doc.value_span(top, "format"),
-                Some("format".to_string()),
-                format!("must be exactly \"{FORMAT}\", got {}", describe(v)),
-            ));
+            return Err(doc.error_at(top, "format", format!("must be exactly \"{FORMAT}\", got {}", describe(v))));
         }
     }
     let name = doc.req_str(top, "name", "a string")?;
     let gear_pair = doc.req_str(top, "gear_pair", "the name of a known gear pair or a relative path to a gear-pair config file")?;
     if gear_pair.trim().is_empty() {
-        return Err(doc.error(
-            doc.value_span(top, "gear_pair"),
-            Some("gear_pair".to_string()),
+        return Err(doc.error_at(
+            top,
+            "gear_pair",
             "is empty; it must name a known gear pair or be a relative path to a gear-pair config file".to_string(),
         ));
     }
     let description = doc.opt_str(top, "description")?;
-    doc.warn_unknown(top, TOP_KEYS, &mut warnings);
+    doc.warn_unknown(top, TOP_KEYS, warnings);
+    Ok(TopLevel { name, description, gear_pair })
+}
 
-    // runs
+/// The number of `[[run]]` tables (at least one).
+fn run_count(doc: &TomlDoc<'_>) -> Result<usize, MeasureError> {
+    let top = Ctx::Top;
     let no_run = "the dataset has no run; add at least one [[run]] table with `file`, `pinion_torque_Nm` and `pinion_speed_rpm`";
     let n_runs = match doc.get(top, "run") {
         None => return Err(doc.error(None, Some("run".to_string()), no_run.to_string())),
@@ -193,70 +212,86 @@ pub fn read_dataset(dir: &Path, mesh_period_s: &dyn Fn(&str, f64) -> Result<f64,
         Some(v) => return Err(doc.wrong(top, "run", "an array of tables ([[run]])", v)),
     };
     if n_runs == 0 {
-        return Err(doc.error(doc.value_span(top, "run"), Some("run".to_string()), no_run.to_string()));
+        return Err(doc.error_at(top, "run", no_run.to_string()));
     }
+    Ok(n_runs)
+}
+
+/// Read every `[[run]]` table (keys and file path, not the CSV yet); unknown keys
+/// and run files used twice are pushed to `warnings`.
+fn read_run_entries(doc: &TomlDoc<'_>, dir: &Path, warnings: &mut Vec<String>) -> Result<Vec<RawRun>, MeasureError> {
+    let n_runs = run_count(doc)?;
     let canon_dir = std::fs::canonicalize(dir).map_err(|e| MeasureError::Io {
         file: dir.to_path_buf(),
         action: "resolve the dataset folder".to_string(),
         source: e,
     })?;
-
-    let mut raw_runs = Vec::with_capacity(n_runs);
+    let mut raw_runs: Vec<RawRun> = Vec::with_capacity(n_runs);
     for i in 0..n_runs {
         let ctx = Ctx::Run(i);
-        if doc.table_of(ctx).is_none() {
-            return Err(doc.error(
-                doc.run_span(i),
-                Some(format!("run[{}]", i + 1)),
-                "each `run` entry must be a table ([[run]]) with `file`, `pinion_torque_Nm` and `pinion_speed_rpm`".to_string(),
-            ));
+        let run = read_run_entry(doc, i, dir, &canon_dir, warnings)?;
+        if raw_runs.iter().any(|r| r.file == run.file) {
+            warnings.push(format!("{}: {}file \"{}\" is used by more than one run", doc.file.display(), ctx.prefix(), run.file));
         }
-        let file = doc.req_str(ctx, "file", "the run CSV, relative to dataset.toml")?;
-        let file_err = |m: String| doc.error(doc.value_span(ctx, "file"), Some(ctx.key_path("file")), m);
-        check_run_path(&file).map_err(file_err)?;
-        let path = dir.join(&file);
-        match std::fs::canonicalize(&path) {
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                return Err(file_err(format!("run file \"{file}\" not found (looked for {})", path.display())));
-            }
-            Err(e) => return Err(file_err(format!("cannot access run file {}: {e}", path.display()))),
-            Ok(c) => {
-                if !c.starts_with(&canon_dir) {
-                    return Err(file_err(format!(
-                        "\"{file}\" resolves to {}, outside the dataset folder (through a symbolic link); run files must stay inside the folder",
-                        c.display()
-                    )));
-                }
-                if !c.is_file() {
-                    return Err(file_err(format!("\"{file}\" is not a regular file")));
-                }
-            }
-        }
-        let torque = doc.positive(ctx, "pinion_torque_Nm", "N·m")?;
-        let speed = doc.positive(ctx, "pinion_speed_rpm", "rpm")?;
-        let oil = doc.opt_num(ctx, "oil_temperature_C", "a finite number (°C)")?;
-        if let Some(x) = oil {
-            if !x.is_finite() {
-                return Err(doc.error(
-                    doc.value_span(ctx, "oil_temperature_C"),
-                    Some(ctx.key_path("oil_temperature_C")),
-                    format!("must be a finite number (°C), got {x}"),
-                ));
-            }
-        }
-        let note = doc.opt_str(ctx, "note")?;
-        doc.warn_unknown(ctx, RUN_KEYS, &mut warnings);
-        if raw_runs.iter().any(|r: &RawRun| r.file == file) {
-            warnings.push(format!("{}: {}file \"{file}\" is used by more than one run", toml_path.display(), ctx.prefix()));
-        }
-        raw_runs.push(RawRun { file, torque, speed, oil, note, path });
+        raw_runs.push(run);
     }
+    Ok(raw_runs)
+}
 
-    // Gear pair → mesh period for every run (before reading any CSV).
+/// Read `[[run]]` number `i` (0-based); unknown keys are pushed to `warnings`.
+fn read_run_entry(doc: &TomlDoc<'_>, i: usize, dir: &Path, canon_dir: &Path, warnings: &mut Vec<String>) -> Result<RawRun, MeasureError> {
+    let ctx = Ctx::Run(i);
+    if doc.table_of(ctx).is_none() {
+        return Err(doc.error(
+            doc.run_span(i),
+            Some(format!("run[{}]", i + 1)),
+            "each `run` entry must be a table ([[run]]) with `file`, `pinion_torque_Nm` and `pinion_speed_rpm`".to_string(),
+        ));
+    }
+    let file = doc.req_str(ctx, "file", "the run CSV, relative to dataset.toml")?;
+    let path = resolve_run_file(&file, dir, canon_dir).map_err(|m| doc.error_at(ctx, "file", m))?;
+    let torque = doc.positive(ctx, "pinion_torque_Nm", "N·m")?;
+    let speed = doc.positive(ctx, "pinion_speed_rpm", "rpm")?;
+    let oil = doc.opt_num(ctx, "oil_temperature_C", "a finite number (°C)")?;
+    if let Some(x) = oil {
+        if !x.is_finite() {
+            return Err(doc.error_at(ctx, "oil_temperature_C", format!("must be a finite number (°C), got {x}")));
+        }
+    }
+    let note = doc.opt_str(ctx, "note")?;
+    doc.warn_unknown(ctx, RUN_KEYS, warnings);
+    Ok(RawRun { file, torque, speed, oil, note, path })
+}
+
+/// The path of a run file `file` inside `dir`: a relative path (see
+/// [`check_run_path`]) to an existing regular file that does not leave the
+/// folder (`canon_dir`, canonical) through a symbolic link.
+fn resolve_run_file(file: &str, dir: &Path, canon_dir: &Path) -> Result<PathBuf, String> {
+    check_run_path(file)?;
+    let path = dir.join(file);
+    match std::fs::canonicalize(&path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(format!("run file \"{file}\" not found (looked for {})", path.display())),
+        Err(e) => Err(format!("cannot access run file {}: {e}", path.display())),
+        Ok(c) if !c.starts_with(canon_dir) => Err(format!(
+            "\"{file}\" resolves to {}, outside the dataset folder (through a symbolic link); run files must stay inside the folder",
+            c.display()
+        )),
+        Ok(c) if !c.is_file() => Err(format!("\"{file}\" is not a regular file")),
+        Ok(_) => Ok(path),
+    }
+}
+
+/// The mesh period (s) of every run, from the gear pair at the run's pinion speed.
+fn mesh_periods(
+    doc: &TomlDoc<'_>,
+    gear_pair: &str,
+    raw_runs: &[RawRun],
+    mesh_period_s: &dyn Fn(&str, f64) -> Result<f64, String>,
+) -> Result<Vec<f64>, MeasureError> {
+    let gp_err = |m: String| doc.error_at(Ctx::Top, "gear_pair", m);
     let mut periods = Vec::with_capacity(raw_runs.len());
-    for r in &raw_runs {
-        let gp_err = |m: String| doc.error(doc.value_span(top, "gear_pair"), Some("gear_pair".to_string()), m);
-        let period = mesh_period_s(&gear_pair, r.speed).map_err(|m| {
+    for r in raw_runs {
+        let period = mesh_period_s(gear_pair, r.speed).map_err(|m| {
             gp_err(format!(
                 "unknown gear pair \"{gear_pair}\": {m}; `gear_pair` must name a gear pair the project knows (configs/) or be a relative path to a gear-pair config file"
             ))
@@ -269,10 +304,15 @@ pub fn read_dataset(dir: &Path, mesh_period_s: &dyn Fn(&str, f64) -> Result<f64,
         }
         periods.push(period);
     }
+    Ok(periods)
+}
 
+/// Read the CSV of every run and reject records shorter than
+/// [`MIN_MESH_CYCLES`] mesh cycles.
+fn read_run_records(raw_runs: Vec<RawRun>, periods: Vec<f64>, warnings: &mut Vec<String>) -> Result<Vec<Run>, MeasureError> {
     let mut runs = Vec::with_capacity(raw_runs.len());
     for (r, period) in raw_runs.into_iter().zip(periods) {
-        let record = csvio::read_record(&r.path, &mut warnings)?;
+        let record = csvio::read_record(&r.path, warnings)?;
         let duration = record.duration_s();
         let cycles = duration / period;
         if cycles < MIN_MESH_CYCLES * (1.0 - 1e-9) {
@@ -300,6 +340,5 @@ pub fn read_dataset(dir: &Path, mesh_period_s: &dyn Fn(&str, f64) -> Result<f64,
             record,
         });
     }
-
-    Ok(Dataset { name, description, gear_pair, runs, warnings })
+    Ok(runs)
 }
