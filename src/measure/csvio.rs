@@ -157,16 +157,51 @@ pub(crate) fn parse_record(path: &Path, bytes: &[u8], warnings: &mut Vec<String>
             format!("no header line; the first non-comment line must name the columns, e.g. `{TIME_COLUMN},dte_m`"),
         ));
     };
-    let names = split_fields(header).map_err(|m| csv_err(path, Some(header_line), None, None, format!("header: {m}")))?;
-    let ncols = names.len();
+    let header = parse_header(path, header_line, header, warnings)?;
+    let rows = read_rows(path, &header, lines)?;
 
+    check_time(&rows.time).map_err(|(idx, m)| {
+        let line = idx.and_then(|i| rows.time_lines.get(i).copied());
+        csv_err(path, line, Some(TIME_COLUMN), Some(header.time_col + 1), m)
+    })?;
+
+    let mut channels = BTreeMap::new();
+    for ((j, ch), values) in header.signal_cols.into_iter().zip(rows.data) {
+        if values.iter().all(Option::is_none) {
+            warnings.push(format!(
+                "{}: column `{}` (column {}) has no sampled value (all cells empty)",
+                path.display(),
+                ch.column(),
+                j + 1
+            ));
+        }
+        channels.insert(ch, values);
+    }
+    Ok(Record { time_s: rows.time, channels })
+}
+
+/// The columns a run CSV's header declares.
+struct Header {
+    /// Number of columns (known or not).
+    ncols: usize,
+    /// 0-based index of the `time_s` column.
+    time_col: usize,
+    /// 0-based index and channel of every known signal column, in header order.
+    signal_cols: Vec<(usize, Channel)>,
+}
+
+/// Parse the header line (line `line`): names must be non-empty and unique, with
+/// a `time_s` column and at least one signal column; unknown columns are pushed
+/// to `warnings`.
+fn parse_header(path: &Path, line: usize, header: &str, warnings: &mut Vec<String>) -> Result<Header, MeasureError> {
+    let names = split_fields(header).map_err(|m| csv_err(path, Some(line), None, None, format!("header: {m}")))?;
     let mut time_col: Option<usize> = None;
     let mut signal_cols: Vec<(usize, Channel)> = Vec::new();
     for (j, name) in names.iter().enumerate() {
         if name.is_empty() {
             return Err(csv_err(
                 path,
-                Some(header_line),
+                Some(line),
                 None,
                 Some(j + 1),
                 "empty column name in the header; every column needs a name".to_string(),
@@ -175,7 +210,7 @@ pub(crate) fn parse_record(path: &Path, bytes: &[u8], warnings: &mut Vec<String>
         if names[..j].iter().any(|other| other == name) {
             return Err(csv_err(
                 path,
-                Some(header_line),
+                Some(line),
                 Some(name),
                 Some(j + 1),
                 "repeated column name; each column may appear only once".to_string(),
@@ -186,44 +221,58 @@ pub(crate) fn parse_record(path: &Path, bytes: &[u8], warnings: &mut Vec<String>
         } else if let Some(ch) = Channel::from_column(name) {
             signal_cols.push((j, ch));
         } else {
-            let hint = Channel::all()
-                .iter()
-                .map(|c| c.column())
-                .chain(std::iter::once(TIME_COLUMN))
-                .find(|c| c.eq_ignore_ascii_case(name))
-                .map(|c| format!(" (did you mean `{c}`? names are case-sensitive)"))
-                .unwrap_or_default();
-            warnings.push(format!(
-                "{}:{header_line}: column `{}` (column {}) is not a known column and is ignored{hint}",
-                path.display(),
-                truncate(name, 60),
-                j + 1
-            ));
+            warnings.push(unknown_column_warning(path, line, j, name));
         }
     }
-    let known_list = || Channel::all().iter().map(|c| c.column()).collect::<Vec<_>>().join(", ");
     let Some(time_col) = time_col else {
-        return Err(csv_err(
-            path,
-            Some(header_line),
-            None,
-            None,
-            format!("no `{TIME_COLUMN}` column in the header; `{TIME_COLUMN}` is required"),
-        ));
+        return Err(csv_err(path, Some(line), None, None, format!("no `{TIME_COLUMN}` column in the header; `{TIME_COLUMN}` is required")));
     };
     if signal_cols.is_empty() {
+        let known_list = Channel::all().iter().map(|c| c.column()).collect::<Vec<_>>().join(", ");
         return Err(csv_err(
             path,
-            Some(header_line),
+            Some(line),
             None,
             None,
-            format!("no signal column in the header; at least one of {} is required", known_list()),
+            format!("no signal column in the header; at least one of {known_list} is required"),
         ));
     }
+    Ok(Header { ncols: names.len(), time_col, signal_cols })
+}
 
-    let mut time = Vec::new();
-    let mut time_lines = Vec::new();
-    let mut data: Vec<Vec<Option<f64>>> = vec![Vec::new(); signal_cols.len()];
+/// The warning for an unknown column `name` (0-based index `j`), with a hint when
+/// it matches a known column but for case.
+fn unknown_column_warning(path: &Path, header_line: usize, j: usize, name: &str) -> String {
+    let hint = Channel::all()
+        .iter()
+        .map(|c| c.column())
+        .chain(std::iter::once(TIME_COLUMN))
+        .find(|c| c.eq_ignore_ascii_case(name))
+        .map(|c| format!(" (did you mean `{c}`? names are case-sensitive)"))
+        .unwrap_or_default();
+    format!(
+        "{}:{header_line}: column `{}` (column {}) is not a known column and is ignored{hint}",
+        path.display(),
+        truncate(name, 60),
+        j + 1
+    )
+}
+
+/// The values of the data rows, one entry per row.
+struct Rows {
+    /// Time of every row (s).
+    time: Vec<f64>,
+    /// 1-based line of every row.
+    time_lines: Vec<usize>,
+    /// Values of every signal column of the header, in header order.
+    data: Vec<Vec<Option<f64>>>,
+}
+
+/// Read the data rows `(line number, line)` after the header: one cell per
+/// column, a time in every row, finite numbers or empty signal cells.
+fn read_rows<'a>(path: &Path, header: &Header, lines: impl Iterator<Item = (usize, &'a str)>) -> Result<Rows, MeasureError> {
+    let (ncols, time_col) = (header.ncols, header.time_col);
+    let mut rows = Rows { time: Vec::new(), time_lines: Vec::new(), data: vec![Vec::new(); header.signal_cols.len()] };
     for (line_no, line) in lines {
         let cells = split_fields(line).map_err(|m| csv_err(path, Some(line_no), None, None, m))?;
         if cells.len() != ncols {
@@ -238,45 +287,20 @@ pub(crate) fn parse_record(path: &Path, bytes: &[u8], warnings: &mut Vec<String>
                 ),
             ));
         }
+        let time_err = |m: String| csv_err(path, Some(line_no), Some(TIME_COLUMN), Some(time_col + 1), m);
         let t = match parse_cell(&cells[time_col]) {
             Ok(Some(t)) => t,
-            Ok(None) => {
-                return Err(csv_err(
-                    path,
-                    Some(line_no),
-                    Some(TIME_COLUMN),
-                    Some(time_col + 1),
-                    "empty time cell; every row needs a time".to_string(),
-                ));
-            }
-            Err(m) => return Err(csv_err(path, Some(line_no), Some(TIME_COLUMN), Some(time_col + 1), m)),
+            Ok(None) => return Err(time_err("empty time cell; every row needs a time".to_string())),
+            Err(m) => return Err(time_err(m)),
         };
-        time.push(t);
-        time_lines.push(line_no);
-        for (k, &(j, ch)) in signal_cols.iter().enumerate() {
+        rows.time.push(t);
+        rows.time_lines.push(line_no);
+        for (k, &(j, ch)) in header.signal_cols.iter().enumerate() {
             let v = parse_cell(&cells[j]).map_err(|m| csv_err(path, Some(line_no), Some(ch.column()), Some(j + 1), m))?;
-            data[k].push(v);
+            rows.data[k].push(v);
         }
     }
-
-    check_time(&time).map_err(|(idx, m)| {
-        let line = idx.and_then(|i| time_lines.get(i).copied());
-        csv_err(path, line, Some(TIME_COLUMN), Some(time_col + 1), m)
-    })?;
-
-    let mut channels = BTreeMap::new();
-    for ((j, ch), values) in signal_cols.into_iter().zip(data) {
-        if values.iter().all(Option::is_none) {
-            warnings.push(format!(
-                "{}: column `{}` (column {}) has no sampled value (all cells empty)",
-                path.display(),
-                ch.column(),
-                j + 1
-            ));
-        }
-        channels.insert(ch, values);
-    }
-    Ok(Record { time_s: time, channels })
+    Ok(rows)
 }
 
 /// Write a record as CSV: `time_s` then the channels present in canonical order;
