@@ -75,6 +75,19 @@ pub fn beam_modulus(blank: &ToothBlank, face_width_m: f64) -> f64 {
 
 const GL3: [(f64, f64); 3] = [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
 
+/// Add to `sum` the GL3 quadrature of a parameter interval [a, b] split into `n`
+/// panels: `term(p, scale)` returns `scale · integrand(p)`, with `scale` the
+/// panel half-width times the Gauss weight.
+fn add_gl3_panels(sum: &mut f64, a: f64, b: f64, n: usize, term: impl Fn(f64, f64) -> f64) {
+    let w = (b - a) / n as f64;
+    for i in 0..n {
+        let c = a + (i as f64 + 0.5) * w;
+        for (t, wt) in GL3 {
+            *sum += term(c + 0.5 * w * t, 0.5 * w * wt);
+        }
+    }
+}
+
 /// ∫_{y₀}^{d} f(h(y), y) dy over the fillet (φ from π/2 down to α) and the involute
 /// (r from the form radius up to the contact radius), `n` GL3 panels per section.
 fn integrate_along_tooth<F: Fn(f64, f64) -> f64>(profile: &ToothProfile, load: &LoadPoint, n: usize, f: F) -> f64 {
@@ -82,29 +95,19 @@ fn integrate_along_tooth<F: Fn(f64, f64) -> f64>(profile: &ToothProfile, load: &
     let (a, b) = profile.fillet_parameter_range();
     let mut sum = 0.0;
     // Fillet: y decreases with φ, so |dy/dφ| = −y'(φ).
-    let w = (b - a) / n as f64;
-    for i in 0..n {
-        let c = a + (i as f64 + 0.5) * w;
-        for (t, wt) in GL3 {
-            let phi = c + 0.5 * w * t;
-            let (x, y) = profile.trochoid_point(phi);
-            let dy = -profile.trochoid_derivative(phi).1;
-            sum += 0.5 * w * wt * f(x, y) * dy;
-        }
-    }
+    add_gl3_panels(&mut sum, a, b, n, |phi, scale| {
+        let (x, y) = profile.trochoid_point(phi);
+        let dy = -profile.trochoid_derivative(phi).1;
+        scale * f(x, y) * dy
+    });
     // Involute from the form circle to the load point.
     let (r0, r1) = (profile.form_radius_m(), load.radius_m);
     if r1 > r0 {
-        let w = (r1 - r0) / n as f64;
-        for i in 0..n {
-            let c = r0 + (i as f64 + 0.5) * w;
-            for (t, wt) in GL3 {
-                let r = c + 0.5 * w * t;
-                let (x, y) = profile.involute_point(r);
-                let dy = profile.involute_derivative(r).1;
-                sum += 0.5 * w * wt * f(x, y) * dy;
-            }
-        }
+        add_gl3_panels(&mut sum, r0, r1, n, |r, scale| {
+            let (x, y) = profile.involute_point(r);
+            let dy = profile.involute_derivative(r).1;
+            scale * f(x, y) * dy
+        });
     }
     sum
 }
