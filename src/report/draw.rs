@@ -86,6 +86,7 @@ pub(crate) fn text_size<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, text:
 }
 
 /// Draw `text` anchored at `pos`.
+// A drawing primitive: position, size, colour, anchor and rotation read best spelled out at each call.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn text<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -331,22 +332,27 @@ pub(crate) struct AxesLayout {
     pub yticks: Vec<(f64, String)>,
 }
 
+/// What the axes of a panel show: the title, the two axis labels and the two axes.
+pub(crate) struct AxesSpec<'a> {
+    pub title: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub xa: &'a Axis,
+    pub ya: &'a Axis,
+}
+
 /// Lay out a panel: title on top, x label + ticks below, y label + ticks left.
 /// `outer` is the whole panel; `bottom_extra` reserves room below (notes);
 /// `right_extra` reserves room on the right (colour bar).
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn layout_axes<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     outer: PxRect,
     fonts: &Fonts,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    xa: &Axis,
-    ya: &Axis,
+    axes: &AxesSpec<'_>,
     bottom_extra: i32,
     right_extra: i32,
 ) -> DResult<AxesLayout> {
+    let AxesSpec { title, x_label, y_label, xa, ya } = *axes;
     let pad = 8;
     let (_, th) = text_size(root, if title.is_empty() { "" } else { "Ag" }, fonts.title)?;
     let (_, tickh) = text_size(root, "0", fonts.tick)?;
@@ -380,19 +386,15 @@ pub(crate) fn layout_axes<DB: DrawingBackend>(
 }
 
 /// Draw grid lines, frame, ticks, tick labels, axis labels and the title.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn draw_axes<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     outer: PxRect,
     lay: &AxesLayout,
     fonts: &Fonts,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    xa: &Axis,
-    ya: &Axis,
+    axes: &AxesSpec<'_>,
     grid: bool,
 ) -> DResult<()> {
+    let AxesSpec { title, x_label, y_label, xa, ya } = *axes;
     let p = lay.plot;
     if grid {
         for (v, _) in &lay.xticks {

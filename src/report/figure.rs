@@ -197,9 +197,10 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, 
     };
     let note = p.note.as_deref();
     let nh = note_height(root, note, fonts.note)?;
-    let lay = layout_axes(root, outer, &fonts, &p.title, &p.x_label, &p.y_label, &xa, &ya, nh, 0)?;
+    let axes = AxesSpec { title: &p.title, x_label: &p.x_label, y_label: &p.y_label, xa: &xa, ya: &ya };
+    let lay = layout_axes(root, outer, &fonts, &axes, nh, 0)?;
     let plot = lay.plot;
-    draw_axes(root, outer, &lay, &fonts, &p.title, &p.x_label, &p.y_label, &xa, &ya, true)?;
+    draw_axes(root, outer, &lay, &fonts, &axes, true)?;
 
     // Vertical markers (behind the data).
     let mut avoid = Vec::new();

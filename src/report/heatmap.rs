@@ -136,7 +136,8 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, ou
     let (_, labh) = text_size(root, "Ag", fonts.label)?;
     let bar_w = 18;
     let right_extra = 24 + bar_w + 8 + ztw + if m.colorbar_label.is_empty() { 0 } else { 10 + labh };
-    let lay = layout_axes(root, outer, &fonts, &m.title, &m.x_label, &m.y_label, &xa, &ya, 0, right_extra)?;
+    let axes = AxesSpec { title: &m.title, x_label: &m.x_label, y_label: &m.y_label, xa: &xa, ya: &ya };
+    let lay = layout_axes(root, outer, &fonts, &axes, 0, right_extra)?;
     let plot = lay.plot;
 
     // Cells.
@@ -154,7 +155,7 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, ou
         no_data(root, plot, fonts.label, "no data")?;
     }
     // Axes on top of the cells (no grid lines over the colours).
-    draw_axes(root, outer, &lay, &fonts, &m.title, &m.x_label, &m.y_label, &xa, &ya, false)?;
+    draw_axes(root, outer, &lay, &fonts, &axes, false)?;
 
     // Markers.
     let (_, lh) = text_size(root, "Ag", fonts.legend)?;
