@@ -25,9 +25,9 @@ fn two_cycles(sol: &StaticSolution, values: &[f64], base_pitch: f64) -> (Vec<f64
     let mut t = Vec::with_capacity(2 * n + 1);
     let mut v = Vec::with_capacity(2 * n + 1);
     for c in 0..2 {
-        for j in 0..n {
-            t.push(c as f64 + sol.phase_m[j] / base_pitch);
-            v.push(values[j]);
+        for (phase, &value) in sol.phase_m.iter().zip(&values[..n]) {
+            t.push(c as f64 + phase / base_pitch);
+            v.push(value);
         }
     }
     t.push(2.0);
