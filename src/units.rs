@@ -287,6 +287,26 @@ mod tests {
     }
 
     #[test]
+    fn rpm_unit_agrees_with_the_conversion_functions() {
+        // The `rpm` unit multiplies by RAD_S_PER_RPM = π/30, which is rpm_to_rad_s(1.0) to the bit;
+        // rpm_to_rad_s computes rpm·π/30 (the form of the inline conversions it replaces), so
+        // other values agree within rounding.
+        let one = parse("1rpm", Dimension::AngularSpeed).unwrap();
+        assert_eq!(one, rpm_to_rad_s(1.0));
+        assert_eq!(one, RAD_S_PER_RPM);
+        assert_eq!(rad_s_to_rpm(RAD_S_PER_RPM), 1.0);
+        for rpm in [1e-3, 0.5, 1.0, 100.0, 1000.0, 3000.0, 4875.0, 6000.0, 12_345.678, 1e6] {
+            let w = rpm_to_rad_s(rpm);
+            let parsed = parse(&format!("{rpm} rpm"), Dimension::AngularSpeed).unwrap();
+            assert!((parsed - w).abs() <= 1e-15 * w, "{rpm} rpm: unit {parsed} vs function {w}");
+            let back = rad_s_to_rpm(w);
+            assert!((back - rpm).abs() <= 1e-15 * rpm, "{rpm} rpm → {w} rad/s → {back} rpm");
+            let w_back = rpm_to_rad_s(rad_s_to_rpm(w));
+            assert!((w_back - w).abs() <= 1e-15 * w, "{w} rad/s → rpm → {w_back} rad/s");
+        }
+    }
+
+    #[test]
     fn ranges_include_the_stop_value() {
         let r = Range::parse("0lbin:1000lbin:25lbin", Dimension::Torque).unwrap();
         assert_eq!(r.values().len(), 41);
