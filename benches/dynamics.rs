@@ -1,11 +1,17 @@
 //! Dynamic steady-state benchmarks, NASA pair (seed Table 1), linear formulation:
-//! one evaluation (model IV, 256 steps per mesh cycle; target ≤ 200 µs single-threaded)
-//! and a 4 designs × 41 torques sweep (rayon).
+//! one evaluation (model IV, 256 steps per mesh cycle; target ≤ 200 µs single-threaded),
+//! one revolution with kinematic excitation (spacing error and runout; linear and
+//! separation formulations), and a 4 designs × 41 torques study through the study
+//! runner (static + dynamic, rayon; target ≤ 1 s on 2 cores).
 
 #[path = "../tests/dynamics_support/mod.rs"]
 mod support;
 
-use gearopt::dynamics::{simulate, sweep_metrics, SweepCase};
+use gearopt::analysis::PairModel;
+use gearopt::dynamics::excitation::Excitation;
+use gearopt::dynamics::{simulate, simulate_excited, DynamicSettings, Formulation, Plant};
+use gearopt::geometry::relief::Classical;
+use gearopt::study::{self, Analysis, OperatingGrid, Problem};
 use support::*;
 
 fn main() {
@@ -17,24 +23,38 @@ fn steady_state_linear_model_iv_256_steps(bencher: divan::Bencher) {
     let cfg = nasa();
     let o = op(400.0, 4875.0);
     let mesh = table_profile(&cfg.pair, o.torque_nm, 256);
-    let fr = smooth(0.04, 5e3);
-    let s = settings(256);
-    bencher.bench_local(|| simulate(&cfg.pair, &cfg.rig, divan::black_box(&mesh), &fr, &o, &s).expect("valid"));
+    let plant = Plant::new(&cfg.pair, &cfg.rig, &smooth(0.04, 5e3), &settings(256));
+    bencher.bench_local(|| simulate(&plant, divan::black_box(&mesh), &o).expect("valid"));
+}
+
+/// Spacing errors on every tooth of both gears and runout of both (seed-independent test
+/// values of a few µm, as in tests/dynamics_excitation.rs).
+fn errors(teeth: usize) -> Vec<Excitation> {
+    let ep: Vec<f64> = (0..teeth).map(|j| 3e-6 * (1.7 * j as f64).sin()).collect();
+    let eg: Vec<f64> = (0..teeth).map(|j| 2e-6 * (0.9 * j as f64 + 0.4).cos()).collect();
+    vec![
+        Excitation::SpacingError { pinion_m: ep, gear_m: eg },
+        Excitation::Eccentricity { pinion_m: 4e-6, pinion_phase_rad: 0.5, gear_m: 2e-6, gear_phase_rad: -1.0 },
+    ]
+}
+
+#[divan::bench(sample_count = 10, args = [Formulation::Linear, Formulation::Separation])]
+fn one_revolution_with_excitation(bencher: divan::Bencher, formulation: Formulation) {
+    let cfg = nasa();
+    let o = op(400.0, 4875.0);
+    let mesh = table_profile(&cfg.pair, o.torque_nm, 256);
+    let s = DynamicSettings { formulation, ..settings(256) };
+    let plant = Plant::new(&cfg.pair, &cfg.rig, &coulomb(0.04), &s);
+    let exc = errors(cfg.pair.pinion.teeth as usize);
+    bencher.bench_local(|| simulate_excited(&plant, divan::black_box(&mesh), &o, &exc).expect("valid"));
 }
 
 #[divan::bench(sample_count = 10)]
-fn sweep_4_designs_41_torques(bencher: divan::Bencher) {
-    let cfg = nasa();
-    // involute, short, medium, long linear tip relief (amount, length)
-    let designs = [(0.0, 1e-3), (10e-6, 2.0e-3), (20e-6, 3.5e-3), (25e-6, 5.0e-3)];
-    let torques: Vec<f64> = (1..=41).map(|i| i as f64 * 25.0).collect();
-    let meshes: Vec<_> = designs
-        .iter()
-        .flat_map(|&(a, l)| torques.iter().map(move |&t| (a, l, t)))
-        .map(|(a, l, t)| relief_profile(&cfg.pair, t * LBIN, 256, a, l))
-        .collect();
-    let cases: Vec<SweepCase> = meshes.iter().map(|m| SweepCase { mesh: m, op: op(m.torque_nm / LBIN, 4875.0) }).collect();
-    let fr = coulomb(0.04);
-    let s = settings(256);
-    bencher.bench_local(|| sweep_metrics(&cfg.pair, &cfg.rig, &fr, divan::black_box(&cases), &s, None));
+fn study_4_designs_41_torques(bencher: divan::Bencher) {
+    let model = PairModel::load(std::path::Path::new("configs/nasa-28t.toml"), None).expect("shipped config");
+    let designs = Classical::ALL.iter().map(|&c| model.classical(c)).collect();
+    let torques: Vec<f64> = (1..=41).map(|i| i as f64 * 25.0 * LBIN).collect();
+    let grid = OperatingGrid::new(designs, torques, vec![model.config.operating.speed_rad_s]).expect("grid");
+    let problem = Problem::new(model, coulomb(0.04), settings(256));
+    bencher.bench_local(|| study::run(&problem, divan::black_box(&grid), Analysis::Dynamic, &()).expect("valid"));
 }

@@ -7,7 +7,6 @@
 use gearopt::analysis::PairModel;
 use gearopt::objective::{Evaluator, ObjectiveSpec};
 use gearopt::optimize::optimize;
-use indicatif::ProgressBar;
 use std::path::Path;
 
 fn main() {
@@ -19,8 +18,7 @@ fn balanced_nasa_nine_loads(bencher: divan::Bencher) {
     let Ok(model) = PairModel::load(Path::new("configs/nasa-28t.toml"), None) else { return };
     let Ok(spec) = ObjectiveSpec::load(Path::new("objectives/balanced.toml")) else { return };
     let Ok(ev) = Evaluator::new(&model, &spec, false) else { return };
-    let hidden = ProgressBar::hidden();
-    let n = optimize(&ev, &hidden).records.len();
+    let n = optimize(&ev, &()).records.len();
     assert!(n >= 300, "only {n} evaluations");
-    bencher.counter(divan::counter::ItemsCount::new(n)).bench_local(|| optimize(&ev, &hidden).records.len());
+    bencher.counter(divan::counter::ItemsCount::new(n)).bench_local(|| optimize(&ev, &()).records.len());
 }

@@ -133,20 +133,13 @@ impl PairModel {
         scale_amounts(design, run().unwrap_or(1.0))
     }
 
-    /// Designs selected by a CLI value: `none|short|medium|long|all` or a relief file.
-    pub fn designs(&self, selection: &str) -> Result<Vec<ReliefDesign>> {
-        if selection == "all" {
-            return Ok(Classical::ALL.iter().map(|&c| self.classical(c)).collect());
+    /// The designs of a relief choice.
+    pub fn designs(&self, choice: &ReliefChoice) -> Result<Vec<ReliefDesign>> {
+        match choice {
+            ReliefChoice::All => Ok(Classical::ALL.iter().map(|&c| self.classical(c)).collect()),
+            ReliefChoice::Classical(c) => Ok(vec![self.classical(*c)]),
+            ReliefChoice::File(path) => Ok(vec![load_relief_file(path, self.pair())?]),
         }
-        if let Some(c) = Classical::from_name(selection) {
-            return Ok(vec![self.classical(c)]);
-        }
-        let path = Path::new(selection);
-        if path.is_file() {
-            let d = load_relief_file(path, self.pair())?;
-            return Ok(vec![d]);
-        }
-        Err(Error::invalid("--relief", format!("{selection:?} is neither none|short|medium|long|all nor an existing relief file")))
     }
 
     /// The static model of one design.
@@ -166,6 +159,35 @@ impl PairModel {
     pub fn mesh_profile(&self, relief: &ReliefDesign, torque_nm: f64) -> MeshStiffnessProfile {
         let k = |s: f64| self.k(s);
         self.static_model(relief, &k).mesh_profile(torque_nm)
+    }
+}
+
+/// Which relief designs to analyse: a classical design, all four, or a relief file.
+/// Parsed once from `none|short|medium|long|all` or a path.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReliefChoice {
+    /// One classical design (`none|short|medium|long`).
+    Classical(Classical),
+    /// The four classical designs.
+    All,
+    /// A relief file (TOML, [`load_relief_file`]).
+    File(std::path::PathBuf),
+}
+
+impl std::str::FromStr for ReliefChoice {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        if s == "all" {
+            return Ok(ReliefChoice::All);
+        }
+        if let Some(c) = Classical::from_name(s) {
+            return Ok(ReliefChoice::Classical(c));
+        }
+        let path = Path::new(s);
+        if path.is_file() {
+            return Ok(ReliefChoice::File(path.to_path_buf()));
+        }
+        Err(Error::invalid("relief", format!("{s:?} is neither none|short|medium|long|all nor an existing relief file")))
     }
 }
 
@@ -239,14 +261,17 @@ pub struct StaticDesignResult {
     /// The relief (amounts and lengths in m).
     pub relief: ReliefDesign,
     /// Torques (N·m).
+    #[serde(rename = "torques_Nm")]
     pub torques_nm: Vec<f64>,
     /// p-p STE at each torque (m).
     pub ste_pp_m: Vec<f64>,
     /// Torque of minimum p-p STE in the range (N·m).
+    #[serde(rename = "optimal_torque_Nm")]
     pub optimal_torque_nm: f64,
     /// Minimum p-p STE in the range (m).
     pub min_ste_pp_m: f64,
     /// Mean combined mesh stiffness at the reference torque (N/m).
+    #[serde(rename = "mesh_stiffness_mean_N_per_m")]
     pub mesh_stiffness_mean_n_per_m: f64,
     /// Every static solve succeeded.
     pub solved: bool,
@@ -306,121 +331,87 @@ pub fn write_static_figures(
         })
         .collect();
     std::fs::create_dir_all(dir).map_err(|e| Error::Io { path: dir.to_path_buf(), source: e })?;
-    crate::contact::figures::write_static_figures(dir, &ds, pair.base_pitch_m, reference_torque_nm)
-        .map_err(|e| Error::invalid("--out", e.to_string()))
+    Ok(crate::contact::figures::write_static_figures(dir, &ds, pair.base_pitch_m, reference_torque_nm)?)
 }
 
 impl PairModel {
-    /// The friction model named on the CLI (or the config's default), with μ and φ
-    /// overrides and the config's lubricant for models II and III.
-    pub fn friction_model(
-        &self,
-        name: Option<&str>,
-        mu: Option<f64>,
-        phi_per_m: Option<f64>,
-    ) -> Result<crate::dynamics::friction::FrictionModel> {
-        use crate::dynamics::friction::{FrictionModel, Lubricant};
-        let f = &self.config.friction;
-        let lub = self.config.lubricant.as_ref().map(|l| Lubricant { viscosity_Pa_s: l.viscosity_pa_s, roughness_m: l.roughness_m });
-        Ok(FrictionModel::from_name(name.unwrap_or(&f.model), mu.unwrap_or(f.mu), phi_per_m.unwrap_or(f.phi_per_m), lub)?)
+    /// Geometry, line of action and stiffness of the pair as JSON (`gearopt geometry`);
+    /// `speed_rad_s` adds the mesh period.
+    pub fn geometry_json(&self, speed_rad_s: Option<f64>) -> serde_json::Value {
+        let p = self.pair();
+        let k = |s: f64| self.k(s);
+        let sol = self.static_model(&ReliefDesign::none(), &k).solve(self.config.operating.torque_nm);
+        let k_mean = sol.mesh_k_n_per_m.iter().sum::<f64>() / sol.mesh_k_n_per_m.len().max(1) as f64;
+        serde_json::json!({
+            "name": p.name,
+            "contact_ratio": p.contact_ratio,
+            "base_pitch_m": p.base_pitch_m,
+            "path_of_contact_m": p.path_length_m,
+            "module_m": p.module_m,
+            "center_distance_m": p.center_distance_m,
+            "operating_pressure_angle_deg": p.operating_pressure_angle_rad.to_degrees(),
+            "l_xa_m": p.l_xa_m, "l_ap_m": p.l_ap_m, "l_yc_m": p.l_ya_m - p.s_c(), "l_xy_m": p.l_xy_m,
+            "points_from_A_m": { "A": 0.0, "B": p.s_b(), "P": p.s_p(), "C": p.s_c(), "D": p.path_length_m },
+            "mesh_period_s": speed_rad_s.map(|w| p.mesh_period_s(w)),
+            "pinion": p.pinion, "gear": p.gear,
+            "single_pair_stiffness_source": self.stiffness.source,
+            "single_pair_stiffness_min_N_per_m": self.stiffness.min(),
+            "single_pair_stiffness_max_N_per_m": self.stiffness.max(),
+            "iso6336_single_stiffness_N_per_m": self.iso_single_n_per_m,
+            "iso6336_mesh_stiffness_N_per_m": self.iso_mesh_n_per_m,
+            "single_pair_stiffness_max_over_iso": self.stiffness.max() / self.iso_single_n_per_m,
+            "mesh_stiffness_mean_N_per_m": k_mean,
+            "equivalent_mass_kg": p.equivalent_mass_kg(),
+        })
     }
-}
 
-/// One row of a dynamic sweep: design, operating point and the p-p metrics.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct SweepRow {
-    /// Design name.
-    pub design: String,
-    /// Pinion torque (N·m).
-    pub torque_nm: f64,
-    /// Pinion speed (rpm).
-    pub speed_rpm: f64,
-    /// p-p static TE at this torque (m).
-    pub ste_pp_m: f64,
-    /// p-p DTE (m).
-    pub dte_pp_m: f64,
-    /// p-p ΣN (N).
-    pub normal_load_pp_n: f64,
-    /// p-p ΣF (N).
-    pub friction_force_pp_n: f64,
-    /// p-p pinion LOA bearing force (N).
-    pub bearing_loa_pp_n: f64,
-    /// p-p pinion OLOA bearing force (N).
-    pub bearing_oloa_pp_n: f64,
-    /// Mean pinion LOA bearing force (N).
-    pub bearing_loa_mean_n: f64,
-    /// Mean friction power (W).
-    pub friction_power_w: f64,
-    /// Mesh efficiency.
-    pub mesh_efficiency: f64,
-    /// Steady-state status (`converged`, `unstable`, ...).
-    pub status: String,
-    /// Contact lost somewhere in the period.
-    pub contact_lost: bool,
-    /// Periodicity residual.
-    pub periodic_residual: f64,
-}
+    /// The text summary of `gearopt geometry` (units on every number).
+    pub fn geometry_text(&self, speed_rad_s: Option<f64>) -> String {
+        let p = self.pair();
+        let mut s = format!(
+            "{}: contact ratio {:.4}, base pitch {:.4} mm, path of contact {:.4} mm\n",
+            p.name,
+            p.contact_ratio,
+            p.base_pitch_m * 1e3,
+            p.path_length_m * 1e3
+        );
+        s += &format!(
+            "  A 0 | B {:.4} | P {:.4} | C {:.4} | D {:.4} mm from A; L_XA {:.4} mm\n",
+            p.s_b() * 1e3,
+            p.s_p() * 1e3,
+            p.s_c() * 1e3,
+            p.path_length_m * 1e3,
+            p.l_xa_m * 1e3
+        );
+        s += &format!(
+            "  single-pair stiffness {:.3}…{:.3} N/µm ({}), ISO 6336-1 c'b {:.3} N/µm\n",
+            self.stiffness.min() * 1e-6,
+            self.stiffness.max() * 1e-6,
+            self.stiffness.source,
+            self.iso_single_n_per_m * 1e-6
+        );
+        if let Some(w) = speed_rad_s {
+            s += &format!("  mesh period {:.4} ms\n", p.mesh_period_s(w) * 1e3);
+        }
+        s
+    }
 
-/// Dynamic sweep over designs × torques × speeds (rayon; rows in input order:
-/// design, then torque, then speed). `progress` is called once per finished case.
-#[allow(clippy::too_many_arguments)]
-pub fn dynamic_sweep(
-    model: &PairModel,
-    designs: &[ReliefDesign],
-    torques_nm: &[f64],
-    speeds_rad_s: &[f64],
-    friction: &crate::dynamics::friction::FrictionModel,
-    settings: &crate::dynamics::DynamicSettings,
-    progress: Option<&(dyn Fn() + Sync)>,
-) -> Result<Vec<SweepRow>> {
-    use crate::dynamics::{simulate, OperatingPoint};
-    use rayon::prelude::*;
-    let cases: Vec<(usize, f64, f64)> =
-        (0..designs.len()).flat_map(|d| torques_nm.iter().flat_map(move |&t| speeds_rad_s.iter().map(move |&w| (d, t, w)))).collect();
-    // Static solutions do not depend on speed: one mesh profile per (design, torque).
-    let profiles: Vec<(MeshStiffnessProfile, f64)> = (0..designs.len())
-        .flat_map(|d| torques_nm.iter().map(move |&t| (d, t)))
-        .collect::<Vec<_>>()
-        .par_iter()
-        .map(|&(d, t)| {
-            let k = |s: f64| self_k(model, s);
-            let sm = model.static_model(&designs[d], &k);
-            (sm.mesh_profile(t), sm.solve(t).ste_pp_m)
-        })
-        .collect();
-    let rows: Vec<Result<SweepRow>> = cases
-        .par_iter()
-        .enumerate()
-        .map(|(i, &(d, t, w))| {
-            let (prof, ste_pp) = &profiles[i / speeds_rad_s.len()];
-            let sol = simulate(model.pair(), &model.config.rig, prof, friction, &OperatingPoint { torque_nm: t, speed_rad_s: w }, settings)
-                .map_err(|e| Error::invalid("dynamics", e.to_string()))?;
-            if let Some(f) = progress {
-                f();
-            }
-            let m = &sol.metrics;
-            Ok(SweepRow {
-                design: designs[d].name.clone(),
-                torque_nm: t,
-                speed_rpm: w * 30.0 / std::f64::consts::PI,
-                ste_pp_m: *ste_pp,
-                dte_pp_m: m.dte.pp,
-                normal_load_pp_n: m.normal_load_total.pp,
-                friction_force_pp_n: m.friction_force_total.pp,
-                bearing_loa_pp_n: m.bearing_pinion_loa.pp,
-                bearing_oloa_pp_n: m.bearing_pinion_oloa.pp,
-                bearing_loa_mean_n: m.bearing_pinion_loa.mean,
-                friction_power_w: m.friction_power_w,
-                mesh_efficiency: m.mesh_efficiency,
-                status: serde_json::to_value(&sol.status).ok().and_then(|v| v["kind"].as_str().map(String::from)).unwrap_or_default(),
-                contact_lost: sol.contact_lost,
-                periodic_residual: sol.periodic_residual,
-            })
-        })
-        .collect();
-    rows.into_iter().collect()
-}
-
-fn self_k(model: &PairModel, s: f64) -> f64 {
-    model.k(s)
+    /// The text table of `gearopt static` (units in the header).
+    pub fn static_text(&self, results: &[StaticDesignResult]) -> String {
+        let p = self.pair();
+        let mut s = format!(
+            "{}: contact ratio {:.4}; single-pair stiffness {:.1}…{:.1} N/µm ({})\n",
+            p.name,
+            p.contact_ratio,
+            self.stiffness.min() * 1e-6,
+            self.stiffness.max() * 1e-6,
+            self.stiffness.source
+        );
+        s += &format!("{:<8} {:>12} {:>12} {:>16} {:>14}\n", "design", "amount µm", "length mm", "min p-p STE µm", "at torque N·m");
+        for r in results {
+            let (a, l) = r.relief.pinion.map_or((0.0, 0.0), |t| (t.amount_m * 1e6, t.length_m * 1e3));
+            s += &format!("{:<8} {:>12.2} {:>12.3} {:>16.3} {:>14.1}\n", r.name, a, l, r.min_ste_pp_m * 1e6, r.optimal_torque_nm);
+        }
+        s
+    }
 }

@@ -4,6 +4,7 @@
 //! `"20e6 lb/in"`), so US customary and SI configs read the same way. Unknown keys are
 //! errors (typos must not become silent defaults). See `configs/nasa-28t.toml`.
 
+use crate::dynamics::friction::{FrictionKind, Lubricant, FRICTION_MODEL_NAMES};
 use crate::error::{Error, Result};
 use crate::geometry::relief::Shape;
 use crate::geometry::{GearPair, GearSpec, PairSpec};
@@ -115,9 +116,6 @@ struct RawOperating {
     torque_range: Option<String>,
 }
 
-/// Friction model names accepted in configs and on the CLI.
-pub const FRICTION_MODELS: [&str; 5] = ["none", "coulomb", "benedict-kelley", "xu-kahraman", "smooth"];
-
 /// Bearing and damping data of the rig (seed eqs. 6–9).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Rig {
@@ -135,22 +133,11 @@ pub struct Rig {
     pub mesh_damping_ratio: f64,
 }
 
-/// Oil data used by friction models II and III.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Lubricant {
-    /// Dynamic viscosity at the inlet (Pa·s).
-    pub viscosity_pa_s: f64,
-    /// Composite surface roughness (m).
-    pub roughness_m: f64,
-    /// Oil temperature (°C), informative.
-    pub temperature_c: Option<f64>,
-}
-
 /// Default friction settings of the config.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FrictionDefaults {
-    /// Model name (`none|coulomb|benedict-kelley|xu-kahraman|smooth`).
-    pub model: String,
+    /// Friction law.
+    pub model: FrictionKind,
     /// μ_avg for models I and IV.
     pub mu: f64,
     /// φ of model IV (1/m).
@@ -198,8 +185,10 @@ pub struct Config {
     pub pair: GearPair,
     /// Rig data.
     pub rig: Rig,
-    /// Oil, if given.
+    /// Oil and surface data of friction models II and III, if given.
     pub lubricant: Option<Lubricant>,
+    /// Oil temperature (°C), informative (`lubricant.temperature`).
+    pub oil_temperature_c: Option<f64>,
     /// Friction defaults.
     pub friction: FrictionDefaults,
     /// Peak design torque of the classical relief designs (N·m).
@@ -338,26 +327,27 @@ impl Config {
             .as_ref()
             .map(|l| -> Result<Lubricant> {
                 Ok(Lubricant {
-                    viscosity_pa_s: c.pos("lubricant.viscosity", &l.viscosity, Dimension::Viscosity)?,
+                    viscosity_Pa_s: c.pos("lubricant.viscosity", &l.viscosity, Dimension::Viscosity)?,
                     roughness_m: c.pos("lubricant.roughness", &l.roughness, Dimension::Length)?,
-                    temperature_c: l.temperature.as_ref().map(|t| c.q("lubricant.temperature", t, Dimension::Temperature)).transpose()?,
                 })
             })
             .transpose()?;
+        let oil_temperature_c = raw
+            .lubricant
+            .as_ref()
+            .and_then(|l| l.temperature.as_ref())
+            .map(|t| c.q("lubricant.temperature", t, Dimension::Temperature))
+            .transpose()?;
         let friction = match &raw.friction {
-            None => FrictionDefaults { model: "coulomb".into(), mu: 0.04, phi_per_m: 5e3 },
+            None => FrictionDefaults { model: FrictionKind::Coulomb, mu: 0.04, phi_per_m: 5e3 },
             Some(f) => FrictionDefaults {
-                model: f.model.clone(),
+                model: f.model.parse().map_err(|_| {
+                    c.err("friction.model", format!("unknown model {:?}; allowed: {}", f.model, FRICTION_MODEL_NAMES.join(", ")))
+                })?,
                 mu: c.ratio("friction.mu", f.mu.unwrap_or(0.04), 0.0, 0.5)?,
                 phi_per_m: f.phi.as_ref().map_or(Ok(5e3), |p| c.pos("friction.phi", p, Dimension::InverseLength))?,
             },
         };
-        if !FRICTION_MODELS.contains(&friction.model.as_str()) {
-            return Err(c.err(
-                "friction.model",
-                format!("unknown model {:?}; allowed: none, coulomb, benedict-kelley, xu-kahraman, smooth", friction.model),
-            ));
-        }
         let (peak, shape) = match &raw.relief {
             None => return Err(c.err("relief.peak_torque", "missing: the classical designs need a peak design torque")),
             Some(rr) => (
@@ -392,6 +382,7 @@ impl Config {
             pair,
             rig,
             lubricant,
+            oil_temperature_c,
             friction,
             relief_peak_torque_nm: peak,
             relief_shape: shape,

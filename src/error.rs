@@ -56,6 +56,24 @@ pub enum Error {
     /// Friction model parameters.
     #[error(transparent)]
     Friction(#[from] crate::dynamics::friction::FrictionError),
+    /// Bad input to the dynamic model.
+    #[error(transparent)]
+    Dynamics(#[from] crate::dynamics::DynamicsError),
+    /// The dynamic model refused the input of one point of a study.
+    #[error("design `{design}` at {torque_nm:.4} N·m, {speed_rad_s:.4} rad/s: {source}")]
+    Point {
+        /// Design name.
+        design: String,
+        /// Pinion torque (N·m).
+        torque_nm: f64,
+        /// Pinion speed (rad/s).
+        speed_rad_s: f64,
+        /// What the dynamic model refused.
+        source: crate::dynamics::DynamicsError,
+    },
+    /// Writing a report, a figure or a result file.
+    #[error(transparent)]
+    Report(#[from] crate::report::ReportError),
     /// File-system error with the path involved.
     #[error("{path}: {source}")]
     Io {

@@ -26,4 +26,5 @@ pub mod objective;
 pub mod optimize;
 pub mod paper;
 pub mod report;
+pub mod study;
 pub mod units;

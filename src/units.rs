@@ -256,6 +256,85 @@ pub mod us {
     pub const M_PER_IN: f64 = super::INCH;
 }
 
+/// Units of figure axes and report tables: the seed's US customary units or SI.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DisplayUnits {
+    /// The paper's units: lb, lb-in, µin.
+    Us,
+    /// SI: N, N·m, µm.
+    Si,
+}
+
+impl DisplayUnits {
+    /// Force (N) in display units.
+    pub fn force(self, n: f64) -> f64 {
+        match self {
+            DisplayUnits::Us => n / us::N_PER_LBF,
+            DisplayUnits::Si => n,
+        }
+    }
+    /// Force unit label.
+    pub fn force_unit(self) -> &'static str {
+        match self {
+            DisplayUnits::Us => "lb",
+            DisplayUnits::Si => "N",
+        }
+    }
+    /// Small length (m) in display units (µin or µm).
+    pub fn length(self, m: f64) -> f64 {
+        match self {
+            DisplayUnits::Us => m / us::M_PER_UIN,
+            DisplayUnits::Si => m * 1e6,
+        }
+    }
+    /// Small length unit label.
+    pub fn length_unit(self) -> &'static str {
+        match self {
+            DisplayUnits::Us => "µin",
+            DisplayUnits::Si => "µm",
+        }
+    }
+    /// Torque (N·m) in display units.
+    pub fn torque(self, nm: f64) -> f64 {
+        match self {
+            DisplayUnits::Us => nm / us::NM_PER_LBIN,
+            DisplayUnits::Si => nm,
+        }
+    }
+    /// Torque unit label.
+    pub fn torque_unit(self) -> &'static str {
+        match self {
+            DisplayUnits::Us => "lb-in",
+            DisplayUnits::Si => "N·m",
+        }
+    }
+    /// Conversion note for the figure.
+    pub fn note(self) -> String {
+        match self {
+            DisplayUnits::Us => {
+                format!("SI: 1 lb = {:.4} N, 1 lb-in = {:.4} N·m, 1 µin = {:.4} µm", us::N_PER_LBF, us::NM_PER_LBIN, us::M_PER_UIN * 1e6)
+            }
+            DisplayUnits::Si => {
+                format!(
+                    "US: 1 N = {:.4} lb, 1 N·m = {:.3} lb-in, 1 µm = {:.2} µin",
+                    1.0 / us::N_PER_LBF,
+                    1.0 / us::NM_PER_LBIN,
+                    1e-6 / us::M_PER_UIN
+                )
+            }
+        }
+    }
+    /// Forces (N) in display units.
+    pub fn conv_force(self, v: &[f64]) -> Vec<f64> {
+        v.iter().map(|&x| self.force(x)).collect()
+    }
+    /// Small lengths (m) in display units.
+    pub fn conv_length(self, v: &[f64]) -> Vec<f64> {
+        v.iter().map(|&x| self.length(x)).collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

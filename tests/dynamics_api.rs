@@ -1,33 +1,8 @@
-//! Sweep determinism, tooth load series and serialisation.
+//! Tooth load series and serialisation (the study runner's determinism: tests/study_runner.rs).
 
 mod dynamics_support;
 use dynamics_support::*;
-use gearopt::dynamics::{simulate, sweep, sweep_metrics, tooth_load_series, DynamicSettings, SweepCase};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-#[test]
-fn parallel_sweep_is_ordered_and_deterministic() {
-    let cfg = nasa();
-    let torques = [100.0, 300.0, 500.0, 700.0];
-    let meshes: Vec<_> = torques.iter().map(|&t| table_profile(&cfg.pair, t * LBIN, 256)).collect();
-    let cases: Vec<SweepCase> = meshes.iter().zip(&torques).map(|(m, &t)| SweepCase { mesh: m, op: op(t, 4875.0) }).collect();
-    let count = AtomicUsize::new(0);
-    let progress = || {
-        count.fetch_add(1, Ordering::Relaxed);
-    };
-    let fr = coulomb(0.04);
-    let s = settings(256);
-    let res = sweep(&cfg.pair, &cfg.rig, &fr, &cases, &s, Some(&progress));
-    assert_eq!(count.load(Ordering::Relaxed), cases.len());
-    let metrics = sweep_metrics(&cfg.pair, &cfg.rig, &fr, &cases, &s, None);
-    for (i, c) in cases.iter().enumerate() {
-        let one = simulate(&cfg.pair, &cfg.rig, c.mesh, &fr, &c.op, &s).unwrap();
-        let r = res[i].as_ref().unwrap();
-        assert_eq!(r.operating, c.op);
-        assert_eq!(r.dte_m, one.dte_m);
-        assert_eq!(metrics[i].as_ref().unwrap().metrics, one.metrics);
-    }
-}
+use gearopt::dynamics::{simulate, tooth_load_series, DynamicSettings, Plant};
 
 #[test]
 fn tooth_series_follows_one_tooth_through_pair_1_then_pair_0() {
@@ -35,7 +10,7 @@ fn tooth_series_follows_one_tooth_through_pair_1_then_pair_0() {
     let o = op(400.0, 4875.0);
     let mesh = table_profile(&cfg.pair, o.torque_nm, 256);
     let s = DynamicSettings { output_cycles: 4, ..settings(256) };
-    let sol = simulate(&cfg.pair, &cfg.rig, &mesh, &coulomb(0.04), &o, &s).unwrap();
+    let sol = simulate(&Plant::new(&cfg.pair, &cfg.rig, &coulomb(0.04), &s), &mesh, &o).unwrap();
     let n = sol.samples_per_cycle;
     let t = tooth_load_series(&sol, cfg.pair.pinion.teeth, 1);
     assert_eq!(t.normal_load_n.len(), 4 * n);
@@ -61,7 +36,7 @@ fn solution_serialises_to_json() {
     let cfg = nasa();
     let o = op(400.0, 4875.0);
     let mesh = table_profile(&cfg.pair, o.torque_nm, 256);
-    let sol = simulate(&cfg.pair, &cfg.rig, &mesh, &coulomb(0.04), &o, &settings(64)).unwrap();
+    let sol = simulate(&Plant::new(&cfg.pair, &cfg.rig, &coulomb(0.04), &settings(64)), &mesh, &o).unwrap();
     let v = serde_json::to_value(&sol).unwrap();
     assert_eq!(v["status"]["kind"], "converged");
     assert_eq!(v["formulation"], "linear");

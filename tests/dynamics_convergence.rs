@@ -2,15 +2,15 @@
 
 mod dynamics_support;
 use dynamics_support::*;
-use gearopt::dynamics::{simulate, DynamicSettings, DynamicSolution, Formulation};
+use gearopt::dynamics::{simulate, DynamicSettings, DynamicSolution, Formulation, Plant};
 use gearopt::metrics::peak_to_peak;
 
 fn solve(n: usize, max_omega_h: f64, friction: &gearopt::dynamics::friction::FrictionModel, profile_n: usize) -> DynamicSolution {
     let cfg = nasa();
     let o = op(400.0, 4875.0);
     let mesh = table_profile(&cfg.pair, o.torque_nm, profile_n);
-    let s = DynamicSettings { steps_per_cycle: n, output_cycles: 2, formulation: Formulation::Linear, max_omega_h };
-    simulate(&cfg.pair, &cfg.rig, &mesh, friction, &o, &s).unwrap()
+    let s = DynamicSettings { steps_per_cycle: n, output_cycles: 2, formulation: Formulation::Linear, max_omega_h, ..Default::default() };
+    simulate(&Plant::new(&cfg.pair, &cfg.rig, friction, &s), &mesh, &o).unwrap()
 }
 
 /// Max |DTE_n − DTE_ref| over the samples common to all grids (every n_min-th of a period).

@@ -3,12 +3,12 @@
 mod dynamics_support;
 use dynamics_support::*;
 use gearopt::dynamics::friction::{FrictionError, FrictionModel};
-use gearopt::dynamics::{simulate, DynamicSettings, DynamicsError, Formulation, OperatingPoint};
+use gearopt::dynamics::{simulate, DynamicSettings, DynamicsError, Formulation, OperatingPoint, Plant};
 
 fn check(o: OperatingPoint, fr: FrictionModel, s: DynamicSettings, field: &str) {
     let cfg = nasa();
     let mesh = table_profile(&cfg.pair, 45.0, 256);
-    let e = simulate(&cfg.pair, &cfg.rig, &mesh, &fr, &o, &s).expect_err("must be rejected");
+    let e = simulate(&Plant::new(&cfg.pair, &cfg.rig, &fr, &s), &mesh, &o).expect_err("must be rejected");
     let msg = e.to_string();
     assert!(msg.contains(field), "message `{msg}` does not name `{field}`");
 }
@@ -34,7 +34,7 @@ fn too_few_steps_or_cycles_are_rejected() {
 fn negative_friction_coefficient_is_rejected() {
     let cfg = nasa();
     let mesh = table_profile(&cfg.pair, 45.0, 256);
-    let e = simulate(&cfg.pair, &cfg.rig, &mesh, &coulomb(-0.1), &op(400.0, 4875.0), &settings(256)).unwrap_err();
+    let e = simulate(&Plant::new(&cfg.pair, &cfg.rig, &coulomb(-0.1), &settings(256)), &mesh, &op(400.0, 4875.0)).unwrap_err();
     assert_eq!(e, DynamicsError::Friction(FrictionError::InvalidMu(-0.1)));
     assert!(e.to_string().contains("friction.mu"));
     check(op(400.0, 4875.0), smooth(0.04, -1.0), settings(256), "friction.phi");
@@ -45,11 +45,11 @@ fn profile_of_another_pair_and_bad_rig_are_rejected() {
     let mut cfg = nasa();
     let mut mesh = table_profile(&cfg.pair, 45.0, 256);
     mesh.path_length_m *= 1.01;
-    let e = simulate(&cfg.pair, &cfg.rig, &mesh, &coulomb(0.04), &op(400.0, 4875.0), &settings(256)).unwrap_err();
+    let e = simulate(&Plant::new(&cfg.pair, &cfg.rig, &coulomb(0.04), &settings(256)), &mesh, &op(400.0, 4875.0)).unwrap_err();
     assert!(e.to_string().contains("mesh.path_length_m"));
     let mesh = table_profile(&cfg.pair, 45.0, 256);
     cfg.rig.k_pinion_loa = 0.0;
-    let e = simulate(&cfg.pair, &cfg.rig, &mesh, &coulomb(0.04), &op(400.0, 4875.0), &settings(256)).unwrap_err();
+    let e = simulate(&Plant::new(&cfg.pair, &cfg.rig, &coulomb(0.04), &settings(256)), &mesh, &op(400.0, 4875.0)).unwrap_err();
     assert!(e.to_string().contains("rig.k_pinion_loa"));
 }
 

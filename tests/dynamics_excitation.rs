@@ -5,7 +5,7 @@ use dynamics_support::*;
 use gearopt::dynamics::friction::FrictionModel;
 use gearopt::dynamics::{
     excitation_period_cycles, kinematic_error_series, pair_teeth, simulate, simulate_excited, tooth_load_series, DynamicSettings,
-    DynamicSolution, DynamicsError, Excitation, Formulation, OperatingPoint, SteadyStatus,
+    DynamicSolution, DynamicsError, Excitation, Formulation, OperatingPoint, Plant, SteadyStatus,
 };
 use std::f64::consts::PI;
 
@@ -59,7 +59,7 @@ fn excited(
     exc: &[Excitation],
 ) -> DynamicSolution {
     let cfg = nasa();
-    simulate_excited(&cfg.pair, &cfg.rig, mesh, fr, o, s, exc).expect("valid input")
+    simulate_excited(&Plant::new(&cfg.pair, &cfg.rig, fr, s), mesh, o, exc).expect("valid input")
 }
 
 #[test]
@@ -78,7 +78,7 @@ fn zero_excitation_is_simulate_tiled_over_the_revolution() {
         (coulomb(0.04), Formulation::Separation, 1e-7),
     ] {
         let s = DynamicSettings { formulation: f, ..settings(256) };
-        let base = simulate(&cfg.pair, &cfg.rig, &mesh, &fr, &o, &s).unwrap();
+        let base = simulate(&Plant::new(&cfg.pair, &cfg.rig, &fr, &s), &mesh, &o).unwrap();
         assert_eq!(base.status, SteadyStatus::Converged);
         for exc in [&[][..], &zeros[..]] {
             let sol = excited(&mesh, &o, &fr, &s, exc);
@@ -142,7 +142,7 @@ fn low_speed_runout_is_followed_by_the_mesh() {
     assert!(checked > Z * n / 2);
     // a rigid runout changes neither the mean transmitted load nor its mesh-order content
     let w = o.torque_nm / cfg.pair.pinion.base_radius_m;
-    let b = simulate(&cfg.pair, &cfg.rig, &mesh, &FrictionModel::None, &o, &settings(256)).unwrap();
+    let b = simulate(&Plant::new(&cfg.pair, &cfg.rig, &FrictionModel::None, &settings(256)), &mesh, &o).unwrap();
     assert!(rel(sol.metrics.normal_load_total.mean, w) < 1e-2);
     assert!(rel(sol.metrics.normal_load_total.mean, b.metrics.normal_load_total.mean) < 1e-6);
     assert!(rel(sol.metrics.normal_load_total.harmonics[0], b.metrics.normal_load_total.harmonics[0]) < 1e-2);
@@ -159,7 +159,7 @@ fn spacing_error_on_one_tooth_acts_only_while_it_is_in_mesh() {
     ep[tooth] = e;
     let exc = [Excitation::SpacingError { pinion_m: ep, gear_m: vec![] }];
     let s = settings(256);
-    let base = simulate(&cfg.pair, &cfg.rig, &mesh, &FrictionModel::None, &o, &s).unwrap();
+    let base = simulate(&Plant::new(&cfg.pair, &cfg.rig, &FrictionModel::None, &s), &mesh, &o).unwrap();
     let sol = excited(&mesh, &o, &FrictionModel::None, &s, &exc);
     assert_eq!(sol.status, SteadyStatus::Converged);
     assert!(sol.periodic_residual < 1e-8, "residual {}", sol.periodic_residual);
@@ -342,8 +342,9 @@ fn bad_excitation_input_names_the_field() {
         }
         other => panic!("expected an input error, got {:?}", other.map(|s| s.status)),
     };
-    let run =
-        |pair: &gearopt::geometry::GearPair, exc: &[Excitation]| simulate_excited(pair, &cfg.rig, &mesh, &FrictionModel::None, &o, &s, exc);
+    let run = |pair: &gearopt::geometry::GearPair, exc: &[Excitation]| {
+        simulate_excited(&Plant::new(pair, &cfg.rig, &FrictionModel::None, &s), &mesh, &o, exc)
+    };
     assert_eq!(field(run(&cfg.pair, &[Excitation::SpacingError { pinion_m: vec![1e-6; 27], gear_m: vec![] }])), "excitation[0].pinion_m");
     let exc = [
         Excitation::Eccentricity { pinion_m: 0.0, pinion_phase_rad: 0.0, gear_m: 0.0, gear_phase_rad: 0.0 },
@@ -373,33 +374,4 @@ fn excitation_serde_round_trip() {
     assert_eq!(back, exc);
     let partial: Excitation = serde_json::from_str(r#"{"kind":"eccentricity","pinion_m":1e-5}"#).unwrap();
     assert_eq!(partial, Excitation::Eccentricity { pinion_m: 1e-5, pinion_phase_rad: 0.0, gear_m: 0.0, gear_phase_rad: 0.0 });
-}
-
-#[test]
-#[ignore = "timing, run in release"]
-fn timing_of_one_revolution() {
-    let cfg = nasa();
-    let o = op(400.0, 4875.0);
-    let mesh = table_profile(&cfg.pair, o.torque_nm, 256);
-    let exc = errors_at_speed();
-    for (name, f) in [("linear", Formulation::Linear), ("separation", Formulation::Separation)] {
-        let s = DynamicSettings { formulation: f, ..settings(256) };
-        let fr = coulomb(0.04);
-        let reps = 50;
-        let t = std::time::Instant::now();
-        for _ in 0..reps * 10 {
-            std::hint::black_box(simulate(&cfg.pair, &cfg.rig, &mesh, &fr, &o, &s).unwrap());
-        }
-        let t1 = t.elapsed() / (reps * 10);
-        let t = std::time::Instant::now();
-        for _ in 0..reps {
-            std::hint::black_box(simulate_excited(&cfg.pair, &cfg.rig, &mesh, &fr, &o, &s, &exc).unwrap());
-        }
-        let t2 = t.elapsed() / reps;
-        let it = simulate_excited(&cfg.pair, &cfg.rig, &mesh, &fr, &o, &s, &exc).unwrap().iterations;
-        println!(
-            "{name}: simulate {t1:?}, simulate_excited (28 cycles) {t2:?}, ratio {:.1}, iterations {it}",
-            t2.as_secs_f64() / t1.as_secs_f64()
-        );
-    }
 }

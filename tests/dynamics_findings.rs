@@ -4,9 +4,11 @@
 //! report (`gearopt paper`) states every finding, holding or not; this test asserts
 //! only those that physics guarantees.
 
-use gearopt::analysis::{dynamic_sweep, PairModel};
-use gearopt::dynamics::{simulate, DynamicSettings, OperatingPoint};
+use gearopt::analysis::PairModel;
+use gearopt::dynamics::friction::{FrictionKind, FrictionModel};
+use gearopt::dynamics::{simulate, DynamicSettings, OperatingPoint, Plant};
 use gearopt::geometry::relief::Classical;
+use gearopt::study::{self, Analysis, FrictionChoice, OperatingGrid, Problem, Study};
 use gearopt::units::us::NM_PER_LBIN;
 use std::path::PathBuf;
 
@@ -21,6 +23,18 @@ fn models() -> Vec<(&'static str, PairModel)> {
 
 const SPEED: f64 = 4875.0 * std::f64::consts::PI / 30.0;
 
+fn coulomb(m: &PairModel, mu: f64) -> gearopt::error::Result<FrictionModel> {
+    m.friction_model(&FrictionChoice { kind: Some(FrictionKind::Coulomb), mu: Some(mu), phi_per_m: None })
+}
+
+/// Dynamic study of `designs` × `torques` at the paper's speed.
+fn sweep(m: &PairModel, f: FrictionModel, designs: Vec<gearopt::geometry::relief::ReliefDesign>, torques: &[f64]) -> Study {
+    let grid = OperatingGrid::new(designs, torques.to_vec(), vec![SPEED]).unwrap();
+    let s = study::run(&Problem::new(m.clone(), f, DynamicSettings::default()), &grid, Analysis::Dynamic, &()).unwrap();
+    s.check().unwrap();
+    s
+}
+
 /// Coulomb friction reverses at the pitch point with the pair in single contact, so
 /// the total friction force jumps by 2 μ N there: p-p ΣF ≈ 2 μ max ΣN in single
 /// contact, for every design (ΣF = μ ΣN sgn, |ΣF| ≤ μ ΣN bounds it from above).
@@ -28,19 +42,16 @@ const SPEED: f64 = 4875.0 * std::f64::consts::PI / 30.0;
 fn friction_pp_is_twice_mu_times_peak_normal_load() {
     let mu = 0.04;
     for (src, m) in models() {
-        let f = m.friction_model(Some("coulomb"), Some(mu), None).unwrap();
+        let f = coulomb(&m, mu).unwrap();
         for c in Classical::ALL {
             let d = m.classical(c);
             for lbin in [300.0, 600.0, 900.0] {
                 let t = lbin * NM_PER_LBIN;
                 let prof = m.mesh_profile(&d, t);
                 let s = simulate(
-                    m.pair(),
-                    &m.config.rig,
+                    &Plant::new(m.pair(), &m.config.rig, &f, &DynamicSettings::default()),
                     &prof,
-                    &f,
                     &OperatingPoint { torque_nm: t, speed_rad_s: SPEED },
-                    &DynamicSettings::default(),
                 )
                 .unwrap();
                 let max_n = s.normal_load_total_n.iter().cloned().fold(f64::MIN, f64::max);
@@ -59,13 +70,13 @@ fn friction_pp_is_twice_mu_times_peak_normal_load() {
 #[test]
 fn relief_raises_oloa_over_loa_ratio_near_design_load() {
     for (src, m) in models() {
-        let f = m.friction_model(Some("coulomb"), Some(0.04), None).unwrap();
+        let f = coulomb(&m, 0.04).unwrap();
         let designs: Vec<_> = [Classical::None, Classical::Medium, Classical::Long].iter().map(|&c| m.classical(c)).collect();
         let torques: Vec<f64> = [400.0, 550.0].iter().map(|l| l * NM_PER_LBIN).collect();
-        let rows = dynamic_sweep(&m, &designs, &torques, &[SPEED], &f, &DynamicSettings::default(), None).unwrap();
+        let s = sweep(&m, f, designs, &torques);
         let ratio = |d: &str, t: f64| {
-            let r = rows.iter().find(|r| r.design == d && (r.torque_nm - t).abs() < 1e-9).unwrap();
-            r.bearing_oloa_pp_n / r.bearing_loa_pp_n
+            let r = s.points.iter().find(|r| r.design == d && (r.torque_nm - t).abs() < 1e-9).unwrap();
+            r.metrics.bearing_pinion_oloa.pp / r.metrics.bearing_pinion_loa.pp
         };
         let (t_med, t_long) = (torques[0], torques[1]);
         assert!(
@@ -89,11 +100,13 @@ fn relief_raises_oloa_over_loa_ratio_near_design_load() {
 #[test]
 fn relief_reduces_normal_load_excitation_near_design_load() {
     for (src, m) in models() {
-        let f = m.friction_model(Some("coulomb"), Some(0.04), None).unwrap();
+        let f = coulomb(&m, 0.04).unwrap();
         let designs: Vec<_> = [Classical::None, Classical::Medium, Classical::Long].iter().map(|&c| m.classical(c)).collect();
         let torques = [400.0 * NM_PER_LBIN, 550.0 * NM_PER_LBIN];
-        let rows = dynamic_sweep(&m, &designs, &torques, &[SPEED], &f, &DynamicSettings::default(), None).unwrap();
-        let pp = |d: &str, t: f64| rows.iter().find(|r| r.design == d && (r.torque_nm - t).abs() < 1e-9).unwrap().normal_load_pp_n;
+        let s = sweep(&m, f, designs, &torques);
+        let pp = |d: &str, t: f64| {
+            s.points.iter().find(|r| r.design == d && (r.torque_nm - t).abs() < 1e-9).unwrap().metrics.normal_load_total.pp
+        };
         assert!(pp("medium", torques[0]) < 0.5 * pp("none", torques[0]), "{src}");
         assert!(pp("long", torques[1]) < 0.5 * pp("none", torques[1]), "{src}");
     }

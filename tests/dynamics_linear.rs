@@ -3,14 +3,14 @@
 mod dynamics_support;
 use dynamics_support::*;
 use gearopt::dynamics::friction::FrictionModel;
-use gearopt::dynamics::{simulate, DynamicSolution, SteadyStatus};
+use gearopt::dynamics::{simulate, DynamicSolution, Plant, SteadyStatus};
 use gearopt::metrics::{mean, peak_to_peak};
 
 fn run(torque_lbin: f64, speed_rpm: f64, friction: &FrictionModel) -> DynamicSolution {
     let cfg = nasa();
     let o = op(torque_lbin, speed_rpm);
     let mesh = table_profile(&cfg.pair, o.torque_nm, 256);
-    simulate(&cfg.pair, &cfg.rig, &mesh, friction, &o, &settings(256)).expect("valid input")
+    simulate(&Plant::new(&cfg.pair, &cfg.rig, friction, &settings(256)), &mesh, &o).expect("valid input")
 }
 
 #[test]
@@ -49,7 +49,7 @@ fn low_speed_dte_equals_ste() {
     let w = o.torque_nm / cfg.pair.pinion.base_radius_m;
     // tip relief that unloads the pair ends: k(t) continuous, no stiffness jumps
     let relief = relief_profile(&cfg.pair, o.torque_nm, 256, 25e-6, 4.5e-3);
-    let sol = simulate(&cfg.pair, &cfg.rig, &relief, &FrictionModel::None, &o, &settings(256)).unwrap();
+    let sol = simulate(&Plant::new(&cfg.pair, &cfg.rig, &FrictionModel::None, &settings(256)), &relief, &o).unwrap();
     assert_eq!(sol.status, SteadyStatus::Converged);
     let (dte, ste) = (&sol.metrics.dte, &sol.metrics.ste);
     assert!(rel(dte.pp, ste.pp) < 0.01, "p-p DTE {} vs STE {}", dte.pp, ste.pp);
@@ -72,7 +72,7 @@ fn low_speed_dte_equals_ste() {
     // unmodified involute: the stiffness jumps at pair entry / exit ring for ~1 ms even at
     // 10 rpm; away from them the response is quasi-static
     let inv = table_profile(&cfg.pair, o.torque_nm, 256);
-    let sol = simulate(&cfg.pair, &cfg.rig, &inv, &FrictionModel::None, &o, &settings(256)).unwrap();
+    let sol = simulate(&Plant::new(&cfg.pair, &cfg.rig, &FrictionModel::None, &settings(256)), &inv, &o).unwrap();
     assert!(rel(sol.metrics.dte.mean, sol.metrics.ste.mean) < 0.01);
     let dt = sol.mesh_period_s / n as f64;
     let t_exit = cfg.pair.s_b() / cfg.pair.base_pitch_m * sol.mesh_period_s;
@@ -127,7 +127,7 @@ fn friction_lowers_mean_loa_bearing_force_by_mean_friction_torque() {
 fn friction_power_is_dissipated_and_equals_mean_of_mu_n_vs() {
     let cfg = nasa();
     let lub = cfg.lubricant.as_ref().unwrap();
-    let lubricant = gearopt::dynamics::friction::Lubricant { viscosity_Pa_s: lub.viscosity_pa_s, roughness_m: lub.roughness_m };
+    let lubricant = *lub;
     let models = [
         coulomb(0.04),
         smooth(0.04, 5e3),
@@ -249,7 +249,7 @@ fn very_stiff_bearings_reduce_to_the_torsional_model() {
     }
     let o = op(400.0, 4875.0);
     let mesh = table_profile(&cfg.pair, o.torque_nm, 256);
-    let sol = simulate(&cfg.pair, &cfg.rig, &mesh, &FrictionModel::None, &o, &settings(256)).unwrap();
+    let sol = simulate(&Plant::new(&cfg.pair, &cfg.rig, &FrictionModel::None, &settings(256)), &mesh, &o).unwrap();
     assert_eq!(sol.status, SteadyStatus::Converged);
     let reference = torsional_reference(400.0, 4875.0, 256);
     let dte = &sol.dte_m[..256];

@@ -3,7 +3,7 @@
 mod dynamics_support;
 use dynamics_support::*;
 use gearopt::dynamics::friction::FrictionModel;
-use gearopt::dynamics::{simulate, DynamicSettings, DynamicSolution, Formulation, SteadyStatus};
+use gearopt::dynamics::{simulate, DynamicSettings, DynamicSolution, Formulation, Plant, SteadyStatus};
 
 fn solve(
     mesh: &gearopt::contact::MeshStiffnessProfile,
@@ -14,7 +14,7 @@ fn solve(
 ) -> DynamicSolution {
     let cfg = nasa();
     let s = DynamicSettings { formulation: f, ..settings(256) };
-    simulate(&cfg.pair, &cfg.rig, mesh, fr, &op(torque_lbin, rpm_), &s).unwrap()
+    simulate(&Plant::new(&cfg.pair, &cfg.rig, fr, &s), mesh, &op(torque_lbin, rpm_)).unwrap()
 }
 
 #[test]

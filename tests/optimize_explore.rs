@@ -2,7 +2,6 @@
 use gearopt::analysis::PairModel;
 use gearopt::objective::{Evaluator, ObjectiveSpec};
 use gearopt::optimize::{optimize, summarize};
-use indicatif::ProgressBar;
 use std::path::Path;
 
 #[test]
@@ -21,7 +20,7 @@ fn explore_nasa_optima() {
         let spec = ObjectiveSpec::load(Path::new(&format!("objectives/{name}.toml"))).unwrap();
         let t0 = std::time::Instant::now();
         let ev = Evaluator::new(&model, &spec, true).unwrap();
-        let r = optimize(&ev, &ProgressBar::hidden());
+        let r = optimize(&ev, &());
         let dt = t0.elapsed().as_secs_f64();
         let (s, _) = summarize(&ev, &r);
         println!("== {name}: {} evals in {dt:.2} s ({:.1}/s)", r.records.len(), r.records.len() as f64 / dt);
@@ -48,14 +47,16 @@ fn explore_nasa_optima() {
 fn explore_write_reports() {
     for name in ["balanced", "ste-only", "oloa-focused", "robust"] {
         let t0 = std::time::Instant::now();
-        let s = gearopt::optimize::run_cli_like(&gearopt::optimize::OptimizeArgs {
-            config: "configs/nasa-28t.toml".into(),
-            stiffness_table: None,
-            objective: format!("objectives/{name}.toml").into(),
-            out: Some(format!("/tmp/opt-reports/{name}").into()),
-            force: true,
-            progress: false,
-        })
+        let s = gearopt::optimize::run_job(
+            &gearopt::optimize::OptimizeJob {
+                config: "configs/nasa-28t.toml".into(),
+                stiffness_table: None,
+                objective: format!("objectives/{name}.toml").into(),
+                out: Some(format!("/tmp/opt-reports/{name}").into()),
+                force: true,
+            },
+            &(),
+        )
         .unwrap();
         println!("{name}: {} evaluations, {:.2} s total incl. report; J = {:.4}", s.evaluations, t0.elapsed().as_secs_f64(), s.objective);
     }
@@ -69,7 +70,7 @@ fn explore_timing_balanced() {
     let ev = Evaluator::new(&model, &spec, false).unwrap();
     for _ in 0..3 {
         let t0 = std::time::Instant::now();
-        let r = optimize(&ev, &ProgressBar::hidden());
+        let r = optimize(&ev, &());
         let dt = t0.elapsed().as_secs_f64();
         println!("balanced: {} evaluations x 9 loads in {dt:.3} s = {:.0} evaluations/s", r.records.len(), r.records.len() as f64 / dt);
     }

@@ -6,7 +6,6 @@ use gearopt::analysis::PairModel;
 use gearopt::config::Config;
 use gearopt::objective::{Evaluator, ObjectiveSpec};
 use gearopt::optimize::optimize;
-use indicatif::ProgressBar;
 use std::path::Path;
 
 const K: f64 = 1.2e8;
@@ -49,7 +48,7 @@ fn ste_only_optimum_with_constant_stiffness_is_the_long_relief() {
     let model = constant_stiffness_model(dir.path());
     let spec = ObjectiveSpec::from_str(OBJECTIVE, Path::new("ste-only-constant-k.toml")).expect("objective");
     let ev = Evaluator::new(&model, &spec, false).expect("evaluator");
-    let result = optimize(&ev, &ProgressBar::hidden());
+    let result = optimize(&ev, &());
     let best = result.best();
     let pair = model.pair();
     let torque = spec.torques_nm[0];

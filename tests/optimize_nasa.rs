@@ -5,7 +5,6 @@
 use gearopt::analysis::PairModel;
 use gearopt::objective::{Evaluator, Metric, ObjectiveSpec};
 use gearopt::optimize::{optimize, OptimizeResult};
-use indicatif::ProgressBar;
 use std::path::Path;
 
 fn model() -> PairModel {
@@ -21,7 +20,7 @@ fn spec(name: &str, grid: usize, iters: usize, restarts: usize) -> ObjectiveSpec
 }
 
 fn run(ev: &Evaluator) -> OptimizeResult {
-    optimize(ev, &ProgressBar::hidden())
+    optimize(ev, &())
 }
 
 #[test]

@@ -6,7 +6,6 @@ use gearopt::analysis::PairModel;
 use gearopt::geometry::relief::{ReliefDesign, Shape};
 use gearopt::objective::{Evaluator, ObjectiveSpec, Status, FAILED_COST, INFEASIBLE_COST};
 use gearopt::optimize::{optimize, write_log_csv};
-use indicatif::ProgressBar;
 use std::path::Path;
 
 const STE: &str = r#"
@@ -49,7 +48,7 @@ fn constraint_is_enforced_as_a_constraint() {
     let over = ev.evaluate(&ReliefDesign::symmetric("over", 20e-6, 5e-3, Shape::Linear));
     assert!(matches!(over.status, Status::Infeasible(_)));
     assert!(over.cost > INFEASIBLE_COST && over.objective < 1.0, "J is finite and small, but the design ranks as infeasible");
-    let r = optimize(&ev, &ProgressBar::hidden());
+    let r = optimize(&ev, &());
     let best = r.best();
     assert_eq!(best.eval.status, Status::Ok);
     assert!(best.x[0] <= 10e-6 * (1.0 + 1e-12), "amount {}", best.x[0]);

@@ -1,7 +1,7 @@
 //! `optimize` end to end: report folder contents, determinism (byte-identical
 //! summary.json), atomic writing and --force semantics.
 
-use gearopt::optimize::{run_cli_like, OptimizeArgs, OptimizeError};
+use gearopt::optimize::{run_job, OptimizeError, OptimizeJob};
 use gearopt::report::ReportError;
 use std::path::{Path, PathBuf};
 
@@ -34,24 +34,23 @@ local_iterations = 12
 restarts = 1
 "#;
 
-fn args(dir: &Path, out: &str, force: bool) -> OptimizeArgs {
+fn args(dir: &Path, out: &str, force: bool) -> OptimizeJob {
     let objective = dir.join("small.toml");
     std::fs::write(&objective, SMALL).expect("write objective");
-    OptimizeArgs {
+    OptimizeJob {
         config: PathBuf::from("configs/nasa-28t.toml"),
         stiffness_table: None,
         objective,
         out: Some(dir.join("reports").join(out)),
         force,
-        progress: false,
     }
 }
 
 #[test]
 fn report_folder_is_complete_and_summary_is_deterministic() {
     let tmp = tempfile::tempdir().expect("tempdir");
-    let a = run_cli_like(&args(tmp.path(), "a", false)).expect("first run");
-    let b = run_cli_like(&args(tmp.path(), "b", false)).expect("second run");
+    let a = run_job(&args(tmp.path(), "a", false), &()).expect("first run");
+    let b = run_job(&args(tmp.path(), "b", false), &()).expect("second run");
     let ra = tmp.path().join("reports/a");
     let rb = tmp.path().join("reports/b");
     let sa = std::fs::read(ra.join("summary.json")).expect("summary a");
@@ -88,12 +87,12 @@ fn existing_report_is_not_overwritten_without_force() {
     let out = tmp.path().join("reports/r");
     std::fs::create_dir_all(&out).expect("mkdir");
     std::fs::write(out.join("keep.txt"), "old").expect("write");
-    match run_cli_like(&args(tmp.path(), "r", false)) {
+    match run_job(&args(tmp.path(), "r", false), &()) {
         Err(OptimizeError::Report(ReportError::AlreadyExists { path })) => assert_eq!(path, out),
         other => panic!("expected AlreadyExists, got {other:?}"),
     }
     assert_eq!(std::fs::read_to_string(out.join("keep.txt")).ok().as_deref(), Some("old"));
-    run_cli_like(&args(tmp.path(), "r", true)).expect("--force replaces");
+    run_job(&args(tmp.path(), "r", true), &()).expect("--force replaces");
     assert!(!out.join("keep.txt").exists() && out.join("summary.json").is_file());
     let leftovers: Vec<_> = std::fs::read_dir(tmp.path().join("reports"))
         .expect("ls")
@@ -108,9 +107,9 @@ fn bad_objective_writes_no_report() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let mut a = args(tmp.path(), "bad", false);
     std::fs::write(&a.objective, SMALL.replace("[friction]\nmodel = \"coulomb\"", "[friction]\nmodel = \"magic\"")).expect("write");
-    let e = run_cli_like(&a).expect_err("rejected").to_string();
+    let e = run_job(&a, &()).expect_err("rejected").to_string();
     assert!(e.contains("friction.model") && e.contains("small.toml"), "{e}");
     assert!(!tmp.path().join("reports/bad").exists());
     a.objective = tmp.path().join("missing.toml");
-    assert!(run_cli_like(&a).is_err());
+    assert!(run_job(&a, &()).is_err());
 }

@@ -1,12 +1,14 @@
-//! The reusable dynamic figure functions of `gearopt::paper::figures`.
+//! The one writer of the dynamic figures, `gearopt::report::dynamic`.
 
 use gearopt::analysis::PairModel;
 use gearopt::dynamics::friction::FrictionModel;
-use gearopt::dynamics::{simulate, sweep_metrics, DynamicSettings, OperatingPoint, SweepCase};
+use gearopt::dynamics::{simulate, DynamicSettings, OperatingPoint, Plant};
 use gearopt::geometry::relief::Classical;
 use gearopt::metrics::DynamicMetrics;
-use gearopt::paper::figures::{metrics_or_nan, write_simulation_figures, write_sweep_figures, SweepCurve, Units};
+use gearopt::report::dynamic::{write_simulation_figures, write_sweep_figures, SweepCurve};
+use gearopt::study::{self, Analysis, OperatingGrid, Problem};
 use gearopt::units::us::NM_PER_LBIN;
+use gearopt::units::DisplayUnits as Units;
 use std::path::Path;
 
 fn check_pair(dir: &Path, stem: &str) {
@@ -28,7 +30,8 @@ fn simulation_and_sweep_figures() {
     let designs = [m.classical(Classical::None), m.classical(Classical::Long)];
     let t = 400.0 * NM_PER_LBIN;
     let op = OperatingPoint { torque_nm: t, speed_rad_s: m.config.operating.speed_rad_s };
-    let sols: Vec<_> = designs.iter().map(|d| simulate(&pair, &rig, &m.mesh_profile(d, t), &fr, &op, &st).expect("simulate")).collect();
+    let sols: Vec<_> =
+        designs.iter().map(|d| simulate(&Plant::new(&pair, &rig, &fr, &st), &m.mesh_profile(d, t), &op).expect("simulate")).collect();
     let tmp = tempfile::tempdir().expect("tempdir");
     for units in [Units::Us, Units::Si] {
         let dir = tmp.path().join(format!("{units:?}"));
@@ -41,19 +44,15 @@ fn simulation_and_sweep_figures() {
         }
         // a sweep with one failed point (NaN metrics) still draws
         let torques: Vec<f64> = [200.0, 400.0, 600.0].iter().map(|x| x * NM_PER_LBIN).collect();
-        let profiles: Vec<_> = torques.iter().map(|&tq| m.mesh_profile(&designs[1], tq)).collect();
-        let cases: Vec<SweepCase> = profiles
-            .iter()
-            .zip(&torques)
-            .map(|(p, &tq)| SweepCase { mesh: p, op: OperatingPoint { torque_nm: tq, speed_rad_s: op.speed_rad_s } })
-            .collect();
-        let pts = sweep_metrics(&pair, &rig, &fr, &cases, &st, None);
-        let mut long = metrics_or_nan(&pts);
+        let grid = OperatingGrid::new(vec![designs[1].clone()], torques.clone(), vec![op.speed_rad_s]).expect("grid");
+        let problem = Problem::new(m.clone(), fr.clone(), st);
+        let study = study::run(&problem, &grid, Analysis::Dynamic, &()).expect("study");
+        let mut long: Vec<_> = study.points.iter().map(|p| p.converged_metrics()).collect();
         assert_eq!(long.len(), 3);
         long[1] = DynamicMetrics::nan();
         let inv = vec![sols[0].metrics.clone(); 3];
         let curves = [SweepCurve { name: "involute", metrics: &inv }, SweepCurve { name: "long", metrics: &long }];
-        let files = write_sweep_figures(&dir, &torques, &curves, units, "4875 rpm").expect("sweep figures");
+        let files = write_sweep_figures(&dir, &torques, &curves, units, "4875 rpm", "").expect("sweep figures");
         assert_eq!(files.len(), 14);
         for stem in [
             "fig11-normal-load-pp",
@@ -74,6 +73,6 @@ fn empty_inputs_do_not_panic() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let files = write_simulation_figures(tmp.path(), &[], Units::Us, "").expect("no runs");
     assert_eq!(files.len(), 4);
-    let files = write_sweep_figures(tmp.path(), &[], &[], Units::Si, "").expect("no curves");
+    let files = write_sweep_figures(tmp.path(), &[], &[], Units::Si, "", "").expect("no curves");
     assert_eq!(files.len(), 14);
 }

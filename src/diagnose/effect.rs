@@ -341,12 +341,7 @@ pub struct SimInputs {
 
 /// Friction lubricant of the config (NASA default when the config has none).
 pub fn lubricant_of(model: &PairModel) -> Lubricant {
-    model
-        .config
-        .lubricant
-        .as_ref()
-        .map(|l| Lubricant { viscosity_Pa_s: l.viscosity_pa_s, roughness_m: l.roughness_m })
-        .unwrap_or_else(Lubricant::nasa_default)
+    model.config.lubricant.unwrap_or_else(Lubricant::nasa_default)
 }
 
 impl ModelVariant {
@@ -414,10 +409,11 @@ impl ModelVariant {
     /// Simulates one operating point and extracts the measurable signals.
     pub fn signals(&self, model: &PairModel, op: &OperatingPoint, steps_per_cycle: usize) -> Result<ModelSignals, DiagnoseError> {
         let inp = self.inputs(model, op.torque_nm)?;
-        let settings = DynamicSettings { steps_per_cycle, output_cycles: 2, formulation: inp.formulation, max_omega_h: 0.5 };
+        let settings = DynamicSettings { steps_per_cycle, output_cycles: 2, formulation: inp.formulation, ..Default::default() };
+        let plant = dynamics::Plant::new(model.pair(), &inp.rig, &inp.friction, &settings);
         let sol = match &inp.excitation {
-            None => dynamics::simulate(model.pair(), &inp.rig, &inp.mesh, &inp.friction, op, &settings),
-            Some(exc) => dynamics::simulate_excited(model.pair(), &inp.rig, &inp.mesh, &inp.friction, op, &settings, &exc.terms),
+            None => dynamics::simulate(&plant, &inp.mesh, op),
+            Some(exc) => dynamics::simulate_excited(&plant, &inp.mesh, op, &exc.terms),
         }
         .map_err(|e| DiagnoseError::Simulation { message: e.to_string() })?;
         let cycles = if inp.excitation.is_some() { dynamics::excitation_period_cycles(model.pair()).unwrap_or(1) } else { 1 };

@@ -38,8 +38,73 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// Allowed CLI / config names of the friction models, in [`FrictionModel::from_name`] order.
-pub const FRICTION_MODEL_NAMES: [&str; 5] = ["none", "coulomb", "benedict-kelley", "xu-kahraman", "smooth"];
+/// The friction laws, without their parameters: the choice a config, an objective file or
+/// the command line makes. Parsed once (serde, `FromStr`, clap) from the names of
+/// [`FrictionKind::name`], the one list of model names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
+pub enum FrictionKind {
+    /// μ ≡ 0.
+    None,
+    /// Model I, Coulomb with reversal at P (seed eq. 10).
+    Coulomb,
+    /// Model II, Benedict & Kelley (seed eq. 11).
+    BenedictKelley,
+    /// Model III, Xu & Kahraman (seed eq. 12).
+    XuKahraman,
+    /// Model IV, smoothed Coulomb (seed eq. 13).
+    Smooth,
+}
+
+impl FrictionKind {
+    /// Every kind, in the order of the seed's models (none first).
+    pub const ALL: [FrictionKind; 5] =
+        [FrictionKind::None, FrictionKind::Coulomb, FrictionKind::BenedictKelley, FrictionKind::XuKahraman, FrictionKind::Smooth];
+
+    /// The name used in files and on the command line.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FrictionKind::None => "none",
+            FrictionKind::Coulomb => "coulomb",
+            FrictionKind::BenedictKelley => "benedict-kelley",
+            FrictionKind::XuKahraman => "xu-kahraman",
+            FrictionKind::Smooth => "smooth",
+        }
+    }
+
+    /// Needs oil viscosity and roughness (models II and III).
+    pub fn needs_lubricant(self) -> bool {
+        matches!(self, FrictionKind::BenedictKelley | FrictionKind::XuKahraman)
+    }
+
+    /// Uses μ_avg (models I and IV).
+    pub fn uses_mu(self) -> bool {
+        matches!(self, FrictionKind::Coulomb | FrictionKind::Smooth)
+    }
+}
+
+impl std::fmt::Display for FrictionKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for FrictionKind {
+    type Err = FrictionError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        FrictionKind::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| FrictionError::UnknownModel(s.to_string()))
+    }
+}
+
+/// Allowed names of the friction models, in [`FrictionKind::ALL`] order.
+pub const FRICTION_MODEL_NAMES: [&str; 5] = [
+    FrictionKind::ALL[0].name(),
+    FrictionKind::ALL[1].name(),
+    FrictionKind::ALL[2].name(),
+    FrictionKind::ALL[3].name(),
+    FrictionKind::ALL[4].name(),
+];
 
 /// Roughness constant `C` of the Benedict & Kelley roughness factor `C/(C − S)` in µm,
 /// as printed in the seed's eq. (11): 1.13.
@@ -126,7 +191,7 @@ pub fn sgn(x: f64) -> f64 {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum FrictionError {
     /// Unknown model name.
-    #[error("friction.model: unknown friction model `{0}`; allowed: none, coulomb, benedict-kelley, xu-kahraman, smooth")]
+    #[error("friction.model: unknown friction model `{0}`; allowed: {names}", names = FRICTION_MODEL_NAMES.join(", "))]
     UnknownModel(String),
     /// Average friction coefficient negative or non-finite.
     #[error("friction.mu must be ≥ 0 and finite, got {0}")]
@@ -379,9 +444,14 @@ fn check_phi(phi: f64) -> Result<(), FrictionError> {
 }
 
 impl FrictionModel {
-    /// Builds a model from its CLI name.
+    /// Builds a model from its name (one of [`FRICTION_MODEL_NAMES`]); see
+    /// [`FrictionModel::from_kind`].
+    pub fn from_name(name: &str, mu: f64, phi: f64, lubricant: Option<Lubricant>) -> Result<Self, FrictionError> {
+        FrictionModel::from_kind(name.parse()?, mu, phi, lubricant)
+    }
+
+    /// Builds a model of `kind`.
     ///
-    /// * `name`: one of [`FRICTION_MODEL_NAMES`] (exact, lower case).
     /// * `mu`: μ_avg for `coulomb` and `smooth`; always validated (finite, ≥ 0),
     ///   ignored by the other models.
     /// * `phi`: φ (1/m) for `smooth`; validated (finite, > 0) only for `smooth`.
@@ -391,35 +461,39 @@ impl FrictionModel {
     /// `benedict-kelley` gets the seed's C = 1.13 µm and
     /// `max_mu` = [`BENEDICT_KELLEY_DEFAULT_MAX_MU`]; `xu-kahraman` gets
     /// [`XU_KAHRAMAN_B`].
-    pub fn from_name(name: &str, mu: f64, phi: f64, lubricant: Option<Lubricant>) -> Result<Self, FrictionError> {
-        let model = match name {
-            "none" => FrictionModel::None,
-            "coulomb" => FrictionModel::Coulomb { mu_avg: mu },
-            "benedict-kelley" => FrictionModel::BenedictKelley {
-                lubricant: lubricant.ok_or(FrictionError::MissingLubricant("benedict-kelley"))?,
+    pub fn from_kind(kind: FrictionKind, mu: f64, phi: f64, lubricant: Option<Lubricant>) -> Result<Self, FrictionError> {
+        let model = match kind {
+            FrictionKind::None => FrictionModel::None,
+            FrictionKind::Coulomb => FrictionModel::Coulomb { mu_avg: mu },
+            FrictionKind::BenedictKelley => FrictionModel::BenedictKelley {
+                lubricant: lubricant.ok_or(FrictionError::MissingLubricant(kind.name()))?,
                 roughness_constant_um: BENEDICT_KELLEY_SEED_ROUGHNESS_CONSTANT_UM,
                 max_mu: BENEDICT_KELLEY_DEFAULT_MAX_MU,
             },
-            "xu-kahraman" => {
-                FrictionModel::XuKahraman { lubricant: lubricant.ok_or(FrictionError::MissingLubricant("xu-kahraman"))?, b: XU_KAHRAMAN_B }
+            FrictionKind::XuKahraman => {
+                FrictionModel::XuKahraman { lubricant: lubricant.ok_or(FrictionError::MissingLubricant(kind.name()))?, b: XU_KAHRAMAN_B }
             }
-            "smooth" => FrictionModel::Smooth { mu_avg: mu, phi_per_m: phi },
-            other => return Err(FrictionError::UnknownModel(other.to_string())),
+            FrictionKind::Smooth => FrictionModel::Smooth { mu_avg: mu, phi_per_m: phi },
         };
         check_mu(mu)?;
         model.validate()?;
         Ok(model)
     }
 
-    /// CLI name of the model (inverse of [`FrictionModel::from_name`]).
-    pub fn name(&self) -> &'static str {
+    /// The kind of the model.
+    pub fn kind(&self) -> FrictionKind {
         match self {
-            FrictionModel::None => "none",
-            FrictionModel::Coulomb { .. } => "coulomb",
-            FrictionModel::BenedictKelley { .. } => "benedict-kelley",
-            FrictionModel::XuKahraman { .. } => "xu-kahraman",
-            FrictionModel::Smooth { .. } => "smooth",
+            FrictionModel::None => FrictionKind::None,
+            FrictionModel::Coulomb { .. } => FrictionKind::Coulomb,
+            FrictionModel::BenedictKelley { .. } => FrictionKind::BenedictKelley,
+            FrictionModel::XuKahraman { .. } => FrictionKind::XuKahraman,
+            FrictionModel::Smooth { .. } => FrictionKind::Smooth,
         }
+    }
+
+    /// Name of the model (inverse of [`FrictionModel::from_name`]).
+    pub fn name(&self) -> &'static str {
+        self.kind().name()
     }
 
     /// Checks every parameter of the model (use after deserializing).

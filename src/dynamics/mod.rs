@@ -82,13 +82,13 @@ use crate::metrics::{DynamicMetrics, SignalStats};
 use excitation::KinematicError;
 pub use excitation::{excitation_period_cycles, kinematic_error_series, pair_teeth, Excitation};
 use friction::{FrictionError, FrictionModel};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use solver::{LinearStart, Pass};
 use system::{build_steps, Coefs, Params};
 
 /// Normal-load formulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Formulation {
     /// The paper's linear form N_i = k_eff δ + c δ̇ (eqs. 3, 14): linear time-periodic.
@@ -142,11 +142,92 @@ pub struct DynamicSettings {
     pub formulation: Formulation,
     /// Bound on ω_max h for the RK4 step (0 < · ≤ 2.5; default 0.5).
     pub max_omega_h: f64,
+    /// Tolerances and iteration limits of the steady-state solvers.
+    #[serde(default)]
+    pub tolerances: SolverTolerances,
 }
 
 impl Default for DynamicSettings {
     fn default() -> Self {
-        DynamicSettings { steps_per_cycle: 256, output_cycles: 2, formulation: Formulation::Linear, max_omega_h: 0.5 }
+        DynamicSettings {
+            steps_per_cycle: 256,
+            output_cycles: 2,
+            formulation: Formulation::Linear,
+            max_omega_h: 0.5,
+            tolerances: SolverTolerances::default(),
+        }
+    }
+}
+
+/// Tolerances and iteration limits of the steady-state solvers (see the module docs,
+/// "Solution"). The defaults are the values every published result of gearopt used.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverTolerances {
+    /// Largest 1-norm condition number of I − Φ(T) accepted before the linear steady
+    /// state is called [`SteadyStatus::Resonant`] (default 1e13: a few digits left in f64).
+    pub condition_limit: f64,
+    /// Newton shooting: largest number of iterations (default 40).
+    pub newton_iterations: usize,
+    /// Newton shooting: relative periodicity defect ‖P(z) − z‖/‖z‖ that counts as
+    /// periodic (default 1e-10).
+    pub newton_tolerance: f64,
+    /// Newton shooting: relative change of the torque-balance forcing a₀ that counts as
+    /// converged (default 1e-12).
+    pub forcing_tolerance: f64,
+    /// A periodic orbit is stable when its largest Floquet multiplier is below 1 + this
+    /// (default 1e-6: finite-difference Jacobian noise).
+    pub stability_margin: f64,
+    /// Fallback long integration: periodicity defect that counts as settled (default 1e-9).
+    pub integration_tolerance: f64,
+    /// Fallback long integration: largest number of mesh periods (default 3000; over a
+    /// revolution of P mesh cycles, max(3000/P, 100) revolutions).
+    pub integration_periods: usize,
+}
+
+impl Default for SolverTolerances {
+    fn default() -> Self {
+        SolverTolerances {
+            condition_limit: 1e13,
+            newton_iterations: 40,
+            newton_tolerance: 1e-10,
+            forcing_tolerance: 1e-12,
+            stability_margin: 1e-6,
+            integration_tolerance: 1e-9,
+            integration_periods: 3000,
+        }
+    }
+}
+
+/// The dynamic model of one gear pair on its rig, apart from the mesh stiffness profile
+/// (which depends on the design and the torque) and the operating point: the pair's
+/// masses and geometry, the bearing supports, the friction law and the solver settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plant {
+    /// The pair (geometry, masses, inertias).
+    pub pair: GearPair,
+    /// Bearing supports and damping ratios.
+    pub rig: Rig,
+    /// Friction coefficient model (seed §3).
+    pub friction: FrictionModel,
+    /// Solver settings.
+    pub settings: DynamicSettings,
+}
+
+impl Plant {
+    /// A plant from borrowed parts (cloned).
+    pub fn new(pair: &GearPair, rig: &Rig, friction: &FrictionModel, settings: &DynamicSettings) -> Plant {
+        Plant { pair: pair.clone(), rig: rig.clone(), friction: friction.clone(), settings: *settings }
+    }
+
+    /// The same plant with another friction model.
+    pub fn with_friction(&self, friction: FrictionModel) -> Plant {
+        Plant { friction, ..self.clone() }
+    }
+
+    /// The same plant with other solver settings.
+    pub fn with_settings(&self, settings: DynamicSettings) -> Plant {
+        Plant { settings, ..self.clone() }
     }
 }
 
@@ -286,15 +367,9 @@ pub struct DynamicSolution {
 ///
 /// Errors only for bad input (a message names the field); numerical trouble is the
 /// solution's [`DynamicSolution::status`].
-pub fn simulate(
-    pair: &GearPair,
-    rig: &Rig,
-    mesh: &MeshStiffnessProfile,
-    friction: &FrictionModel,
-    op: &OperatingPoint,
-    settings: &DynamicSettings,
-) -> Result<DynamicSolution, DynamicsError> {
-    let p = Params::new(pair, rig, mesh, friction, op, settings)?;
+pub fn simulate(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint) -> Result<DynamicSolution, DynamicsError> {
+    let (friction, settings) = (&plant.friction, &plant.settings);
+    let p = Params::new(plant, mesh, op)?;
     let n_out = settings.steps_per_cycle;
     let steps = build_steps(&p, n_out, settings.max_omega_h);
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
@@ -302,7 +377,7 @@ pub fn simulate(
     let st_lin = solver::stages(&lin, &steps);
     let (phi, part) = solver::monodromy(&p, &steps, &st_lin);
     let base = Base { p: &p, op: *op, settings, n_steps: steps.len(), pass_cycles: 1, out_cycles: settings.output_cycles };
-    let (z_unit, mult) = match solver::linear_start(&phi, &part) {
+    let (z_unit, mult) = match solver::linear_start(&phi, &part, p.tol.condition_limit) {
         LinearStart::Ok { z0, max_multiplier } => (z0, max_multiplier),
         LinearStart::Resonant { condition } => {
             return Ok(base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, f64::NAN));
@@ -347,15 +422,13 @@ pub fn simulate(
 /// defect over the period. With no (or all-zero) excitation the result equals [`simulate`]
 /// tiled over the period.
 pub fn simulate_excited(
-    pair: &GearPair,
-    rig: &Rig,
+    plant: &Plant,
     mesh: &MeshStiffnessProfile,
-    friction: &FrictionModel,
     op: &OperatingPoint,
-    settings: &DynamicSettings,
     excitation: &[Excitation],
 ) -> Result<DynamicSolution, DynamicsError> {
-    let p = Params::new(pair, rig, mesh, friction, op, settings)?;
+    let (pair, friction, settings) = (&plant.pair, &plant.friction, &plant.settings);
+    let p = Params::new(plant, mesh, op)?;
     let mut ke = KinematicError::new(pair, p.lambda, p.period, excitation)?;
     let cycles = ke.cycles;
     let out_cycles = settings.output_cycles.div_ceil(cycles).max(1) * cycles;
@@ -368,7 +441,7 @@ pub fn simulate_excited(
     let (phi, part) = solver::monodromy(&p, &steps, &st_lin);
     let base = Base { p: &p, op: *op, settings, n_steps: steps.len(), pass_cycles: cycles, out_cycles };
     // a₀-driven part: mesh-periodic, the unexcited solution per unit a₀
-    let (z_unit, mult) = match solver::linear_start(&phi, &part) {
+    let (z_unit, mult) = match solver::linear_start(&phi, &part, p.tol.condition_limit) {
         LinearStart::Ok { z0, max_multiplier } => (z0, max_multiplier),
         LinearStart::Resonant { condition } => {
             return Ok(base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, f64::NAN));
@@ -385,7 +458,7 @@ pub fn simulate_excited(
             phi_rev = phi * phi_rev;
         }
         let q = nalgebra::SVector::<f64, 6>::from_column_slice(&q);
-        let z0 = match solver::linear_start(&phi_rev, &q) {
+        let z0 = match solver::linear_start(&phi_rev, &q, p.tol.condition_limit) {
             LinearStart::Ok { z0, .. } => z0,
             LinearStart::Resonant { condition } => {
                 return Ok(base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, mult));
@@ -414,7 +487,7 @@ pub fn simulate_excited(
             let sep = Coefs { formulation: Formulation::Separation, ..lin };
             let st_sep = solver::with_formulation(&sep, &st_lin);
             let map = |z: &[f64; 6], a: f64| solver::excited_map(&sep, &steps, &st_sep, &ke, z, a);
-            let sh = solver::shoot_map(&p, &map, z_lin, a0, (3000 / cycles).max(100));
+            let sh = solver::shoot_map(&p, &map, z_lin, a0, (p.tol.integration_periods / cycles).max(100));
             if matches!(sh.status, SteadyStatus::NoPeriodicSolution { .. } | SteadyStatus::NonFinite) {
                 return Ok(base.failed(sh.status, sh.method, sh.iterations, sh.max_multiplier));
             }
@@ -776,82 +849,4 @@ pub fn tooth_load_series(solution: &DynamicSolution, pinion_teeth: u32, entry_cy
         out.friction_force_n[j] = solution.friction_force_n[pair][j];
     }
     out
-}
-
-/// One case of a sweep: a mesh profile (design at its torque) and an operating point.
-#[derive(Debug, Clone, Copy)]
-pub struct SweepCase<'a> {
-    /// Mesh stiffness profile of the design (static solution at the case's torque).
-    pub mesh: &'a MeshStiffnessProfile,
-    /// Operating point.
-    pub op: OperatingPoint,
-}
-
-/// Runs `simulate` on every case in parallel (rayon), maps each solution with `keep`,
-/// and returns the results in the order of `cases` (independent of the thread count).
-fn solve_cases<T: Send>(
-    pair: &GearPair,
-    rig: &Rig,
-    friction: &FrictionModel,
-    cases: &[SweepCase<'_>],
-    settings: &DynamicSettings,
-    progress: Option<&(dyn Fn() + Sync)>,
-    keep: impl Fn(DynamicSolution) -> T + Sync,
-) -> Vec<Result<T, DynamicsError>> {
-    cases
-        .par_iter()
-        .map(|c| {
-            let r = simulate(pair, rig, c.mesh, friction, &c.op, settings).map(&keep);
-            if let Some(f) = progress {
-                f();
-            }
-            r
-        })
-        .collect()
-}
-
-/// Solves every case in parallel (rayon); results are in the order of `cases` and do not
-/// depend on the thread count. `progress` is called once per finished case.
-pub fn sweep(
-    pair: &GearPair,
-    rig: &Rig,
-    friction: &FrictionModel,
-    cases: &[SweepCase<'_>],
-    settings: &DynamicSettings,
-    progress: Option<&(dyn Fn() + Sync)>,
-) -> Vec<Result<DynamicSolution, DynamicsError>> {
-    solve_cases(pair, rig, friction, cases, settings, progress, |s| s)
-}
-
-/// Metrics-only result of one sweep case.
-#[derive(Debug, Clone, Serialize)]
-pub struct SweepPoint {
-    /// Operating point.
-    pub operating: OperatingPoint,
-    /// Steady-state status.
-    pub status: SteadyStatus,
-    /// Metrics.
-    pub metrics: DynamicMetrics,
-    /// Contact lost somewhere in the period.
-    pub contact_lost: bool,
-    /// Periodicity residual.
-    pub periodic_residual: f64,
-}
-
-/// As [`sweep`], keeping only the metrics (small memory for large maps).
-pub fn sweep_metrics(
-    pair: &GearPair,
-    rig: &Rig,
-    friction: &FrictionModel,
-    cases: &[SweepCase<'_>],
-    settings: &DynamicSettings,
-    progress: Option<&(dyn Fn() + Sync)>,
-) -> Vec<Result<SweepPoint, DynamicsError>> {
-    solve_cases(pair, rig, friction, cases, settings, progress, |s| SweepPoint {
-        operating: s.operating,
-        status: s.status,
-        metrics: s.metrics,
-        contact_lost: s.contact_lost,
-        periodic_residual: s.periodic_residual,
-    })
 }

@@ -321,14 +321,14 @@ pub(crate) enum LinearStart {
     Resonant { condition: f64 },
 }
 
-pub(crate) fn linear_start(phi: &M6, part: &V6) -> LinearStart {
+pub(crate) fn linear_start(phi: &M6, part: &V6, condition_limit: f64) -> LinearStart {
     let a = M6::identity() - phi;
     let inv = a.lu().try_inverse();
     let Some(inv) = inv else {
         return LinearStart::Resonant { condition: f64::INFINITY };
     };
     let condition = cond1(&a, &inv);
-    if !condition.is_finite() || condition > 1e13 {
+    if !condition.is_finite() || condition > condition_limit {
         return LinearStart::Resonant { condition };
     }
     let x = inv * part;
@@ -385,16 +385,16 @@ fn defect(p: &Params, z: &[f64; 6], pz: &[f64; 6]) -> f64 {
 /// Newton shooting on the period map with a finite-difference Jacobian, the forcing a₀
 /// updated from M̄ at each iterate; falls back to long integration with a convergence check.
 pub(crate) fn shoot(co: &Coefs, steps: &[Step], st: &[[Stage; 3]], z_start: [f64; 6], a0_start: f64) -> Shoot {
-    shoot_map(co.p, &|z: &[f64; 6], a0: f64| period_map(co, steps, st, z, a0), z_start, a0_start, 3000)
+    shoot_map(co.p, &|z: &[f64; 6], a0: f64| period_map(co, steps, st, z, a0), z_start, a0_start, co.p.tol.integration_periods)
 }
 
 /// [`shoot`] on an arbitrary period map (e.g. over the excitation period); the fallback
 /// integrates at most `max_periods` periods.
 pub(crate) fn shoot_map(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start: f64, max_periods: usize) -> Shoot {
-    const TOL: f64 = 1e-10;
+    let tol = &p.tol;
     let mut z = z_start;
     let mut a0 = a0_start;
-    for it in 0..40 {
+    for it in 0..tol.newton_iterations {
         let (pz, mbar) = map(&z, a0);
         if !finite(&pz) {
             break;
@@ -402,9 +402,9 @@ pub(crate) fn shoot_map(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start
         let res = defect(p, &z, &pz);
         let a0_new = p.a0_from_mbar(mbar);
         let jac = fd_jacobian(p, map, &z, &pz, a0);
-        if res < TOL && ((a0_new - a0) / a0).abs() < 1e-12 {
+        if res < tol.newton_tolerance && ((a0_new - a0) / a0).abs() < tol.forcing_tolerance {
             let mm = max_multiplier(&jac);
-            if mm < 1.0 + 1e-6 {
+            if mm < 1.0 + tol.stability_margin {
                 return Shoot {
                     z0: z,
                     a0,
@@ -435,14 +435,15 @@ pub(crate) fn shoot_map(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start
             alpha *= 0.5;
         }
         a0 = a0_new;
-        if !accepted && res > TOL {
+        if !accepted && res > tol.newton_tolerance {
             break;
         }
     }
     integrate_to_steady(p, map, z_start, a0_start, max_periods)
 }
 
-/// Fallback: integrate period after period until the periodicity defect is < 1e-9
+/// Fallback: integrate period after period until the periodicity defect is below
+/// `integration_tolerance`
 /// (at most `max_periods` periods).
 fn integrate_to_steady(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start: f64, max_periods: usize) -> Shoot {
     let mut z = z_start;
@@ -463,7 +464,7 @@ fn integrate_to_steady(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start:
         res = defect(p, &z, &pz);
         z = pz;
         a0 = p.a0_from_mbar(mbar);
-        if res < 1e-9 {
+        if res < p.tol.integration_tolerance {
             let (pz2, _) = map(&z, a0);
             let jac = fd_jacobian(p, map, &z, &pz2, a0);
             return Shoot {

@@ -2,10 +2,10 @@
 //! coefficients evaluated on it (one-sided limits inside each step).
 
 use super::friction::{ContactKinematics, FrictionModel};
-use super::{DynamicSettings, DynamicsError, Formulation, OperatingPoint};
-use crate::config::Rig;
+use super::{DynamicsError, Formulation, OperatingPoint, Plant, SolverTolerances};
 use crate::contact::MeshStiffnessProfile;
 use crate::geometry::GearPair;
+use crate::units::rad_s_to_rpm;
 
 /// Lumped parameters of the 6-DOF model, SI.
 #[derive(Debug, Clone)]
@@ -46,6 +46,8 @@ pub(crate) struct Params {
     pub k_mean: f64,
     /// Upper bound of the highest natural frequency (rad/s), sets the step size.
     pub omega_max: f64,
+    /// Solver tolerances of the run.
+    pub tol: SolverTolerances,
 }
 
 fn invalid(field: &str, message: impl Into<String>) -> DynamicsError {
@@ -116,14 +118,8 @@ fn integral(mesh: &MeshStiffnessProfile, values: &[f64]) -> f64 {
 
 impl Params {
     /// Validates all inputs and derives the lumped parameters.
-    pub fn new(
-        pair: &GearPair,
-        rig: &Rig,
-        mesh: &MeshStiffnessProfile,
-        friction: &FrictionModel,
-        op: &OperatingPoint,
-        settings: &DynamicSettings,
-    ) -> Result<Params, DynamicsError> {
+    pub fn new(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint) -> Result<Params, DynamicsError> {
+        let (pair, rig, friction, settings) = (&plant.pair, &plant.rig, &plant.friction, &plant.settings);
         let torque = check_pos("operating.torque_nm", op.torque_nm)?;
         let omega_p = check_pos("operating.speed_rad_s", op.speed_rad_s)?;
         if settings.steps_per_cycle < 16 || settings.steps_per_cycle > 1 << 20 {
@@ -185,10 +181,10 @@ impl Params {
         // period grow like 1/Ω_p; refuse speeds that would need more than MAX_STEPS.
         let steps_needed = period * omega_max / settings.max_omega_h + settings.steps_per_cycle as f64;
         if !(steps_needed <= MAX_STEPS_PER_PERIOD) {
-            let min_rpm = 30.0 / std::f64::consts::PI * omega_p * steps_needed / MAX_STEPS_PER_PERIOD;
+            let min_rpm = rad_s_to_rpm(omega_p) * steps_needed / MAX_STEPS_PER_PERIOD;
             return Err(invalid("operating.speed_rad_s", format!(
                 "{:.4} rpm needs {steps_needed:.3e} RK4 steps per mesh period (limit {MAX_STEPS_PER_PERIOD:.0e}); use ≥ {min_rpm:.3} rpm (quasi-static: use the static model)",
-                omega_p * 30.0 / std::f64::consts::PI)));
+                rad_s_to_rpm(omega_p))));
         }
         Ok(Params {
             rbp,
@@ -221,6 +217,7 @@ impl Params {
             rho_c,
             k_mean,
             omega_max,
+            tol: settings.tolerances,
         })
     }
 

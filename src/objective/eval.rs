@@ -5,9 +5,9 @@
 use super::spec::{Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, Reference, RobustMode};
 use crate::analysis::PairModel;
 use crate::dynamics::friction::FrictionModel;
-use crate::dynamics::{self, OperatingPoint};
 use crate::error::{Error, Result};
 use crate::geometry::relief::{ReliefDesign, ToothRelief};
+use crate::study::{self, Analysis, OperatingGrid, PointResult, Problem};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -15,43 +15,6 @@ use serde::Serialize;
 pub const FAILED_COST: f64 = 1e4;
 /// Base cost of an infeasible design (added to the summed relative violations).
 pub const INFEASIBLE_COST: f64 = 1e3;
-
-/// Metrics of one design at one operating point (SI units; NaN = not computed).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PointMetrics {
-    /// Pinion torque (N·m).
-    pub torque_nm: f64,
-    /// Pinion speed (rad/s).
-    pub speed_rad_s: f64,
-    /// Duty-cycle weight (sums to 1 over the run's points).
-    pub weight: f64,
-    /// p-p STE of the static model (m).
-    pub ste_pp_m: f64,
-    /// p-p DTE (m).
-    pub dte_pp_m: f64,
-    /// p-p pinion bearing force along the LOA (N).
-    pub loa_pp_n: f64,
-    /// p-p pinion bearing force off the LOA (N).
-    pub oloa_pp_n: f64,
-    /// Mean friction power loss (W).
-    pub power_loss_w: f64,
-    /// Dynamic contact was lost somewhere in the period (informative).
-    pub contact_lost: bool,
-}
-
-impl PointMetrics {
-    /// The value of `m` (SI); `relief_amount` is not a point metric (NaN).
-    pub fn get(&self, m: Metric) -> f64 {
-        match m {
-            Metric::LoaPp => self.loa_pp_n,
-            Metric::OloaPp => self.oloa_pp_n,
-            Metric::StePp => self.ste_pp_m,
-            Metric::DtePp => self.dte_pp_m,
-            Metric::PowerLoss => self.power_loss_w,
-            Metric::ReliefAmount => f64::NAN,
-        }
-    }
-}
 
 /// Outcome of an evaluation.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -106,8 +69,10 @@ pub struct Evaluation {
     pub cost: f64,
     /// Outcome.
     pub status: Status,
-    /// Nominal metrics at each operating point.
-    pub points: Vec<PointMetrics>,
+    /// Nominal results at each operating point (torque-major, then speed).
+    pub points: Vec<PointResult>,
+    /// Duty-cycle weight of each point (sums to 1).
+    pub weights: Vec<f64>,
 }
 
 impl Evaluation {
@@ -118,8 +83,8 @@ impl Evaluation {
 }
 
 /// Evaluates designs for one pair and one objective; holds everything that does not
-/// depend on the design (the pair model with its stiffness, the friction model, the
-/// operating points and the perfect involute's reference metrics).
+/// depend on the design (the problem: pair model, stiffness, friction, dynamics
+/// settings; the operating points and the perfect involute's reference metrics).
 pub struct Evaluator<'a> {
     /// The pair.
     pub model: &'a PairModel,
@@ -129,8 +94,9 @@ pub struct Evaluator<'a> {
     pub friction: FrictionModel,
     /// Compute the dynamic metrics at every evaluation (even when no term needs them).
     pub all_metrics: bool,
+    problem: Problem,
     speeds: Vec<(f64, f64)>,
-    reference: Vec<PointMetrics>,
+    reference: Vec<PointResult>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -138,18 +104,25 @@ impl<'a> Evaluator<'a> {
     pub fn new(model: &'a PairModel, spec: &'a ObjectiveSpec, all_metrics: bool) -> Result<Evaluator<'a>> {
         spec.check_against(model.pair())?;
         let friction = spec.friction_model(&model.config)?;
+        let problem = Problem::new(model.clone(), friction.clone(), spec.dynamics);
         let (s, w) = spec.speeds(&model.config);
-        let mut ev = Evaluator { model, spec, friction, all_metrics, speeds: s.into_iter().zip(w).collect(), reference: Vec::new() };
+        let mut ev =
+            Evaluator { model, spec, friction, all_metrics, problem, speeds: s.into_iter().zip(w).collect(), reference: Vec::new() };
         let none = ReliefDesign::none();
-        ev.reference = ev.points(&none, &spec.torques_nm, &spec.torque_weights, true).map_err(|m| {
+        ev.reference = ev.points(&none, &spec.torques_nm, true).map_err(|m| {
             Error::invalid("objective", format!("the perfect involute (the reference of every term) cannot be evaluated: {m}"))
         })?;
         Ok(ev)
     }
 
-    /// The perfect involute's metrics at the run's operating points.
-    pub fn reference(&self) -> &[PointMetrics] {
+    /// The perfect involute's results at the run's operating points.
+    pub fn reference(&self) -> &[PointResult] {
         &self.reference
+    }
+
+    /// The study problem of the run.
+    pub fn problem(&self) -> &Problem {
+        &self.problem
     }
 
     fn dynamic(&self) -> bool {
@@ -168,71 +141,26 @@ impl<'a> Evaluator<'a> {
         }
     }
 
-    /// Metrics of `design` at `torques` (× the run's speeds), in order. `dynamic` forces
-    /// the dynamic metrics; otherwise they are computed when the objective needs them.
-    pub fn points(
-        &self,
-        design: &ReliefDesign,
-        torques: &[f64],
-        weights: &[f64],
-        dynamic: bool,
-    ) -> std::result::Result<Vec<PointMetrics>, String> {
-        let model = self.model;
-        let pair = model.pair();
-        design.validate(pair).map_err(|e| e.to_string())?;
-        let dynamic = dynamic || self.dynamic();
-        let k = |s: f64| model.k(s);
-        let sm = model.static_model(design, &k);
-        let per_torque: Vec<std::result::Result<Vec<PointMetrics>, String>> = torques
-            .par_iter()
-            .zip(weights.par_iter())
-            .map(|(&t, &tw)| {
-                let sol = sm.solve(t);
-                if !sol.solved || !sol.ste_pp_m.is_finite() {
-                    return Err(format!("static contact not solved at {t:.3} N·m"));
-                }
-                let profile = if dynamic { Some(sm.mesh_profile(t)) } else { None };
-                self.speeds
-                    .iter()
-                    .map(|&(w, sw)| {
-                        let mut p = PointMetrics {
-                            torque_nm: t,
-                            speed_rad_s: w,
-                            weight: tw * sw,
-                            ste_pp_m: sol.ste_pp_m,
-                            dte_pp_m: f64::NAN,
-                            loa_pp_n: f64::NAN,
-                            oloa_pp_n: f64::NAN,
-                            power_loss_w: f64::NAN,
-                            contact_lost: false,
-                        };
-                        if let Some(prof) = &profile {
-                            let op = OperatingPoint { torque_nm: t, speed_rad_s: w };
-                            let s = dynamics::simulate(pair, &model.config.rig, prof, &self.friction, &op, &self.spec.dynamics)
-                                .map_err(|e| format!("dynamics at {t:.3} N·m, {w:.2} rad/s: {e}"))?;
-                            if !s.status.is_converged() {
-                                return Err(format!("no stable periodic solution at {t:.3} N·m, {w:.2} rad/s: {:?}", s.status));
-                            }
-                            let m = &s.metrics;
-                            p.dte_pp_m = m.dte.pp;
-                            p.loa_pp_n = m.bearing_pinion_loa.pp;
-                            p.oloa_pp_n = m.bearing_pinion_oloa.pp;
-                            p.power_loss_w = m.friction_power_w;
-                            p.contact_lost = s.contact_lost;
-                            if ![p.dte_pp_m, p.loa_pp_n, p.oloa_pp_n, p.power_loss_w].iter().all(|v| v.is_finite()) {
-                                return Err(format!("non-finite dynamic metrics at {t:.3} N·m, {w:.2} rad/s"));
-                            }
-                        }
-                        Ok(p)
-                    })
-                    .collect()
-            })
-            .collect();
-        let mut out = Vec::with_capacity(torques.len() * self.speeds.len());
-        for r in per_torque {
-            out.extend(r?);
+    /// Duty-cycle weights of the points of [`Evaluator::points`] for `torque_weights`
+    /// (torque weight × speed weight, torque-major).
+    pub fn weights(&self, torque_weights: &[f64]) -> Vec<f64> {
+        torque_weights.iter().flat_map(|&tw| self.speeds.iter().map(move |&(_, sw)| tw * sw)).collect()
+    }
+
+    /// Results of `design` at `torques` (× the run's speeds), in order, through the study
+    /// runner. `dynamic` forces the dynamic metrics; otherwise they are computed when the
+    /// objective needs them. The first failing point (static contact not solved, input
+    /// refused, no stable steady state, non-finite metrics) fails the whole design.
+    pub fn points(&self, design: &ReliefDesign, torques: &[f64], dynamic: bool) -> std::result::Result<Vec<PointResult>, String> {
+        design.validate(self.model.pair()).map_err(|e| e.to_string())?;
+        let analysis = if dynamic || self.dynamic() { Analysis::Dynamic } else { Analysis::Static };
+        let speeds: Vec<f64> = self.speeds.iter().map(|s| s.0).collect();
+        let grid = OperatingGrid::new(vec![design.clone()], torques.to_vec(), speeds).map_err(|e| e.to_string())?;
+        let study = study::run(&self.problem, &grid, analysis, &()).map_err(|e| e.to_string())?;
+        for p in &study.points {
+            point_failure(p, analysis)?;
         }
-        Ok(out)
+        Ok(study.points)
     }
 
     /// Reference value r_t at point `j` of the run.
@@ -246,7 +174,7 @@ impl<'a> Evaluator<'a> {
             Metric::PowerLoss => 1e-6 * input,
         };
         let r = match reference {
-            Reference::Involute => p.get(metric),
+            Reference::Involute => metric.at(p),
             Reference::MeanLoad => w,
             Reference::InputPower => input,
             Reference::Bound => self.spec.bounds.amount_m.1,
@@ -259,7 +187,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Every metric as a duty-cycle mean, normalised by its (term's or default) reference.
-    fn terms(&self, design: &ReliefDesign, points: &[PointMetrics]) -> Vec<TermValue> {
+    fn terms(&self, design: &ReliefDesign, points: &[PointResult], weights: &[f64]) -> Vec<TermValue> {
         Metric::ALL
             .iter()
             .map(|&m| {
@@ -272,9 +200,9 @@ impl<'a> Evaluator<'a> {
                     return TermValue { metric: m, normalised: a / self.reference_value(m, reference, 0), mean_si: a };
                 }
                 let (mut n, mut s) = (0.0, 0.0);
-                for (j, p) in points.iter().enumerate() {
-                    n += p.weight * p.get(m) / self.reference_value(m, reference, j);
-                    s += p.weight * p.get(m);
+                for (j, (p, w)) in points.iter().zip(weights).enumerate() {
+                    n += w * m.at(p) / self.reference_value(m, reference, j);
+                    s += w * m.at(p);
                 }
                 TermValue { metric: m, normalised: n, mean_si: s }
             })
@@ -286,14 +214,15 @@ impl<'a> Evaluator<'a> {
     }
 
     /// J of a design, or the failure message.
-    fn nominal(&self, design: &ReliefDesign) -> std::result::Result<(Vec<PointMetrics>, Vec<TermValue>, f64), String> {
-        let points = self.points(design, &self.spec.torques_nm, &self.spec.torque_weights, false)?;
-        let terms = self.terms(design, &points);
+    fn nominal(&self, design: &ReliefDesign) -> std::result::Result<(Vec<PointResult>, Vec<f64>, Vec<TermValue>, f64), String> {
+        let points = self.points(design, &self.spec.torques_nm, false)?;
+        let weights = self.weights(&self.spec.torque_weights);
+        let terms = self.terms(design, &points, &weights);
         let j = self.objective_of(&terms);
         if !j.is_finite() {
             return Err("non-finite objective".into());
         }
-        Ok((points, terms, j))
+        Ok((points, weights, terms, j))
     }
 
     /// The design of `x` moved by (Δamount, Δlength) on both gears, clipped to the tooth.
@@ -321,8 +250,9 @@ impl<'a> Evaluator<'a> {
             cost: FAILED_COST,
             status: Status::Failed(msg),
             points: Vec::new(),
+            weights: Vec::new(),
         };
-        let (points, terms, j) = match self.nominal(design) {
+        let (points, weights, terms, j) = match self.nominal(design) {
             Ok(v) => v,
             Err(m) => return failed(m),
         };
@@ -336,7 +266,7 @@ impl<'a> Evaluator<'a> {
                         if da == 0.0 && dl == 0.0 {
                             return j;
                         }
-                        self.nominal(&self.perturbed(design, da, dl)).map(|v| v.2).unwrap_or(FAILED_COST)
+                        self.nominal(&self.perturbed(design, da, dl)).map(|v| v.3).unwrap_or(FAILED_COST)
                     })
                     .collect();
                 let worst = band.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
@@ -362,11 +292,12 @@ impl<'a> Evaluator<'a> {
             cost,
             status,
             points,
+            weights,
         }
     }
 
     /// Value of a constraint's quantity (SI).
-    pub fn constraint_value(&self, c: &Constraint, design: &ReliefDesign, points: &[PointMetrics]) -> f64 {
+    pub fn constraint_value(&self, c: &Constraint, design: &ReliefDesign, points: &[PointResult]) -> f64 {
         let both = |f: fn(&ToothRelief) -> f64| [design.pinion, design.gear].iter().flatten().map(f).fold(0.0, f64::max);
         match c.metric {
             ConstraintMetric::Amount => both(|r| r.amount_m),
@@ -381,13 +312,13 @@ impl<'a> Evaluator<'a> {
                         LoadSelector::Peak => p.torque_nm == peak,
                         LoadSelector::Torque(t) => (p.torque_nm - t).abs() <= 1e-9 * t.max(1.0),
                     })
-                    .map(|p| p.get(m))
+                    .map(|p| m.at(p))
                     .fold(f64::NEG_INFINITY, f64::max)
             }
         }
     }
 
-    fn violation(&self, design: &ReliefDesign, points: &[PointMetrics]) -> (f64, Vec<String>) {
+    fn violation(&self, design: &ReliefDesign, points: &[PointResult]) -> (f64, Vec<String>) {
         let mut total = 0.0;
         let mut which = Vec::new();
         for c in &self.spec.constraints {
@@ -414,4 +345,28 @@ pub fn mean_amount(d: &ReliefDesign) -> f64 {
     } else {
         a.iter().sum::<f64>() / a.len() as f64
     }
+}
+
+/// The failure message of a point the objective cannot use (the messages name the point).
+fn point_failure(p: &PointResult, analysis: Analysis) -> std::result::Result<(), String> {
+    let (t, w) = (p.torque_nm, p.speed_rad_s);
+    if !p.static_solved {
+        return Err(format!("static contact not solved at {t:.3} N·m"));
+    }
+    if analysis == Analysis::Static {
+        return Ok(());
+    }
+    if let Some(e) = &p.error {
+        return Err(format!("dynamics at {t:.3} N·m, {w:.2} rad/s: {e}"));
+    }
+    match &p.steady {
+        Some(s) if s.is_converged() => {}
+        Some(s) => return Err(format!("no stable periodic solution at {t:.3} N·m, {w:.2} rad/s: {s:?}")),
+        None => return Err(format!("no steady state computed at {t:.3} N·m, {w:.2} rad/s")),
+    }
+    let m = &p.metrics;
+    if ![m.dte.pp, m.bearing_pinion_loa.pp, m.bearing_pinion_oloa.pp, m.friction_power_w].iter().all(|v| v.is_finite()) {
+        return Err(format!("non-finite dynamic metrics at {t:.3} N·m, {w:.2} rad/s"));
+    }
+    Ok(())
 }

@@ -97,7 +97,7 @@
 mod eval;
 mod spec;
 
-pub use eval::{mean_amount, Evaluation, Evaluator, PointMetrics, Status, TermValue, FAILED_COST, INFEASIBLE_COST};
+pub use eval::{mean_amount, Evaluation, Evaluator, Status, TermValue, FAILED_COST, INFEASIBLE_COST};
 pub use spec::{
     Bounds, Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, OptimizerSettings, Reference, RobustMode,
     Robustness, Term, TERM_NAMES,

@@ -1,7 +1,7 @@
 //! The objective file: raw TOML → validated [`ObjectiveSpec`] (SI units).
 
-use crate::config::{Config, Ctx, FRICTION_MODELS};
-use crate::dynamics::friction::{FrictionModel, Lubricant};
+use crate::config::{Config, Ctx, FrictionDefaults};
+use crate::dynamics::friction::{FrictionKind, FrictionModel, FRICTION_MODEL_NAMES};
 use crate::dynamics::{DynamicSettings, Formulation};
 use crate::error::{Error, Result};
 use crate::geometry::relief::Shape;
@@ -154,9 +154,28 @@ impl Metric {
         Metric::ALL.into_iter().find(|m| m.name() == name)
     }
 
+    /// The study metric this term reads at each operating point (the table of
+    /// [`crate::study::METRICS`]); `None` for the design-level relief amount.
+    pub fn point_metric(self) -> Option<crate::study::Metric> {
+        use crate::study::Metric as P;
+        match self {
+            Metric::LoaPp => Some(P::BearingLoaPp),
+            Metric::OloaPp => Some(P::BearingOloaPp),
+            Metric::StePp => Some(P::StePp),
+            Metric::DtePp => Some(P::DtePp),
+            Metric::PowerLoss => Some(P::FrictionPower),
+            Metric::ReliefAmount => None,
+        }
+    }
+
+    /// The value at one point (SI; NaN for the relief amount, which is not a point metric).
+    pub fn at(self, p: &crate::study::PointResult) -> f64 {
+        self.point_metric().map_or(f64::NAN, |m| m.of(p))
+    }
+
     /// Needs the dynamic model.
     pub fn needs_dynamics(self) -> bool {
-        matches!(self, Metric::LoaPp | Metric::OloaPp | Metric::DtePp | Metric::PowerLoss)
+        self.point_metric().is_some_and(|m| m.needs_dynamics())
     }
 
     /// Human label with the unit used in reports.
@@ -361,8 +380,8 @@ pub struct ObjectiveSpec {
     pub speeds_rad_s: Vec<f64>,
     /// Speed weights, normalised to sum 1 (empty with `speeds_rad_s`).
     pub speed_weights: Vec<f64>,
-    /// Friction override (model, μ, φ in 1/m); `None` = the config's.
-    pub friction: Option<(String, f64, f64)>,
+    /// Friction override (law, μ, φ); `None` = the config's.
+    pub friction: Option<FrictionDefaults>,
     /// Relief shape (fixed for the run).
     pub shape: Shape,
     /// Coupling of pinion and gear.
@@ -447,11 +466,9 @@ impl ObjectiveSpec {
         let friction = match &raw.friction {
             None => None,
             Some(f) => {
-                if !FRICTION_MODELS.contains(&f.model.as_str()) {
-                    return Err(
-                        c.err("friction.model", format!("unknown friction model {:?}; allowed: {}", f.model, FRICTION_MODELS.join(", ")))
-                    );
-                }
+                let kind: FrictionKind = f.model.parse().map_err(|_| {
+                    c.err("friction.model", format!("unknown friction model {:?}; allowed: {}", f.model, FRICTION_MODEL_NAMES.join(", ")))
+                })?;
                 let mu = f.mu.unwrap_or(0.04);
                 if !(mu.is_finite() && (0.0..=0.5).contains(&mu)) {
                     return Err(c.err("friction.mu", format!("must be within 0…0.5, got {mu}")));
@@ -466,7 +483,7 @@ impl ObjectiveSpec {
                         x
                     }
                 };
-                Some((f.model.clone(), mu, phi))
+                Some(FrictionDefaults { model: kind, mu, phi_per_m: phi })
             }
         };
         let d = &raw.design;
@@ -537,12 +554,11 @@ impl ObjectiveSpec {
 
     /// The friction model of the run (the file's `[friction]`, else the config's).
     pub fn friction_model(&self, config: &Config) -> Result<FrictionModel> {
-        let (name, mu, phi, field) = match &self.friction {
-            Some((n, mu, phi)) => (n.clone(), *mu, *phi, "friction.model"),
-            None => (config.friction.model.clone(), config.friction.mu, config.friction.phi_per_m, "friction.model (from the config)"),
+        let (f, field) = match &self.friction {
+            Some(f) => (f, "friction.model"),
+            None => (&config.friction, "friction.model (from the config)"),
         };
-        let lub = config.lubricant.as_ref().map(|l| Lubricant { viscosity_Pa_s: l.viscosity_pa_s, roughness_m: l.roughness_m });
-        FrictionModel::from_name(&name, mu, phi, lub).map_err(|e| self.error(field, e.to_string()))
+        FrictionModel::from_kind(f.model, f.mu, f.phi_per_m, config.lubricant).map_err(|e| self.error(field, e.to_string()))
     }
 
     /// Speeds of the run: the file's, else the config's operating speed (with weight 1).

@@ -1,28 +1,26 @@
-//! Library entry point of `gearopt optimize`.
+//! The whole optimize job (`gearopt optimize`): load, optimize, report.
 
 use super::report::{summarize, write_report, Summary};
 use super::{global_evaluations, optimize};
 use crate::analysis::PairModel;
 use crate::objective::{Evaluator, ObjectiveSpec};
 use crate::report::{ReportError, StagedDir};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use crate::study::Progress;
 use std::path::PathBuf;
 
-/// Arguments of `gearopt optimize`.
+/// An optimize job: the inputs and where the report goes.
 #[derive(Debug, Clone)]
-pub struct OptimizeArgs {
-    /// Gear-pair config (`--config`).
+pub struct OptimizeJob {
+    /// Gear-pair config file.
     pub config: PathBuf,
-    /// Optional single-pair stiffness table overriding the config's (`--stiffness-table`).
+    /// Optional single-pair stiffness table overriding the config's `static.stiffness_table`.
     pub stiffness_table: Option<PathBuf>,
-    /// Objective file (`--objective`).
+    /// Objective file.
     pub objective: PathBuf,
-    /// Report folder (`--out`); none = no report, summary only.
+    /// Report folder; none = no report, summary only.
     pub out: Option<PathBuf>,
-    /// Replace an existing report folder (`--force`).
+    /// Replace an existing report folder.
     pub force: bool,
-    /// Show a progress bar on stderr.
-    pub progress: bool,
 }
 
 /// Errors of the optimize command.
@@ -36,26 +34,18 @@ pub enum OptimizeError {
     Report(#[from] ReportError),
 }
 
-/// Run `gearopt optimize`: load the config and objective, optimize, and (with `out`)
-/// write the report folder atomically. Returns the summary (what `--json` prints).
+/// Run an optimize job: load the config and objective, optimize, and (with `out`) write
+/// the report folder atomically. Returns the summary. `progress` counts evaluations.
 ///
 /// An existing `out` without `force` is an error before any work is done.
-pub fn run_cli_like(args: &OptimizeArgs) -> Result<Summary, OptimizeError> {
-    let model = PairModel::load(&args.config, args.stiffness_table.as_deref())?;
-    let spec = ObjectiveSpec::load(&args.objective)?;
-    let staged = args.out.as_deref().map(|o| StagedDir::create(o, args.force)).transpose()?;
+pub fn run_job(job: &OptimizeJob, progress: &dyn Progress) -> Result<Summary, OptimizeError> {
+    let model = PairModel::load(&job.config, job.stiffness_table.as_deref())?;
+    let spec = ObjectiveSpec::load(&job.objective)?;
+    let staged = job.out.as_deref().map(|o| StagedDir::create(o, job.force)).transpose()?;
     let ev = Evaluator::new(&model, &spec, true)?;
-    let pb = if args.progress {
-        let pb = ProgressBar::with_draw_target(Some(global_evaluations(&ev) as u64), ProgressDrawTarget::stderr());
-        if let Ok(st) = ProgressStyle::with_template("{spinner} {bar:40} {pos} evaluations ({per_sec}) {elapsed_precise}") {
-            pb.set_style(st);
-        }
-        pb
-    } else {
-        ProgressBar::hidden()
-    };
-    let result = optimize(&ev, &pb);
-    pb.finish_and_clear();
+    progress.start(global_evaluations(&ev) as u64);
+    let result = optimize(&ev, progress);
+    progress.finish();
     let (summary, evals) = summarize(&ev, &result);
     if let Some(st) = staged {
         write_report(&ev, &result, &summary, &evals, &st)?;

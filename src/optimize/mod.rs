@@ -15,14 +15,14 @@
 mod cli;
 mod report;
 
-pub use cli::{run_cli_like, OptimizeArgs, OptimizeError};
+pub use cli::{run_job, OptimizeError, OptimizeJob};
 pub use report::{comparison_designs, pareto_front, summarize, write_report, DesignOut, DesignRow, Summary, TermOut, ToothOut};
 
 use crate::objective::{Coupling, Evaluation, Evaluator, Metric};
+use crate::study::Progress;
 use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{CostFunction, Executor, State, KV};
 use argmin::solver::neldermead::NelderMead;
-use indicatif::ProgressBar;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -115,7 +115,7 @@ struct Driver<'a, 'b> {
     hi: Vec<f64>,
     records: Mutex<Vec<Record>>,
     cache: Mutex<HashMap<Vec<u64>, usize>>,
-    progress: &'b ProgressBar,
+    progress: &'b dyn Progress,
 }
 
 impl Driver<'_, '_> {
@@ -147,7 +147,7 @@ impl Driver<'_, '_> {
             .into_par_iter()
             .map(|x| {
                 let e = self.ev.evaluate(&self.ev.design("candidate", &x));
-                self.progress.inc(1);
+                self.progress.advance();
                 (x, e)
             })
             .collect();
@@ -163,7 +163,7 @@ impl Driver<'_, '_> {
             }
         }
         let e = self.ev.evaluate(&self.ev.design("candidate", &x));
-        self.progress.inc(1);
+        self.progress.advance();
         let c = e.cost;
         self.push(Stage::Local, vec![(x, e)]);
         c
@@ -217,7 +217,7 @@ pub fn global_evaluations(ev: &Evaluator) -> usize {
 }
 
 /// Run the optimizer of `ev`'s objective (module docs). `progress` counts evaluations.
-pub fn optimize(ev: &Evaluator, progress: &ProgressBar) -> OptimizeResult {
+pub fn optimize(ev: &Evaluator, progress: &dyn Progress) -> OptimizeResult {
     let (lo, hi) = variable_bounds(ev);
     let n = lo.len();
     let driver =

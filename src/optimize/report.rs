@@ -5,8 +5,10 @@
 use super::{write_log_csv, OptimizeResult};
 use crate::analysis::PairModel;
 use crate::geometry::relief::{Classical, ReliefDesign, ToothRelief};
-use crate::objective::{mean_amount, Evaluation, Evaluator, Metric, PointMetrics, Reference, Status};
+use crate::objective::{mean_amount, Evaluation, Evaluator, Metric, Reference, Status};
 use crate::report::{save_figure_default, write_atomic, Figure, Grid, HeatMap, LinePlot, Page, ReportError, Series, StagedDir};
+use crate::study::PointResult;
+use crate::units::rad_s_to_rpm;
 use crate::units::us::NM_PER_LBIN;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -23,6 +25,22 @@ pub struct ToothOut {
     pub start_roll_angle_deg: f64,
     /// `linear` or `parabolic`.
     pub shape: String,
+}
+
+impl Summary {
+    /// The text the CLI prints: the objective, the optimum in µm and mm, the recommendation.
+    pub fn text(&self) -> String {
+        let tooth = |t: &Option<ToothOut>| {
+            t.as_ref().map_or("none".to_string(), |t| format!("{:.2} µm over {:.3} mm", t.amount_m * 1e6, t.length_m * 1e3))
+        };
+        let (p, g) = (tooth(&self.optimum.pinion), tooth(&self.optimum.gear));
+        let design = if p == g { format!("{p} on both gears") } else { format!("pinion {p}, gear {g}") };
+        let feasible = if self.feasible { "" } else { " — INFEASIBLE: violates a constraint" };
+        format!(
+            "objective {:.6} after {} evaluations (optimum: {design}){feasible}\n{}\n",
+            self.objective, self.evaluations, self.recommendation
+        )
+    }
 }
 
 /// A relief design in the summary.
@@ -104,11 +122,14 @@ pub struct Summary {
     /// How the terms are normalised.
     pub normalisation: String,
     /// Duty cycle: torques (N·m) and weights.
+    #[serde(rename = "load_torques_Nm")]
     pub load_torques_nm: Vec<f64>,
     /// Duty-cycle torque weights (sum 1).
     pub load_weights: Vec<f64>,
     /// Speeds (rad/s).
     pub speeds_rad_s: Vec<f64>,
+    /// Speeds (rpm), for reading.
+    pub speeds_rpm: Vec<f64>,
     /// Friction model (name).
     pub friction_model: String,
     /// Best cost after each evaluation (convergence history).
@@ -166,7 +187,7 @@ pub fn ste_only_optimum(ev: &Evaluator) -> Option<ReliefDesign> {
     spec.constraints.clear();
     spec.robust = None;
     let sev = Evaluator::new(ev.model, &spec, false).ok()?;
-    let r = super::optimize(&sev, &indicatif::ProgressBar::hidden());
+    let r = super::optimize(&sev, &());
     let mut d = r.best().eval.design.clone();
     d.name = "ste-only".into();
     Some(d)
@@ -230,6 +251,7 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         normalisation: normalisation_text(ev),
         load_torques_nm: ev.spec.torques_nm.clone(),
         load_weights: ev.spec.torque_weights.clone(),
+        speeds_rpm: speeds.iter().map(|&w| rad_s_to_rpm(w)).collect(),
         speeds_rad_s: speeds,
         friction_model: ev.friction.name().to_string(),
         convergence: result.best_so_far(),
@@ -308,7 +330,7 @@ fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec:
     }
     s.push_str(". ");
     let m = |e: &Evaluation, k: Metric| e.term(k).mean_si;
-    if r.points.iter().any(|p| p.loa_pp_n.is_finite()) {
+    if r.points.iter().any(|p| Metric::LoaPp.at(p).is_finite()) {
         s.push_str(&format!(
             "Over the duty cycle its mean p-p LOA bearing force is {:.1} N (involute {:.1} N), mean p-p OLOA bearing force {:.1} N (involute {:.1} N), ",
             m(r, Metric::LoaPp), m(none, Metric::LoaPp), m(r, Metric::OloaPp), m(none, Metric::OloaPp)
@@ -392,7 +414,7 @@ fn sweep_torques(model: &PairModel, spec_peak: f64) -> Vec<f64> {
     t.into_iter().step_by(step.max(1)).collect()
 }
 
-fn series_of(points: &[PointMetrics], speed: f64, f: impl Fn(&PointMetrics) -> f64) -> (Vec<f64>, Vec<f64>) {
+fn series_of(points: &[PointResult], speed: f64, f: impl Fn(&PointResult) -> f64) -> (Vec<f64>, Vec<f64>) {
     points.iter().filter(|p| p.speed_rad_s == speed).map(|p| (p.torque_nm, f(p))).unzip()
 }
 
@@ -510,11 +532,10 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
     )?;
     // 3. Metrics vs torque.
     let torques = sweep_torques(model, ev.spec.peak_torque_nm());
-    let w = vec![1.0 / torques.len() as f64; torques.len()];
     let (speeds, _) = ev.spec.speeds(&model.config);
     let speed = speeds[0];
-    let sweeps: Vec<Result<Vec<PointMetrics>, String>> = designs.iter().map(|d| ev.points(d, &torques, &w, true)).collect();
-    let panel = |title: &str, ylabel: &str, f: &dyn Fn(&PointMetrics) -> f64| {
+    let sweeps: Vec<Result<Vec<PointResult>, String>> = designs.iter().map(|d| ev.points(d, &torques, true)).collect();
+    let panel = |title: &str, ylabel: &str, f: &dyn Fn(&PointResult) -> f64| {
         let mut p = LinePlot::new(title, "pinion torque (N·m)", ylabel);
         for (i, (d, s)) in designs.iter().zip(&sweeps).enumerate() {
             if let Ok(pts) = s {
@@ -524,14 +545,11 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
         }
         p.with_vline(ev.spec.peak_torque_nm(), "peak of load range")
     };
-    let grid = Grid::new(
-        format!("p-p responses vs torque at {:.0} rpm ({} friction)", speed * 30.0 / std::f64::consts::PI, ev.friction.name()),
-        2,
-    )
-    .with_panel(panel("p-p LOA bearing force", "p-p F_LOA (N)", &|p| p.loa_pp_n))
-    .with_panel(panel("p-p OLOA bearing force", "p-p F_OLOA (N)", &|p| p.oloa_pp_n))
-    .with_panel(panel("p-p static transmission error", "p-p STE (µm)", &|p| p.ste_pp_m * 1e6))
-    .with_panel(panel("p-p dynamic transmission error", "p-p DTE (µm)", &|p| p.dte_pp_m * 1e6));
+    let grid = Grid::new(format!("p-p responses vs torque at {:.0} rpm ({} friction)", rad_s_to_rpm(speed), ev.friction.name()), 2)
+        .with_panel(panel("p-p LOA bearing force", "p-p F_LOA (N)", &|p| Metric::LoaPp.at(p)))
+        .with_panel(panel("p-p OLOA bearing force", "p-p F_OLOA (N)", &|p| Metric::OloaPp.at(p)))
+        .with_panel(panel("p-p static transmission error", "p-p STE (µm)", &|p| Metric::StePp.at(p) * 1e6))
+        .with_panel(panel("p-p dynamic transmission error", "p-p DTE (µm)", &|p| Metric::DtePp.at(p) * 1e6));
     let failed: Vec<String> =
         designs.iter().zip(&sweeps).filter_map(|(d, s)| s.as_ref().err().map(|e| format!("{}: {e}", d.name))).collect();
     let mut cap = "p-p pinion bearing forces along and off the line of action, p-p STE and p-p DTE vs pinion torque for the perfect involute, the classical short, medium and long reliefs, the STE-only optimum and the optimum".to_string();
@@ -714,12 +732,7 @@ pub fn write_report(
     );
     page = page.paragraph(format!(
         "Speeds: {}. Design box: amount {}…{} µm, length {:.3}…{:.3} mm.{}",
-        speeds
-            .iter()
-            .zip(&sw)
-            .map(|(s, w)| format!("{:.0} rpm (weight {:.3})", s * 30.0 / std::f64::consts::PI, w))
-            .collect::<Vec<_>>()
-            .join(", "),
+        speeds.iter().zip(&sw).map(|(s, w)| format!("{:.0} rpm (weight {:.3})", rad_s_to_rpm(*s), w)).collect::<Vec<_>>().join(", "),
         um(spec.bounds.amount_m.0),
         um(spec.bounds.amount_m.1),
         spec.bounds.length_m.0 * 1e3,

@@ -8,8 +8,9 @@
 //! * a stated range [a, b] holds if the value lies in [a/1.5, 1.5 b];
 //! * "about x" holds within a factor of 2.
 
-use super::studies::{argmax, argmin, median, ratio, TorqueSweep};
+use super::studies::{argmax, argmin, median, ratio};
 use crate::analysis::StaticDesignResult;
+use crate::study::Study;
 use crate::units::us::{M_PER_UIN, NM_PER_LBIN, N_PER_LBF};
 use serde::Serialize;
 
@@ -69,7 +70,7 @@ pub struct Evidence<'a> {
     /// Harris sweeps, one per design (names `none|short|medium|long`).
     pub statics: &'a [StaticDesignResult],
     /// Dynamic torque sweep at the paper's speed.
-    pub sweep: &'a TorqueSweep,
+    pub sweep: &'a Study,
     /// Mesh period at the paper's speed (s).
     pub mesh_period_s: f64,
     /// p-p ΣN of the four friction models at 500 lb-in (N), `(model, value)`.
@@ -93,16 +94,16 @@ fn missing(b: &mut Builder, id: &str, figure: &str, statement: &str, what: &str)
 
 /// The dynamic claims (Figs. 11–16): the part that depends only on a torque sweep and
 /// the static optima (used for every sensitivity variant).
-pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &TorqueSweep) -> Vec<Claim> {
+pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> {
     let mut b = Builder { claims: vec![] };
     let t = &sw.torques_nm;
     let nt = t.len();
-    let n = sw.values(|m| m.normal_load_total.pp);
-    let f = sw.values(|m| m.friction_force_total.pp);
-    let loa = sw.values(|m| m.bearing_pinion_loa.pp);
-    let oloa = sw.values(|m| m.bearing_pinion_oloa.pp);
+    let n = sw.values(0, |m| m.normal_load_total.pp);
+    let f = sw.values(0, |m| m.friction_force_total.pp);
+    let loa = sw.values(0, |m| m.bearing_pinion_loa.pp);
+    let oloa = sw.values(0, |m| m.bearing_pinion_oloa.pp);
     let stat_opt = |name: &str| statics.iter().find(|s| s.name == name).map_or(f64::NAN, |s| lbin(s.optimal_torque_nm));
-    let (inv, short, med, long) = (sw.design("none"), sw.design("short"), sw.design("medium"), sw.design("long"));
+    let (inv, short, med, long) = (sw.design_index("none"), sw.design_index("short"), sw.design_index("medium"), sw.design_index("long"));
     let dyn_opt = |d: Option<usize>| d.map_or(f64::NAN, |d| optimum_lbin(t, &n[d]));
 
     // Fig. 11
@@ -158,7 +159,7 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &TorqueSweep) -> Vec<C
             let fin: Vec<f64> = f[d].iter().copied().filter(|v| v.is_finite()).collect();
             let lo = fin.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = fin.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            (sw.designs[d].clone(), lo, hi)
+            (sw.designs[d].name.clone(), lo, hi)
         })
         .collect();
     let worst = spans.iter().map(|(_, lo, hi)| hi / lo).fold(0.0f64, f64::max);
@@ -213,7 +214,7 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &TorqueSweep) -> Vec<C
                 frac >= 0.8,
                 format!(
                     "torque-mean p-p F_pby: {}",
-                    (0..sw.designs.len()).map(|d| format!("{} {:.1} lb", sw.designs[d], lb(mean(d)))).collect::<Vec<_>>().join(", ")
+                    (0..sw.designs.len()).map(|d| format!("{} {:.1} lb", sw.designs[d].name, lb(mean(d)))).collect::<Vec<_>>().join(", ")
                 ),
             );
             let st = "p-p OLOA bearing force grows with tip relief";
@@ -262,7 +263,7 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &TorqueSweep) -> Vec<C
     let best = near_opt.iter().filter(|x| x.0.is_finite()).max_by(|a, b| a.0.total_cmp(&b.0)).copied();
     let all_max = r15.iter().flatten().copied().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
     let (v, txt) = match best {
-        Some((v, d, j)) => (v, format!("max {v:.2} ({} at {:.0} lb-in); max anywhere {all_max:.2}", sw.designs[d], lbin(t[j]))),
+        Some((v, d, j)) => (v, format!("max {v:.2} ({} at {:.0} lb-in); max anywhere {all_max:.2}", sw.designs[d].name, lbin(t[j]))),
         None => (f64::NAN, "no point near an optimum".into()),
     };
     // qualitative part: the ratio of each relief design peaks near its dynamic optimum
@@ -272,7 +273,7 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &TorqueSweep) -> Vec<C
         let at = k.map_or(f64::NAN, |k| lbin(t[k]));
         let far: Vec<f64> = (0..nt).filter(|&j| (lbin(t[j]) - opts[d]).abs() > 2.0 * TORQUE_TOL_LBIN).map(|j| r15[d][j]).collect();
         let peak = k.map_or(f64::NAN, |k| r15[d][k]);
-        grows.push((sw.designs[d].clone(), at, opts[d], peak / median(&far)));
+        grows.push((sw.designs[d].name.clone(), at, opts[d], peak / median(&far)));
     }
     b.push(
         "fig15-ratio-grows-near-optimum",
@@ -452,9 +453,9 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
     let sw = e.sweep;
     let j400 = sw.torques_nm.iter().position(|&t| (lbin(t) - 400.0).abs() < 1e-6);
     let st = "at 400 lb-in the p-p ΣN is minimised by the medium and long reliefs";
-    match (j400, sw.design("none"), sw.design("short"), sw.design("medium"), sw.design("long")) {
+    match (j400, sw.design_index("none"), sw.design_index("short"), sw.design_index("medium"), sw.design_index("long")) {
         (Some(j), Some(i), Some(s), Some(m), Some(l)) => {
-            let n = sw.values(|m| m.normal_load_total.pp);
+            let n = sw.values(0, |m| m.normal_load_total.pp);
             let v = [n[i][j], n[s][j], n[m][j], n[l][j]];
             let holds = v[2].max(v[3]) < v[0].min(v[1]);
             b.push(

@@ -13,7 +13,6 @@
 //! `summary.json` (the [`PaperSummary`]).
 
 pub mod claims;
-pub mod figures;
 pub mod modal;
 mod page;
 mod paperfigs;
@@ -21,17 +20,18 @@ pub mod studies;
 
 use crate::analysis::PairModel;
 use crate::config::Rig;
-use crate::dynamics::friction::{FrictionModel, Lubricant};
-use crate::dynamics::{DynamicSettings, DynamicsError};
+use crate::dynamics::friction::{FrictionKind, FrictionModel, Lubricant};
+use crate::dynamics::{DynamicSettings, DynamicsError, Plant};
 use crate::geometry::relief::{Classical, ReliefDesign};
 use crate::geometry::GearPair;
 use crate::report::{ReportError, StagedDir};
+use crate::study::{Problem, Study};
 use crate::units::us::{M_PER_IN, NM_PER_LBIN};
+use crate::units::{rad_s_to_rpm, rpm_to_rad_s};
 use claims::Claim;
 use modal::{Mode, Resonance};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use studies::{rpm, Rigging, TorqueSweep};
 
 /// Errors of `gearopt paper`.
 #[derive(Debug, thiserror::Error)]
@@ -226,6 +226,18 @@ pub struct PaperSummary {
     pub notes: Vec<String>,
 }
 
+impl PaperSummary {
+    /// The text the CLI prints: how many claims hold, one line per claim.
+    pub fn text(&self, out: &Path) -> String {
+        let holds = self.claims.iter().filter(|c| c.holds).count();
+        let mut s = format!("{} of {} claims of the seed hold; report in {}\n", holds, self.claims.len(), out.join("index.html").display());
+        for c in &self.claims {
+            s += &format!("  [{}] {:<36} {}\n", if c.holds { "holds" } else { "fails" }, c.id, c.value);
+        }
+        s
+    }
+}
+
 /// `gearopt paper [--out DIR] [--force]`: the whole paper with [`PaperSettings::full`].
 pub fn run_paper(config: &Path, out: &Path, force: bool) -> Result<PaperSummary, PaperError> {
     run_paper_with(config, out, force, &PaperSettings::full())
@@ -251,14 +263,15 @@ pub(crate) struct Results {
     pub friction_runs: Vec<(String, crate::dynamics::DynamicSolution)>,
     pub rebbechi: Vec<(f64, crate::dynamics::DynamicSolution)>,
     pub at400: Vec<(String, crate::dynamics::DynamicSolution)>,
-    pub sweep: TorqueSweep,
-    pub speed: studies::SpeedSweep,
+    pub sweep: Study,
+    pub speed: Study,
+    pub speeds_rpm: Vec<f64>,
     pub map: Vec<Vec<Vec<f64>>>,
     pub map_designs: Vec<String>,
     pub k_mean: f64,
     pub modes: Vec<Mode>,
     pub resonances: Vec<Resonance>,
-    pub variants: Vec<(SensitivityVariant, TorqueSweep)>,
+    pub variants: Vec<(SensitivityVariant, Study)>,
 }
 
 fn scaled_pair(pair: &GearPair, m: f64, j: f64) -> GearPair {
@@ -280,6 +293,44 @@ fn mode_hz(modes: &[Mode], name: &str) -> f64 {
     modes.iter().find(|m| m.name == name).map_or(f64::NAN, |m| m.frequency_hz)
 }
 
+/// The friction law `kind` with the config's μ, φ and lubricant (NASA oil if none).
+fn friction_of(model: &PairModel, kind: FrictionKind, mu: f64) -> Result<FrictionModel, PaperError> {
+    let lubricant = model.config.lubricant.unwrap_or_else(Lubricant::nasa_default);
+    Ok(FrictionModel::from_kind(kind, mu, model.config.friction.phi_per_m, Some(lubricant))?)
+}
+
+/// The single-run studies: friction models (Figs. 2, 3), Rebbechi's tooth loads (Fig. 4),
+/// the four designs at 400 lb-in (Figs. 9, 10).
+type Runs = Vec<(String, crate::dynamics::DynamicSolution)>;
+fn single_runs(
+    problem: &Problem,
+    designs: &[ReliefDesign],
+) -> Result<(Runs, Vec<(f64, crate::dynamics::DynamicSolution)>, Runs), PaperError> {
+    let model = &problem.model;
+    let speed_rad_s = model.config.operating.speed_rad_s;
+    let lbin = |v: f64| v * NM_PER_LBIN;
+    let mu = model.config.friction.mu;
+    // Friction models (Figs. 2, 3): perfect involute, 500 lb-in, the paper's speed.
+    let mut friction_runs = Vec::new();
+    for kind in [FrictionKind::Coulomb, FrictionKind::BenedictKelley, FrictionKind::XuKahraman, FrictionKind::Smooth] {
+        let pr = problem.with_friction(friction_of(model, kind, mu)?);
+        friction_runs.push((kind.name().to_string(), studies::simulate(&pr, &designs[0], lbin(500.0), speed_rad_s)?));
+    }
+    // Fig. 4: model III at 700 lb-in, 800 and 4000 rpm, three output cycles (teeth A, B).
+    let s3 = DynamicSettings { output_cycles: 3, ..problem.plant.settings };
+    let pr = problem.with_plant(Plant { friction: friction_of(model, FrictionKind::XuKahraman, mu)?, ..problem.plant.with_settings(s3) });
+    let mut rebbechi = Vec::new();
+    for v in [800.0, 4000.0] {
+        rebbechi.push((v, studies::simulate(&pr, &designs[0], lbin(700.0), rpm_to_rad_s(v))?));
+    }
+    // Figs. 9, 10.
+    let mut at400 = Vec::new();
+    for d in designs {
+        at400.push((d.name.clone(), studies::simulate(problem, d, lbin(400.0), speed_rad_s)?));
+    }
+    Ok((friction_runs, rebbechi, at400))
+}
+
 /// Runs every study (no output).
 fn compute(config: &Path, s: &PaperSettings) -> Result<Results, PaperError> {
     s.validate()?;
@@ -288,123 +339,45 @@ fn compute(config: &Path, s: &PaperSettings) -> Result<Results, PaperError> {
     let pair = model.pair().clone();
     let rig = model.config.rig.clone();
     let speed_rad_s = model.config.operating.speed_rad_s;
-    let speed_rpm = speed_rad_s * 30.0 / std::f64::consts::PI;
+    let speed_rpm = rad_s_to_rpm(speed_rad_s);
     let fd = model.config.friction.clone();
-    let fd = &fd;
-    let lubricant = model
-        .config
-        .lubricant
-        .as_ref()
-        .map_or(Lubricant::nasa_default(), |l| Lubricant { viscosity_Pa_s: l.viscosity_pa_s, roughness_m: l.roughness_m });
-    let friction = FrictionModel::from_name(&fd.model, fd.mu, fd.phi_per_m, Some(lubricant))?;
+    let friction = friction_of(&model, fd.model, fd.mu)?;
     let settings = DynamicSettings { steps_per_cycle: s.steps_per_cycle, ..DynamicSettings::default() };
-    let r = Rigging { model: &model, pair: &pair, rig: &rig, friction: &friction, settings: &settings };
+    let problem = Problem::new(model.clone(), friction.clone(), settings);
     let lbin = |v: f64| v * NM_PER_LBIN;
     let torques: Vec<f64> = s.torques_lbin.iter().map(|&t| lbin(t)).collect();
     let static_torques: Vec<f64> = s.static_torques_lbin.iter().map(|&t| lbin(t)).collect();
 
     // Statics (Figs. 5–8).
     let statics = studies::static_sweeps(&model, &designs, &static_torques, lbin(400.0));
-
-    // Friction models (Figs. 2, 3): perfect involute, 500 lb-in, the paper's speed.
-    let names = ["coulomb", "benedict-kelley", "xu-kahraman", "smooth"];
-    let mut friction_runs = Vec::new();
-    for n in names {
-        let fm = FrictionModel::from_name(n, fd.mu, fd.phi_per_m, Some(lubricant))?;
-        let rr = Rigging { friction: &fm, ..r };
-        friction_runs.push((n.to_string(), rr.simulate(&designs[0], lbin(500.0), speed_rad_s)?));
-    }
-    // Fig. 4: model III at 700 lb-in, 800 and 4000 rpm, three output cycles (teeth A, B).
-    let xk = FrictionModel::from_name("xu-kahraman", fd.mu, fd.phi_per_m, Some(lubricant))?;
-    let s3 = DynamicSettings { output_cycles: 3, ..settings };
-    let rr = Rigging { friction: &xk, settings: &s3, ..r };
-    let mut rebbechi = Vec::new();
-    for v in [800.0, 4000.0] {
-        rebbechi.push((v, rr.simulate(&designs[0], lbin(700.0), rpm(v))?));
-    }
-    // Figs. 9, 10.
-    let mut at400 = Vec::new();
-    for d in &designs {
-        at400.push((d.name.clone(), r.simulate(d, lbin(400.0), speed_rad_s)?));
-    }
+    let (friction_runs, rebbechi, at400) = single_runs(&problem, &designs)?;
     // Figs. 11–16.
-    let sweep = studies::torque_sweep(&r, &designs, &torques, speed_rad_s)?;
+    let sweep = studies::torque_sweep(&problem, &designs, &torques, speed_rad_s)?;
     // Speed sweep at 400 lb-in and the optimum-vs-speed map (medium, long).
-    let speed = studies::speed_sweep(&r, &designs, &s.speeds_rpm, lbin(400.0))?;
+    let speed = studies::speed_sweep(&problem, &designs, &s.speeds_rpm, lbin(400.0))?;
     let map_designs: Vec<ReliefDesign> = designs.iter().filter(|d| d.name == "medium" || d.name == "long").cloned().collect();
-    let map = studies::torque_speed_map(&r, &map_designs, &torques, &s.speeds_rpm)?;
+    let speeds: Vec<f64> = s.speeds_rpm.iter().map(|&v| rpm_to_rad_s(v)).collect();
+    let map_study = studies::dynamic_study(&problem, &map_designs, &torques, &speeds)?;
+    let map = studies::map_values(&map_study, |m| m.normal_load_total.pp);
     let (k_mean, modes) = modes_of(&model, &pair, &rig, &designs[0], lbin(400.0));
     let lo = s.speeds_rpm.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = s.speeds_rpm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let resonances = modal::resonances(&modes, pair.pinion.teeth, 3, lo, hi);
-
-    // Sensitivity.
-    let mut variants = Vec::new();
-    let sp = &s.sensitivity;
-    let mut run_variant = |assumption: &str,
-                           value: f64,
-                           lab: String,
-                           m: &PairModel,
-                           ds: &[ReliefDesign],
-                           st: &[crate::analysis::StaticDesignResult],
-                           p: &GearPair,
-                           rg: &Rig,
-                           fr: &FrictionModel|
-     -> Result<(), PaperError> {
-        let rv = Rigging { model: m, pair: p, rig: rg, friction: fr, settings: &settings };
-        let sw = studies::torque_sweep(&rv, ds, &torques, speed_rad_s)?;
-        let cl = claims::dynamic_claims(st, &sw);
-        let (_, md) = modes_of(m, p, rg, &ds[0], lbin(400.0));
-        variants.push((
-            SensitivityVariant {
-                assumption: assumption.into(),
-                value,
-                label: lab,
-                mesh_mode_hz: mode_hz(&md, "LOA-1"),
-                oloa_mode_hz: mode_hz(&md, "OLOA-pinion"),
-                claims: cl.into_iter().map(|c| VariantClaim { id: c.id, holds: c.holds, value: c.value }).collect(),
-            },
-            sw,
-        ));
-        Ok(())
-    };
-    for &v in &sp.inertia_scales {
-        run_variant("inertia-scale", v, format!("m, J ×{v}"), &model, &designs, &statics, &scaled_pair(&pair, v, v), &rig, &friction)?;
-    }
-    for &v in &sp.mass_scales {
-        run_variant("mass-scale", v, format!("m ×{v}"), &model, &designs, &statics, &scaled_pair(&pair, v, 1.0), &rig, &friction)?;
-    }
-    for &v in &sp.mesh_damping_ratios {
-        let rg = Rig { mesh_damping_ratio: v, ..rig.clone() };
-        run_variant("mesh-damping", v, format!("ζ_m = {v}"), &model, &designs, &statics, &pair, &rg, &friction)?;
-    }
-    for &v in &sp.mus {
-        let fr = FrictionModel::from_name("coulomb", v, fd.phi_per_m, Some(lubricant))?;
-        run_variant("mu", v, format!("μ = {v}"), &model, &designs, &statics, &pair, &rig, &fr)?;
-    }
-    for &v in &sp.bore_radii_in {
-        let mut cfg = model.config.clone();
-        cfg.pair.pinion.bore_radius_m = v * M_PER_IN;
-        cfg.pair.gear.bore_radius_m = v * M_PER_IN;
-        let m2 = PairModel::new(cfg, s.stiffness_table.as_deref())?;
-        let ds: Vec<ReliefDesign> = Classical::ALL.iter().map(|&c| m2.classical(c)).collect();
-        let st = studies::static_sweeps(&m2, &ds, &static_torques, lbin(400.0));
-        let p2 = m2.pair().clone();
-        run_variant("bore-radius", v, format!("bore {v} in"), &m2, &ds, &st, &p2, &rig, &friction)?;
-    }
+    let variants = sensitivity(&problem, &designs, &statics, s, &torques, &static_torques)?;
 
     Ok(Results {
         model,
         designs,
         speed_rpm,
         mu: fd.mu,
-        friction_name: fd.model.clone(),
+        friction_name: fd.model.to_string(),
         statics,
         friction_runs,
         rebbechi,
         at400,
         sweep,
         speed,
+        speeds_rpm: s.speeds_rpm.clone(),
         map,
         map_designs: map_designs.iter().map(|d| d.name.clone()).collect(),
         k_mean,
@@ -412,6 +385,73 @@ fn compute(config: &Path, s: &PaperSettings) -> Result<Results, PaperError> {
         resonances,
         variants,
     })
+}
+
+/// One sensitivity variant: the torque sweep of `designs` on `problem`, its dynamic
+/// claims and its modes.
+fn variant(
+    (assumption, value, label): (&str, f64, String),
+    problem: &Problem,
+    designs: &[ReliefDesign],
+    statics: &[crate::analysis::StaticDesignResult],
+    torques: &[f64],
+) -> Result<(SensitivityVariant, Study), PaperError> {
+    let speed_rad_s = problem.model.config.operating.speed_rad_s;
+    let sw = studies::torque_sweep(problem, designs, torques, speed_rad_s)?;
+    let cl = claims::dynamic_claims(statics, &sw);
+    let (_, md) = modes_of(&problem.model, &problem.plant.pair, &problem.plant.rig, &designs[0], 400.0 * NM_PER_LBIN);
+    let v = SensitivityVariant {
+        assumption: assumption.into(),
+        value,
+        label,
+        mesh_mode_hz: mode_hz(&md, "LOA-1"),
+        oloa_mode_hz: mode_hz(&md, "OLOA-pinion"),
+        claims: cl.into_iter().map(|c| VariantClaim { id: c.id, holds: c.holds, value: c.value }).collect(),
+    };
+    Ok((v, sw))
+}
+
+/// The sensitivity study: one assumption changed at a time.
+fn sensitivity(
+    problem: &Problem,
+    designs: &[ReliefDesign],
+    statics: &[crate::analysis::StaticDesignResult],
+    s: &PaperSettings,
+    torques: &[f64],
+    static_torques: &[f64],
+) -> Result<Vec<(SensitivityVariant, Study)>, PaperError> {
+    let sp = &s.sensitivity;
+    let (pair, rig) = (&problem.plant.pair, &problem.plant.rig);
+    let with = |p: GearPair, r: Rig| problem.with_plant(Plant { pair: p, rig: r, ..problem.plant.clone() });
+    let mut out = Vec::new();
+    for &v in &sp.inertia_scales {
+        let pr = with(scaled_pair(pair, v, v), rig.clone());
+        out.push(variant(("inertia-scale", v, format!("m, J ×{v}")), &pr, designs, statics, torques)?);
+    }
+    for &v in &sp.mass_scales {
+        let pr = with(scaled_pair(pair, v, 1.0), rig.clone());
+        out.push(variant(("mass-scale", v, format!("m ×{v}")), &pr, designs, statics, torques)?);
+    }
+    for &v in &sp.mesh_damping_ratios {
+        let pr = with(pair.clone(), Rig { mesh_damping_ratio: v, ..rig.clone() });
+        out.push(variant(("mesh-damping", v, format!("ζ_m = {v}")), &pr, designs, statics, torques)?);
+    }
+    for &v in &sp.mus {
+        let pr = problem.with_friction(friction_of(&problem.model, FrictionKind::Coulomb, v)?);
+        out.push(variant(("mu", v, format!("μ = {v}")), &pr, designs, statics, torques)?);
+    }
+    for &v in &sp.bore_radii_in {
+        let mut cfg = problem.model.config.clone();
+        cfg.pair.pinion.bore_radius_m = v * M_PER_IN;
+        cfg.pair.gear.bore_radius_m = v * M_PER_IN;
+        let m2 = PairModel::new(cfg, s.stiffness_table.as_deref())?;
+        let ds: Vec<ReliefDesign> = Classical::ALL.iter().map(|&c| m2.classical(c)).collect();
+        let st = studies::static_sweeps(&m2, &ds, static_torques, 400.0 * NM_PER_LBIN);
+        let plant = Plant { pair: m2.pair().clone(), ..problem.plant.clone() };
+        let pr = Problem { model: m2, plant };
+        out.push(variant(("bore-radius", v, format!("bore {v} in")), &pr, &ds, &st, torques)?);
+    }
+    Ok(out)
 }
 
 /// [`run_paper`] with explicit settings.

@@ -3,9 +3,10 @@
 
 use super::claims::{self, Claim, Evidence, TORQUE_TOL_LBIN};
 use super::paperfigs::{mean_abs, model_label, rolling_mu};
-use super::studies::{argmax, argmin, median, ratio};
+use super::studies::{self, argmax, argmin, median, ratio};
 use super::{label, PaperSummary, Results};
 use crate::report::Page;
+use crate::units::rpm_to_rad_s;
 use crate::units::us::{M_PER_UIN, NM_PER_LBIN, N_PER_LBF};
 
 fn lb(n: f64) -> f64 {
@@ -57,7 +58,7 @@ fn mode(res: &Results, name: &str) -> f64 {
 fn map_optima(res: &Results, name: &str) -> Vec<f64> {
     let t = &res.sweep.torques_nm;
     res.map_designs.iter().position(|n| n == name).map_or_else(
-        || vec![f64::NAN; res.speed.speeds_rpm.len()],
+        || vec![f64::NAN; res.speeds_rpm.len()],
         |d| res.map[d].iter().map(|row| argmin(row).map_or(f64::NAN, |i| lbin(t[i]))).collect(),
     )
 }
@@ -69,7 +70,7 @@ struct Investigation {
 }
 
 fn investigation(res: &Results) -> Investigation {
-    let s = &res.speed.speeds_rpm;
+    let s = &res.speeds_rpm;
     let om = map_optima(res, "medium");
     let ol = map_optima(res, "long");
     let near = |v: f64, x: f64| (v - x).abs() <= TORQUE_TOL_LBIN;
@@ -120,7 +121,7 @@ pub(crate) fn claims_with_reasons(res: &Results) -> Vec<Claim> {
     let e = Evidence {
         statics: &res.statics,
         sweep: &res.sweep,
-        mesh_period_s: pair.mesh_period_s(res.speed_rpm * std::f64::consts::PI / 30.0),
+        mesh_period_s: pair.mesh_period_s(rpm_to_rad_s(res.speed_rpm)),
         friction_model_normal_pp: &fpp,
     };
     let mut cl = claims::evaluate(&e);
@@ -130,10 +131,10 @@ pub(crate) fn claims_with_reasons(res: &Results) -> Vec<Claim> {
     let w = |tq: f64| tq / pair.pinion.base_radius_m;
     let fo = mode(res, "OLOA-pinion");
     let fm = mesh_hz(res);
-    let n = sw.values(|m| m.normal_load_total.pp);
-    let loa = sw.values(|m| m.bearing_pinion_loa.pp);
-    let oloa = sw.values(|m| m.bearing_pinion_oloa.pp);
-    let f = sw.values(|m| m.friction_force_total.pp);
+    let n = sw.values(0, |m| m.normal_load_total.pp);
+    let loa = sw.values(0, |m| m.bearing_pinion_loa.pp);
+    let oloa = sw.values(0, |m| m.bearing_pinion_oloa.pp);
+    let f = sw.values(0, |m| m.friction_force_total.pp);
     let r16a: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&loa[d], &n[d])).collect();
     let r16b: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&oloa[d], &f[d])).collect();
     let bearing = format!(
@@ -183,8 +184,8 @@ pub(crate) fn claims_with_reasons(res: &Results) -> Vec<Claim> {
 pub(crate) fn notes(res: &Results) -> Vec<String> {
     let p = res.model.pair();
     let bk = res.friction_runs.iter().find(|(n, _)| n == "benedict-kelley").map_or(f64::NAN, |(_, s)| mean_abs(&rolling_mu(s).1));
-    let lost: usize = res.sweep.contact_lost.iter().flatten().filter(|&&l| l).count();
-    let total: usize = res.sweep.contact_lost.iter().map(Vec::len).sum();
+    let lost: usize = res.sweep.points.iter().filter(|p| p.contact_lost).count();
+    let total: usize = res.sweep.points.len();
     vec![
         format!("Masses and inertias: solid steel disks of pitch radius and face width (m = {:.3} kg, J = {:.3e} kg·m²), model.md default; the seed gives none.", p.pinion.mass_kg, p.pinion.inertia_kg_m2),
         format!("Bore radius {:.2} in, bearing damping ratio {}, mesh damping ratio {}, oil 12 cP at 60 °C, roughness 0.4 µm: model.md defaults (config).", p.pinion.bore_radius_m / crate::units::us::M_PER_IN, res.model.config.rig.bearing_damping_ratio, res.model.config.rig.mesh_damping_ratio),
@@ -208,7 +209,7 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
     let pair = res.model.pair();
     let sw = &res.sweep;
     let t = &sw.torques_nm;
-    let names: Vec<String> = sw.designs.iter().map(|d| label(d)).collect();
+    let names: Vec<String> = sw.designs.iter().map(|d| label(&d.name)).collect();
     let held = sum.claims.iter().filter(|c| c.holds).count();
     let mut pg = Page::new(format!("He, Gunda & Singh (2007) reproduced with gearopt: {}", pair.name)).paragraph(format!(
         "All studies of the seed run on the NASA pair ({}/{} teeth, contact ratio {:.3}) at {:.0} rpm with {} friction (μ_avg = {}), four classical relief designs, torques {:.0}–{:.0} lb-in. {held} of {} findings hold; the others are explained below with the investigation that locates the reason.",
@@ -311,17 +312,17 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
     pg = pg.figure("fig08-mesh-stiffness", &format!("Fig. 8: p-p of the combined stiffness at 100 → 900 lb-in: {} N/µm.", k8.join(", ")));
     let j = at(t, 400.0).unwrap_or(0);
     let col = |v: &Vec<Vec<f64>>, conv: &dyn Fn(f64) -> f64| (0..sw.designs.len()).map(|d| conv(v[d][j])).collect::<Vec<f64>>();
-    let n = sw.values(|m| m.normal_load_total.pp);
-    let f = sw.values(|m| m.friction_force_total.pp);
-    let loa = sw.values(|m| m.bearing_pinion_loa.pp);
-    let oloa = sw.values(|m| m.bearing_pinion_oloa.pp);
-    let dte = sw.values(|m| m.dte.pp);
+    let n = sw.values(0, |m| m.normal_load_total.pp);
+    let f = sw.values(0, |m| m.friction_force_total.pp);
+    let loa = sw.values(0, |m| m.bearing_pinion_loa.pp);
+    let oloa = sw.values(0, |m| m.bearing_pinion_oloa.pp);
+    let dte = sw.values(0, |m| m.dte.pp);
     pg = pg.figure(
         "fig09-tooth-loads",
         &format!(
             "Fig. 9: at 400 lb-in, {:.0} rpm (t_c = {:.3} ms) p-p ΣN is {} lb and p-p ΣF {} lb for {}.",
             res.speed_rpm,
-            1e3 * pair.mesh_period_s(res.speed_rpm * std::f64::consts::PI / 30.0),
+            1e3 * pair.mesh_period_s(rpm_to_rad_s(res.speed_rpm)),
             join(&col(&n, &lb), 1),
             join(&col(&f, &lb), 1),
             names.join(", ")
@@ -356,7 +357,7 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
         "fig13-bearing-loa-pp",
         &format!("Fig. 13: p-p F_pbx at 400 lb-in is {} lb; it follows p-p ΣN (Fig. 11).", join(&col(&loa, &lb), 1)),
     );
-    let inv = sw.design("none");
+    let inv = sw.design_index("none");
     let count = inv.map_or(0, |i| (0..t.len()).filter(|&k| (0..sw.designs.len()).all(|d| oloa[i][k] <= oloa[d][k])).count());
     pg = pg.figure(
         "fig14-bearing-oloa-pp",
@@ -377,7 +378,7 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
         ),
     );
     let r16a: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&loa[d], &n[d])).filter(|v| v.is_finite()).collect();
-    let long_peak = sw.design("long").map_or(String::from("n/a"), |d| {
+    let long_peak = sw.design_index("long").map_or(String::from("n/a"), |d| {
         let r = ratio(&oloa[d], &f[d]);
         argmax(&r).map_or("n/a".into(), |k| format!("{:.2} at {:.0} lb-in", r[k], lbin(t[k])))
     });
@@ -395,11 +396,16 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
 
     // Investigation.
     let sp = &res.speed;
-    let inv_i = sp.designs.iter().position(|d| d == "none").unwrap_or(0);
-    let k_peak = argmax(&sp.dte_pp_m[inv_i]);
-    let k_paper =
-        sp.speeds_rpm.iter().enumerate().min_by(|a, b| (a.1 - res.speed_rpm).abs().total_cmp(&(b.1 - res.speed_rpm).abs())).map(|(i, _)| i);
-    let low = sp.dte_pp_m[inv_i].first().copied().unwrap_or(f64::NAN);
+    let sp_dte = studies::speed_values(sp, 0, |m| m.dte.pp);
+    let inv_i = sp.design_index("none").unwrap_or(0);
+    let k_peak = argmax(&sp_dte[inv_i]);
+    let k_paper = res
+        .speeds_rpm
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1 - res.speed_rpm).abs().total_cmp(&(b.1 - res.speed_rpm).abs()))
+        .map(|(i, _)| i);
+    let low = sp_dte[inv_i].first().copied().unwrap_or(f64::NAN);
     let iv = investigation(res);
     let mrows: Vec<Vec<String>> = res
         .modes
@@ -424,12 +430,12 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             "speed-sweep",
             &format!(
                 "Speed sweep at 400 lb-in: the involute's p-p DTE peaks at {} ({:.0} µin); at the paper's {:.0} rpm it is {:.0} µin, {:.2}× its value at {:.0} rpm.",
-                k_peak.map_or("n/a".into(), |k| format!("{:.0} rpm", sp.speeds_rpm[k])),
-                k_peak.map_or(f64::NAN, |k| uin(sp.dte_pp_m[inv_i][k])),
+                k_peak.map_or("n/a".into(), |k| format!("{:.0} rpm", res.speeds_rpm[k])),
+                k_peak.map_or(f64::NAN, |k| uin(sp_dte[inv_i][k])),
                 res.speed_rpm,
-                k_paper.map_or(f64::NAN, |k| uin(sp.dte_pp_m[inv_i][k])),
-                k_paper.map_or(f64::NAN, |k| sp.dte_pp_m[inv_i][k] / low),
-                sp.speeds_rpm[0]
+                k_paper.map_or(f64::NAN, |k| uin(sp_dte[inv_i][k])),
+                k_paper.map_or(f64::NAN, |k| sp_dte[inv_i][k] / low),
+                res.speeds_rpm[0]
             ),
         )
         .figure("fig11-optimum-vs-speed", &format!("Dynamic optimum vs speed: medium within 300 ± {TORQUE_TOL_LBIN} lb-in at {}; long within 400 ± {TORQUE_TOL_LBIN} lb-in at {}; both at {}.", iv.medium_300, iv.long_400, iv.both));
@@ -454,8 +460,11 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             .variants
             .iter()
             .map(|(v, s)| {
-                let o = s.design("long").map_or(f64::NAN, |d| {
-                    claims::optimum_lbin(&s.torques_nm, &s.metrics[d].iter().map(|m| m.normal_load_total.pp).collect::<Vec<_>>())
+                let o = s.design_index("long").map_or(f64::NAN, |d| {
+                    claims::optimum_lbin(
+                        &s.torques_nm,
+                        &s.torque_curve(d, 0).iter().map(|p| &p.metrics).map(|m| m.normal_load_total.pp).collect::<Vec<_>>(),
+                    )
                 });
                 format!("{} → {o:.0}", v.label)
             })
@@ -472,7 +481,7 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
                     .variants
                     .iter()
                     .map(|(v, s)| {
-                        let m = s.design("none").map_or(f64::NAN, |d| median(&s.metrics[d].iter().map(|m| ratio(&[m.bearing_pinion_loa.pp], &[m.normal_load_total.pp])[0]).collect::<Vec<_>>()));
+                        let m = s.design_index("none").map_or(f64::NAN, |d| median(&s.torque_curve(d, 0).iter().map(|p| &p.metrics).map(|m| ratio(&[m.bearing_pinion_loa.pp], &[m.normal_load_total.pp])[0]).collect::<Vec<_>>()));
                         (v.label.clone(), m)
                     })
                     .collect();

@@ -2,16 +2,18 @@
 //! sensitivity small multiples) plus the reusable ones of [`super::figures`], in report
 //! order.
 
-use super::figures::{normalised_time, write_simulation_figures, write_sweep_figures, SweepCurve, Units, STYLES};
-use super::studies::{argmin, TorqueSweep};
+use super::studies::{self, argmin};
 use super::{label, PaperError, Results};
 use crate::dynamics::{tooth_load_series, DynamicSolution};
 use crate::metrics::DynamicMetrics;
+use crate::report::dynamic::{normalised_time, write_simulation_figures, write_sweep_figures, SweepCurve, STYLES};
 use crate::report::{save_figure, Figure, Grid, LinePlot, ReportError, Series};
+use crate::study::Study;
 use crate::units::us::NM_PER_LBIN;
+use crate::units::DisplayUnits;
 use std::path::{Path, PathBuf};
 
-const U: Units = Units::Us;
+const U: DisplayUnits = DisplayUnits::Us;
 
 /// Friction model display name (seed numbering).
 pub(crate) fn model_label(name: &str) -> &'static str {
@@ -141,20 +143,23 @@ fn resonance_lines(res: &Results) -> Vec<(f64, String)> {
 
 fn speed_sweep(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Result<(), ReportError> {
     let s = &res.speed;
+    let (dte, normal, oloa) = (
+        studies::speed_values(s, 0, |m| m.dte.pp),
+        studies::speed_values(s, 0, |m| m.normal_load_total.pp),
+        studies::speed_values(s, 0, |m| m.bearing_pinion_oloa.pp),
+    );
     let lines = resonance_lines(res);
     let mut panels = vec![
         LinePlot::new("p-p DTE", "pinion speed (rpm)", "p-p DTE (µin)"),
         LinePlot::new("p-p ΣN", "pinion speed (rpm)", "p-p ΣN (lb)"),
         LinePlot::new("p-p pinion OLOA bearing force", "pinion speed (rpm)", "p-p F_pby (lb)"),
     ];
-    for (d, name) in s.designs.iter().enumerate() {
-        let data = [
-            s.dte_pp_m[d].iter().map(|&v| U.length(v)).collect::<Vec<_>>(),
-            s.normal_pp_n[d].iter().map(|&v| U.force(v)).collect(),
-            s.oloa_pp_n[d].iter().map(|&v| U.force(v)).collect(),
-        ];
+    for (d, design) in s.designs.iter().enumerate() {
+        let name = &design.name;
+        let data = [U.conv_length(&dte[d]), U.conv_force(&normal[d]), U.conv_force(&oloa[d])];
         for (p, y) in panels.iter_mut().zip(data) {
-            *p = std::mem::take(p).with_series(Series::line(label(name), s.speeds_rpm.clone(), y).with_style(STYLES[d % 4]).with_color(d));
+            *p =
+                std::mem::take(p).with_series(Series::line(label(name), res.speeds_rpm.clone(), y).with_style(STYLES[d % 4]).with_color(d));
         }
     }
     let mut g = Grid::new(format!("speed sweep at 400 lb-in, Coulomb μ = {}: mesh-harmonic resonances n·f_m = f_mode marked", res.mu), 1);
@@ -177,7 +182,7 @@ fn speed_sweep(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Result<()
 
 fn optimum_vs_speed(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Result<(), ReportError> {
     let t = &res.sweep.torques_nm;
-    let speeds = &res.speed.speeds_rpm;
+    let speeds = &res.speeds_rpm;
     let mut p = LinePlot::new("dynamic optimum (torque of minimum p-p ΣN) vs speed", "pinion speed (rpm)", "optimal torque (lb-in)");
     for (d, name) in res.map_designs.iter().enumerate() {
         let y: Vec<f64> = res.map[d].iter().map(|row| argmin(row).map_or(f64::NAN, |i| t[i] / NM_PER_LBIN)).collect();
@@ -224,9 +229,9 @@ fn sens_grid(res: &Results, title: &str, y_label: &str, design: &str, f: &dyn Fn
     for a in order {
         let mut p = LinePlot::new(format!("{a} ({})", label(design)), "T_p (lb-in)", y_label);
         for (i, (v, sw)) in res.variants.iter().filter(|(v, _)| v.assumption == a).enumerate() {
-            let Some(d) = sw.design(design) else { continue };
+            let Some(d) = sw.design_index(design) else { continue };
             let x: Vec<f64> = sw.torques_nm.iter().map(|t| t / NM_PER_LBIN).collect();
-            let y: Vec<f64> = sw.metrics[d].iter().map(f).collect();
+            let y: Vec<f64> = sw.torque_curve(d, 0).iter().map(|p| f(&p.metrics)).collect();
             p = p.with_series(Series::line(v.label.clone(), x, y).with_markers().with_color(i));
         }
         g = g.with_panel(p);
@@ -266,8 +271,8 @@ fn sensitivity(dir: &Path, res: &Results, files: &mut Vec<PathBuf>) -> Result<()
     Ok(())
 }
 
-fn curves(sw: &TorqueSweep) -> (Vec<String>, &[Vec<DynamicMetrics>]) {
-    (sw.designs.iter().map(|d| label(d)).collect(), &sw.metrics)
+fn curves(sw: &Study) -> (Vec<String>, Vec<Vec<DynamicMetrics>>) {
+    (sw.designs.iter().map(|d| label(&d.name)).collect(), studies::torque_metrics(sw, 0))
 }
 
 /// Writes every figure of the report into `dir`, in report order; returns the files.
@@ -282,8 +287,9 @@ pub(crate) fn write_all(dir: &Path, res: &Results) -> Result<Vec<PathBuf>, Paper
     let runs: Vec<(&str, &DynamicSolution)> = res.at400.iter().zip(&labels).map(|((_, s), l)| (l.as_str(), s)).collect();
     files.extend(write_simulation_figures(dir, &runs, U, &ctx)?);
     let (names, metrics) = curves(&res.sweep);
-    let cs: Vec<SweepCurve> = names.iter().zip(metrics).map(|(n, m)| SweepCurve { name: n, metrics: m }).collect();
-    files.extend(write_sweep_figures(dir, &res.sweep.torques_nm, &cs, U, &format!("{:.0} rpm, Coulomb μ = {}", res.speed_rpm, res.mu))?);
+    let cs: Vec<SweepCurve> = names.iter().zip(&metrics).map(|(n, m)| SweepCurve { name: n, metrics: m }).collect();
+    let ctx = format!("{:.0} rpm, Coulomb μ = {}", res.speed_rpm, res.mu);
+    files.extend(write_sweep_figures(dir, &res.sweep.torques_nm, &cs, U, &ctx, "")?);
     speed_sweep(dir, res, &mut files)?;
     optimum_vs_speed(dir, res, &mut files)?;
     sensitivity(dir, res, &mut files)?;

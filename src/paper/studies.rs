@@ -1,98 +1,38 @@
-//! The numerical studies of the paper: torque sweeps of the four classical designs,
-//! friction-model comparison, tooth loads, speed sweep.
+//! The numerical studies of the paper, all through the one study runner
+//! ([`crate::study::run`]): torque sweeps of the four classical designs, the speed sweep
+//! and the torque × speed map; plus small statistics helpers for the claims.
 
 use crate::analysis::{self, PairModel, StaticDesignResult};
-use crate::config::Rig;
-use crate::dynamics::friction::FrictionModel;
-use crate::dynamics::{self, DynamicSettings, DynamicSolution, DynamicsError, OperatingPoint};
+use crate::dynamics::OperatingPoint;
+use crate::error::Result;
 use crate::geometry::relief::ReliefDesign;
-use crate::geometry::GearPair;
 use crate::metrics::DynamicMetrics;
-use rayon::prelude::*;
-use serde::Serialize;
+use crate::study::{self, Analysis, OperatingGrid, Problem, Study};
+use crate::units::rpm_to_rad_s;
 
-/// rpm → rad/s.
-pub fn rpm(v: f64) -> f64 {
-    v * std::f64::consts::PI / 30.0
+/// One operating point of one design (mesh profile built at the case's torque, eq. 14).
+pub fn simulate(problem: &Problem, design: &ReliefDesign, torque_nm: f64, speed_rad_s: f64) -> Result<crate::dynamics::DynamicSolution> {
+    Ok(problem.simulate(design, &OperatingPoint { torque_nm, speed_rad_s })?)
 }
 
-/// Everything a dynamic study needs besides the design and the operating point.
-#[derive(Clone, Copy)]
-pub struct Rigging<'a> {
-    /// Pair model (stiffness, static model).
-    pub model: &'a PairModel,
-    /// Pair used by the dynamics (may differ from `model.pair()` in masses/inertias).
-    pub pair: &'a GearPair,
-    /// Rig.
-    pub rig: &'a Rig,
-    /// Friction model.
-    pub friction: &'a FrictionModel,
-    /// Solver settings.
-    pub settings: &'a DynamicSettings,
+/// Dynamic study of `designs` × `torques_nm` × `speeds_rad_s`; an input the dynamic
+/// model refuses is an error (the paper's studies are all on valid inputs).
+pub fn dynamic_study(problem: &Problem, designs: &[ReliefDesign], torques_nm: &[f64], speeds_rad_s: &[f64]) -> Result<Study> {
+    let grid = OperatingGrid::new(designs.to_vec(), torques_nm.to_vec(), speeds_rad_s.to_vec())?;
+    let study = study::run(problem, &grid, Analysis::Dynamic, &())?;
+    study.check()?;
+    Ok(study)
 }
 
-impl Rigging<'_> {
-    /// One operating point of one design (mesh profile built at the case's torque, eq. 14).
-    pub fn simulate(&self, design: &ReliefDesign, torque_nm: f64, speed_rad_s: f64) -> Result<DynamicSolution, DynamicsError> {
-        let profile = self.model.mesh_profile(design, torque_nm);
-        dynamics::simulate(self.pair, self.rig, &profile, self.friction, &OperatingPoint { torque_nm, speed_rad_s }, self.settings)
-    }
+/// Torque sweep of `designs` at one speed.
+pub fn torque_sweep(problem: &Problem, designs: &[ReliefDesign], torques_nm: &[f64], speed_rad_s: f64) -> Result<Study> {
+    dynamic_study(problem, designs, torques_nm, &[speed_rad_s])
 }
 
-/// Metrics of the four designs over a torque grid at one speed.
-#[derive(Debug, Clone, Serialize)]
-pub struct TorqueSweep {
-    /// Torques (N·m).
-    pub torques_nm: Vec<f64>,
-    /// Pinion speed (rad/s).
-    pub speed_rad_s: f64,
-    /// Design names.
-    pub designs: Vec<String>,
-    /// `[design][torque]` metrics (NaN for a failed point).
-    pub metrics: Vec<Vec<DynamicMetrics>>,
-    /// `[design][torque]`: a stable periodic steady state was found.
-    pub converged: Vec<Vec<bool>>,
-    /// `[design][torque]`: the linear model predicts tension somewhere (contact loss).
-    pub contact_lost: Vec<Vec<bool>>,
-}
-
-impl TorqueSweep {
-    /// `[design][torque]` values of one metric.
-    pub fn values(&self, f: impl Fn(&DynamicMetrics) -> f64) -> Vec<Vec<f64>> {
-        self.metrics.iter().map(|row| row.iter().map(&f).collect()).collect()
-    }
-
-    /// Index of a design by name.
-    pub fn design(&self, name: &str) -> Option<usize> {
-        self.designs.iter().position(|d| d == name)
-    }
-}
-
-/// Torque sweep of `designs` at `speed_rad_s` (rayon over designs × torques).
-pub fn torque_sweep(r: &Rigging<'_>, designs: &[ReliefDesign], torques_nm: &[f64], speed_rad_s: f64) -> Result<TorqueSweep, DynamicsError> {
-    let cases: Vec<(usize, usize)> = (0..designs.len()).flat_map(|d| (0..torques_nm.len()).map(move |t| (d, t))).collect();
-    let sols: Vec<Result<(DynamicMetrics, bool, bool), DynamicsError>> = cases
-        .par_iter()
-        .map(|&(d, t)| r.simulate(&designs[d], torques_nm[t], speed_rad_s).map(|s| (s.metrics, s.status.is_converged(), s.contact_lost)))
-        .collect();
-    let nt = torques_nm.len();
-    let mut metrics = vec![Vec::with_capacity(nt); designs.len()];
-    let mut converged = vec![Vec::with_capacity(nt); designs.len()];
-    let mut lost = vec![Vec::with_capacity(nt); designs.len()];
-    for ((d, _), s) in cases.iter().zip(sols) {
-        let (m, c, l) = s?;
-        metrics[*d].push(m);
-        converged[*d].push(c);
-        lost[*d].push(l);
-    }
-    Ok(TorqueSweep {
-        torques_nm: torques_nm.to_vec(),
-        speed_rad_s,
-        designs: designs.iter().map(|d| d.name.clone()).collect(),
-        metrics,
-        converged,
-        contact_lost: lost,
-    })
+/// Speed sweep of `designs` at one torque (speeds in rpm).
+pub fn speed_sweep(problem: &Problem, designs: &[ReliefDesign], speeds_rpm: &[f64], torque_nm: f64) -> Result<Study> {
+    let speeds: Vec<f64> = speeds_rpm.iter().map(|&v| rpm_to_rad_s(v)).collect();
+    dynamic_study(problem, designs, &[torque_nm], &speeds)
 }
 
 /// Harris sweeps (static p-p STE vs torque) of the designs.
@@ -100,71 +40,30 @@ pub fn static_sweeps(model: &PairModel, designs: &[ReliefDesign], torques_nm: &[
     designs.iter().map(|d| analysis::static_design(model, d, torques_nm, reference_nm)).collect()
 }
 
-/// p-p metrics of the designs over a speed grid at one torque.
-#[derive(Debug, Clone, Serialize)]
-pub struct SpeedSweep {
-    /// Speeds (rpm).
-    pub speeds_rpm: Vec<f64>,
-    /// Torque (N·m).
-    pub torque_nm: f64,
-    /// Design names.
-    pub designs: Vec<String>,
-    /// `[design][speed]` p-p DTE (m).
-    pub dte_pp_m: Vec<Vec<f64>>,
-    /// `[design][speed]` p-p ΣN (N).
-    pub normal_pp_n: Vec<Vec<f64>>,
-    /// `[design][speed]` p-p pinion OLOA bearing force (N).
-    pub oloa_pp_n: Vec<Vec<f64>>,
-    /// `[design][speed]` p-p pinion LOA bearing force (N).
-    pub loa_pp_n: Vec<Vec<f64>>,
-    /// `[design][speed]` stable periodic steady state found.
-    pub converged: Vec<Vec<bool>>,
+/// `[design][speed][torque]` of `f` of the converged metrics (NaN where no stable steady
+/// state), e.g. p-p ΣN over the torque × speed map.
+pub fn map_values(study: &Study, f: impl Fn(&DynamicMetrics) -> f64) -> Vec<Vec<Vec<f64>>> {
+    (0..study.designs.len())
+        .map(|d| {
+            (0..study.speeds_rad_s.len()).map(|s| study.torque_curve(d, s).iter().map(|p| f(&p.converged_metrics())).collect()).collect()
+        })
+        .collect()
 }
 
-/// Speed sweep at `torque_nm` (rayon over designs × speeds; one mesh profile per design).
-pub fn speed_sweep(r: &Rigging<'_>, designs: &[ReliefDesign], speeds_rpm: &[f64], torque_nm: f64) -> Result<SpeedSweep, DynamicsError> {
-    let profiles: Vec<_> = designs.par_iter().map(|d| r.model.mesh_profile(d, torque_nm)).collect();
-    let cases: Vec<(usize, usize)> = (0..designs.len()).flat_map(|d| (0..speeds_rpm.len()).map(move |s| (d, s))).collect();
-    let sols: Vec<Result<DynamicMetrics, DynamicsError>> = cases
-        .par_iter()
-        .map(|&(d, s)| {
-            dynamics::simulate(
-                r.pair,
-                r.rig,
-                &profiles[d],
-                r.friction,
-                &OperatingPoint { torque_nm, speed_rad_s: rpm(speeds_rpm[s]) },
-                r.settings,
-            )
-            .map(|sol| {
-                let mut m = sol.metrics;
-                if !sol.status.is_converged() {
-                    m = DynamicMetrics::nan();
-                }
-                m
-            })
-        })
-        .collect();
-    let nd = designs.len();
-    let mut out = SpeedSweep {
-        speeds_rpm: speeds_rpm.to_vec(),
-        torque_nm,
-        designs: designs.iter().map(|d| d.name.clone()).collect(),
-        dte_pp_m: vec![vec![]; nd],
-        normal_pp_n: vec![vec![]; nd],
-        oloa_pp_n: vec![vec![]; nd],
-        loa_pp_n: vec![vec![]; nd],
-        converged: vec![vec![]; nd],
-    };
-    for ((d, _), m) in cases.iter().zip(sols) {
-        let m = m?;
-        out.converged[*d].push(m.dte.pp.is_finite());
-        out.dte_pp_m[*d].push(m.dte.pp);
-        out.normal_pp_n[*d].push(m.normal_load_total.pp);
-        out.oloa_pp_n[*d].push(m.bearing_pinion_oloa.pp);
-        out.loa_pp_n[*d].push(m.bearing_pinion_loa.pp);
-    }
-    Ok(out)
+/// `[design][speed]` of `f` of the converged metrics at torque index `torque` (NaN where no
+/// stable steady state).
+pub fn speed_values(study: &Study, torque: usize, f: impl Fn(&DynamicMetrics) -> f64) -> Vec<Vec<f64>> {
+    (0..study.designs.len()).map(|d| study.speed_curve(d, torque).iter().map(|p| f(&p.converged_metrics())).collect()).collect()
+}
+
+/// `[design][torque]` metrics at speed index `speed`.
+pub fn torque_metrics(study: &Study, speed: usize) -> Vec<Vec<DynamicMetrics>> {
+    (0..study.designs.len()).map(|d| study.torque_curve(d, speed).iter().map(|p| p.metrics.clone()).collect()).collect()
+}
+
+/// Design names of a study.
+pub fn names(study: &Study) -> Vec<String> {
+    study.designs.iter().map(|d| d.name.clone()).collect()
 }
 
 /// Index of the smallest finite value (None if none is finite).
@@ -195,38 +94,4 @@ pub fn median(v: &[f64]) -> f64 {
     } else {
         0.5 * (f[n / 2 - 1] + f[n / 2])
     }
-}
-
-/// p-p ΣN over a torque × speed grid: `[design][speed][torque]` (N), NaN where no stable
-/// steady state. One mesh profile per (design, torque), reused over the speeds.
-pub fn torque_speed_map(
-    r: &Rigging<'_>,
-    designs: &[ReliefDesign],
-    torques_nm: &[f64],
-    speeds_rpm: &[f64],
-) -> Result<Vec<Vec<Vec<f64>>>, DynamicsError> {
-    let pairs: Vec<(usize, usize)> = (0..designs.len()).flat_map(|d| (0..torques_nm.len()).map(move |t| (d, t))).collect();
-    let profiles: Vec<_> = pairs.par_iter().map(|&(d, t)| r.model.mesh_profile(&designs[d], torques_nm[t])).collect();
-    let cases: Vec<(usize, usize)> = (0..pairs.len()).flat_map(|p| (0..speeds_rpm.len()).map(move |s| (p, s))).collect();
-    let vals: Vec<Result<f64, DynamicsError>> = cases
-        .par_iter()
-        .map(|&(p, s)| {
-            let (_, t) = pairs[p];
-            dynamics::simulate(
-                r.pair,
-                r.rig,
-                &profiles[p],
-                r.friction,
-                &OperatingPoint { torque_nm: torques_nm[t], speed_rad_s: rpm(speeds_rpm[s]) },
-                r.settings,
-            )
-            .map(|sol| if sol.status.is_converged() { sol.metrics.normal_load_total.pp } else { f64::NAN })
-        })
-        .collect();
-    let mut out = vec![vec![vec![f64::NAN; torques_nm.len()]; speeds_rpm.len()]; designs.len()];
-    for (&(p, s), v) in cases.iter().zip(vals) {
-        let (d, t) = pairs[p];
-        out[d][s][t] = v?;
-    }
-    Ok(out)
 }

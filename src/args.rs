@@ -1,0 +1,154 @@
+//! Arguments of the subcommands (the binary's clap definitions; `main.rs` runs them).
+
+use super::{DynamicArgs, ModelArgs};
+use gearopt::analysis::ReliefChoice;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct StaticArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// none|short|medium|long|all or a relief file (TOML).
+    #[arg(long, default_value = "all")]
+    pub relief: ReliefChoice,
+    /// One pinion torque, e.g. 400lbin.
+    #[arg(long, conflicts_with = "torque_range")]
+    pub torque: Option<String>,
+    /// Torque range A:B:S, e.g. 0lbin:1000lbin:25lbin (default: the config's).
+    #[arg(long)]
+    pub torque_range: Option<String>,
+    /// Pinion speed (for the mesh period), e.g. 4875rpm.
+    #[arg(long)]
+    pub speed: Option<String>,
+    /// Folder for the figures (SVG + PNG).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(clap::Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub dynamic: DynamicArgs,
+    /// none|short|medium|long or a relief file (TOML).
+    #[arg(long, default_value = "none")]
+    pub relief: ReliefChoice,
+    /// Pinion torque, e.g. 400lbin (default: the config's).
+    #[arg(long)]
+    pub torque: Option<String>,
+    /// Pinion speed, e.g. 4875rpm (default: the config's).
+    #[arg(long)]
+    pub speed: Option<String>,
+    /// Folder for the time-series CSV (measurement-format columns) and plots.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write the run "as if measured" (measurement format v1) into this dataset folder.
+    #[arg(long)]
+    pub export_measurement: Option<PathBuf>,
+    /// Relative measurement noise for --export-measurement (σ = noise·std + floor).
+    #[arg(long, default_value_t = 0.02)]
+    pub noise: f64,
+    /// Seed of the random phase origin and the noise.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Hidden effect for --export-measurement, NAME:PARAM=VALUE,... (repeatable), e.g.
+    /// sliding_friction:mu=0.05,model=coulomb or tip_relief:amount=15um,length=4mm.
+    #[arg(long)]
+    pub effect: Vec<String>,
+    /// Mesh cycles in the exported record.
+    #[arg(long, default_value_t = 32)]
+    pub export_cycles: usize,
+    /// Replace an existing --export-measurement folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(clap::Args)]
+pub struct DiagnoseArgs {
+    /// The dataset folder (with dataset.toml).
+    pub dataset: PathBuf,
+    /// Gear-pair config (default: the dataset's gear_pair).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Single-pair stiffness table (CSV `s_m,k_N_per_m`), replacing the compliance model.
+    #[arg(long)]
+    pub stiffness_table: Option<PathBuf>,
+    /// Report folder (SVG/PNG, report.md, index.html, summary.json).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace an existing report folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(clap::Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub dynamic: DynamicArgs,
+    /// none|short|medium|long|all or a relief file.
+    #[arg(long, default_value = "all")]
+    pub relief: ReliefChoice,
+    /// Torque range A:B:S (default: the config's).
+    #[arg(long)]
+    pub torque_range: Option<String>,
+    /// One speed (default: the config's).
+    #[arg(long, conflicts_with = "speed_range")]
+    pub speed: Option<String>,
+    /// Speed range A:B:S, e.g. 500rpm:10000rpm:250rpm.
+    #[arg(long)]
+    pub speed_range: Option<String>,
+    /// Output folder (CSV, JSON, plots).
+    #[arg(long, default_value = "reports/sweep")]
+    pub out: PathBuf,
+    /// Replace an existing output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(clap::Args)]
+pub struct OptimizeArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Objective file (TOML), e.g. objectives/balanced.toml.
+    #[arg(long, default_value = "objectives/balanced.toml")]
+    pub objective: PathBuf,
+    /// Report folder (SVG/PNG figures, summary.json, report.md, index.html).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace an existing report folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(clap::Args)]
+pub struct PaperArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Output folder.
+    #[arg(long, default_value = "reports/paper")]
+    pub out: PathBuf,
+    /// Replace an existing output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,44 @@
+//! The study layer: one typed problem, one operating grid, one runner, one result.
+//!
+//! ```text
+//! config + overrides ──► Problem { pair model (stiffness source, static settings),
+//!                                  plant (pair, rig, friction, solver settings) }
+//! OperatingGrid { designs × torques × speeds }
+//! study::run(&Problem, &OperatingGrid, Analysis, &dyn Progress) ──► Study { points }
+//! Study ──► CSV, JSON (serde), figures (seed Figs. 11–16)
+//! ```
+//!
+//! Every driver that evaluates designs over operating points (`sweep`, `paper`, the
+//! optimizer's evaluator) goes through [`run`]. The static model (loaded tooth contact,
+//! seed eq. 14) is solved once per (design, torque), because it does not depend on speed;
+//! the dynamic steady state (seed eqs. 1–13) once per (design, torque, speed). Both stages
+//! run in parallel (rayon) and their results are collected in grid order, so a study is
+//! bit-for-bit the same on any number of threads. The library prints nothing: progress
+//! goes to a [`Progress`] observer that the caller supplies (the binary draws a bar).
+
+mod grid;
+mod metric;
+mod problem;
+mod result;
+mod run;
+mod simulation;
+
+pub use grid::{OperatingGrid, MAX_GRID_POINTS};
+pub use metric::{Metric, MetricInfo, Quantity, METRICS};
+pub use problem::{FrictionChoice, Problem};
+pub use result::{PointResult, Study};
+pub use run::{run, Analysis};
+pub use simulation::Simulation;
+
+/// Observer of a long computation. Every method has an empty default, so `&()` is the
+/// silent observer.
+pub trait Progress: Sync {
+    /// The computation has `total` units of work.
+    fn start(&self, _total: u64) {}
+    /// One unit of work is done (called from worker threads).
+    fn advance(&self) {}
+    /// The computation ended.
+    fn finish(&self) {}
+}
+
+impl Progress for () {}

@@ -1,0 +1,99 @@
+//! The typed problem: everything a study needs besides the operating grid, built once.
+
+use crate::analysis::PairModel;
+use crate::contact::MeshStiffnessProfile;
+use crate::dynamics::friction::{FrictionKind, FrictionModel};
+use crate::dynamics::{self, DynamicSettings, DynamicSolution, DynamicsError, OperatingPoint, Plant};
+use crate::error::{Error, Result};
+use crate::geometry::relief::ReliefDesign;
+use crate::geometry::GearPair;
+
+/// Overrides of the config's `[friction]` section (from the command line or an
+/// objective file). `None` keeps the config's value.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FrictionChoice {
+    /// Friction law.
+    pub kind: Option<FrictionKind>,
+    /// μ_avg of models I and IV (dimensionless, 0…0.5 as in the config).
+    pub mu: Option<f64>,
+    /// φ of model IV (1/m).
+    pub phi_per_m: Option<f64>,
+}
+
+/// One gear pair on its rig, ready to evaluate any relief design at any operating point:
+/// the pair model (config, single-pair stiffness source, static settings) and the dynamic
+/// plant (the pair as the dynamics see it, the bearing supports, the friction law and
+/// the solver settings).
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// The static side: config, stiffness, loaded tooth contact.
+    pub model: PairModel,
+    /// The dynamic side (seed eqs. 1–13).
+    pub plant: Plant,
+}
+
+impl Problem {
+    /// The problem of `model` with the config's rig, `friction` and `settings`.
+    pub fn new(model: PairModel, friction: FrictionModel, settings: DynamicSettings) -> Problem {
+        let plant = Plant::new(&model.config.pair, &model.config.rig, &friction, &settings);
+        Problem { model, plant }
+    }
+
+    /// The problem of `model` with the config's friction section, overridden by `choice`.
+    pub fn with_choice(model: PairModel, choice: &FrictionChoice, settings: DynamicSettings) -> Result<Problem> {
+        let friction = model.friction_model(choice)?;
+        Ok(Problem::new(model, friction, settings))
+    }
+
+    /// The same problem with another friction law.
+    pub fn with_friction(&self, friction: FrictionModel) -> Problem {
+        Problem { model: self.model.clone(), plant: self.plant.with_friction(friction) }
+    }
+
+    /// The same problem with another dynamic pair (e.g. other masses) and settings.
+    pub fn with_plant(&self, plant: Plant) -> Problem {
+        Problem { model: self.model.clone(), plant }
+    }
+
+    /// The pair of the static model.
+    pub fn pair(&self) -> &GearPair {
+        self.model.pair()
+    }
+
+    /// Friction law.
+    pub fn friction(&self) -> &FrictionModel {
+        &self.plant.friction
+    }
+
+    /// Dynamic solver settings.
+    pub fn settings(&self) -> &DynamicSettings {
+        &self.plant.settings
+    }
+
+    /// Per-pair mesh stiffness profile of `design` at `torque_nm` (seed eq. 14).
+    pub fn mesh_profile(&self, design: &ReliefDesign, torque_nm: f64) -> MeshStiffnessProfile {
+        self.model.mesh_profile(design, torque_nm)
+    }
+
+    /// Periodic steady state of one design at one operating point.
+    pub fn simulate(&self, design: &ReliefDesign, op: &OperatingPoint) -> std::result::Result<DynamicSolution, DynamicsError> {
+        dynamics::simulate(&self.plant, &self.mesh_profile(design, op.torque_nm), op)
+    }
+}
+
+impl PairModel {
+    /// The config's friction law with the overrides of `choice`; the config's lubricant
+    /// feeds models II and III.
+    pub fn friction_model(&self, choice: &FrictionChoice) -> Result<FrictionModel> {
+        let f = &self.config.friction;
+        if let Some(mu) = choice.mu {
+            if !(mu.is_finite() && (0.0..=0.5).contains(&mu)) {
+                return Err(Error::invalid("friction.mu", format!("must be within 0…0.5 (as in the config), got {mu}")));
+            }
+        }
+        let kind = choice.kind.unwrap_or(f.model);
+        let mu = choice.mu.unwrap_or(f.mu);
+        let phi = choice.phi_per_m.unwrap_or(f.phi_per_m);
+        Ok(FrictionModel::from_kind(kind, mu, phi, self.config.lubricant)?)
+    }
+}

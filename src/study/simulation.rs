@@ -1,0 +1,154 @@
+//! One operating point of one design (`gearopt simulate`): the solution and the outputs
+//! it owns (JSON summary, text summary, time-series CSV and Figs. 9–10).
+
+use super::Problem;
+use crate::diagnose::{Effect, GearSide};
+use crate::dynamics::friction::FrictionModel;
+use crate::dynamics::{DynamicSolution, Formulation, OperatingPoint};
+use crate::error::{Error, Result};
+use crate::geometry::relief::{ReliefDesign, Shape};
+use crate::units::{rad_s_to_rpm, DisplayUnits};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// A simulated operating point.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    /// The design.
+    pub design: ReliefDesign,
+    /// Friction law used.
+    pub friction: FrictionModel,
+    /// Normal-load formulation used.
+    pub formulation: Formulation,
+    /// Pinion teeth (for the instrumented-tooth columns).
+    pub pinion_teeth: u32,
+    /// The periodic steady state.
+    pub solution: DynamicSolution,
+}
+
+impl Simulation {
+    /// Simulates `design` at `op` on `problem` (an input the model refuses is an error).
+    pub fn run(problem: &Problem, design: &ReliefDesign, op: &OperatingPoint) -> Result<Simulation> {
+        let solution = problem.simulate(design, op)?;
+        Ok(Simulation {
+            design: design.clone(),
+            friction: problem.plant.friction.clone(),
+            formulation: problem.plant.settings.formulation,
+            pinion_teeth: problem.pair().pinion.teeth,
+            solution,
+        })
+    }
+
+    /// The JSON summary (keys of the README's naming rule; `files` are listed as given).
+    pub fn to_json(&self, files: &[PathBuf]) -> serde_json::Value {
+        let (sol, me) = (&self.solution, &self.solution.metrics);
+        json!({
+            "design": self.design, "friction_model": self.friction.name(), "formulation": self.formulation.to_string(),
+            "torque_Nm": sol.operating.torque_nm, "speed_rad_s": sol.operating.speed_rad_s,
+            "speed_rpm": rad_s_to_rpm(sol.operating.speed_rad_s),
+            "status": sol.status, "mesh_period_s": sol.mesh_period_s,
+            "dte_pp_m": me.dte.pp, "dte_mean_m": me.dte.mean, "ste_pp_m": me.ste.pp,
+            "normal_load_pp_N": me.normal_load_total.pp, "friction_force_pp_N": me.friction_force_total.pp,
+            "bearing_loa_pp_N": me.bearing_pinion_loa.pp, "bearing_oloa_pp_N": me.bearing_pinion_oloa.pp,
+            "bearing_loa_mean_N": me.bearing_pinion_loa.mean, "bearing_gear_loa_pp_N": me.bearing_gear_loa.pp,
+            "bearing_gear_oloa_pp_N": me.bearing_gear_oloa.pp,
+            "friction_power_W": me.friction_power_w, "mesh_efficiency": me.mesh_efficiency,
+            "periodic_residual": sol.periodic_residual, "contact_lost": sol.contact_lost,
+            "contact_loss_fraction": sol.contact_loss_fraction, "metrics": me, "files": files,
+        })
+    }
+
+    /// The text summary (units on every number).
+    pub fn text(&self) -> String {
+        let (sol, me) = (&self.solution, &self.solution.metrics);
+        let op = sol.operating;
+        let mut s = format!(
+            "{} relief, {:.1} N·m, {:.0} rpm, friction {} ({}): status {:?}\n",
+            self.design.name,
+            op.torque_nm,
+            rad_s_to_rpm(op.speed_rad_s),
+            self.friction.name(),
+            self.formulation,
+            sol.status
+        );
+        s += &format!(
+            "  p-p DTE {:.3} µm (STE {:.3} µm) | p-p ΣN {:.1} N | p-p ΣF {:.2} N\n",
+            me.dte.pp * 1e6,
+            me.ste.pp * 1e6,
+            me.normal_load_total.pp,
+            me.friction_force_total.pp
+        );
+        s += &format!(
+            "  pinion bearing p-p LOA {:.1} N (mean {:.1} N), OLOA {:.2} N | friction power {:.2} W, efficiency {:.5}\n",
+            me.bearing_pinion_loa.pp, me.bearing_pinion_loa.mean, me.bearing_pinion_oloa.pp, me.friction_power_w, me.mesh_efficiency
+        );
+        if sol.contact_lost {
+            s += &format!("  contact lost over {:.1} % of the mesh period\n", 100.0 * sol.contact_loss_fraction);
+        }
+        s
+    }
+
+    /// Writes `timeseries.csv` (measurement-format columns) and Figs. 9–10 (SI) into `dir`.
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        std::fs::create_dir_all(dir).map_err(|e| Error::Io { path: dir.to_path_buf(), source: e })?;
+        let csv = crate::measure::timeseries::solution_csv(&self.solution, self.pinion_teeth);
+        let path = dir.join("timeseries.csv");
+        crate::report::write_atomic(&path, csv.as_bytes())?;
+        let op = self.solution.operating;
+        let context = format!("{:.1} N·m, {:.0} rpm, {}", op.torque_nm, rad_s_to_rpm(op.speed_rad_s), self.friction.name());
+        let runs = [(self.design.name.as_str(), &self.solution)];
+        let mut files = vec![path];
+        files.extend(crate::report::dynamic::write_simulation_figures(dir, &runs, DisplayUnits::Si, &context)?);
+        Ok(files)
+    }
+
+    /// The run's own options as the diagnosis effects exported data carry: the relief as
+    /// `tip_relief`, friction as `sliding_friction`, the separation formulation as
+    /// `contact_loss`. Options the effect list cannot represent exactly are refused
+    /// rather than exported as something else. `config` is the config's friction section:
+    /// the `sliding_friction` effect uses its φ, and its μ for the lubrication models
+    /// (which ignore μ).
+    pub fn as_effects(&self, config: &crate::config::FrictionDefaults) -> Result<Vec<Effect>> {
+        let refuse = |m: String| Err(Error::invalid("export_measurement", m));
+        let d = &self.design;
+        let mut out = Vec::new();
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1e-12);
+        let side =
+            match (d.pinion, d.gear) {
+                (None, None) => None,
+                (Some(p), Some(g)) if same(p.amount_m, g.amount_m) && same(p.length_m, g.length_m) && p.shape == g.shape => {
+                    Some((GearSide::Both, p))
+                }
+                (Some(p), None) => Some((GearSide::Pinion, p)),
+                (None, Some(g)) => Some((GearSide::Gear, g)),
+                _ => return refuse(format!(
+                    "relief `{}` differs between pinion and gear; the tip_relief effect has one amount and length (use an explicit effect)",
+                    d.name
+                )),
+            };
+        if let Some((side, r)) = side {
+            if r.shape != Shape::Linear {
+                return refuse(format!("the tip_relief effect is linear; relief `{}` is parabolic", d.name));
+            }
+            out.push(Effect::TipRelief { amount_m: r.amount_m, length_m: r.length_m, side });
+        }
+        let mu = match &self.friction {
+            FrictionModel::None => None,
+            FrictionModel::Coulomb { mu_avg } => Some(*mu_avg),
+            FrictionModel::Smooth { mu_avg, phi_per_m } => {
+                if !same(*phi_per_m, config.phi_per_m) {
+                    return refuse("the sliding_friction effect uses the config's φ; use the config's friction.phi".into());
+                }
+                Some(*mu_avg)
+            }
+            FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. } => Some(config.mu),
+        };
+        if let Some(mu) = mu {
+            out.push(Effect::SlidingFriction { model: self.friction.name().to_string(), mu });
+        }
+        if self.formulation == Formulation::Separation {
+            out.push(Effect::ContactLoss);
+        }
+        Ok(out)
+    }
+}
