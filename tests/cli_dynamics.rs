@@ -169,7 +169,14 @@ fn sweep_writes_csv_json_and_plots_atomically() {
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["rows"].as_array().unwrap().len(), 16);
-    assert!(d.join("sweep.csv").exists() && d.join("sweep.json").exists() && d.join("sweep-torque-4875rpm.png").exists());
+    assert!(d.join("sweep.csv").exists() && d.join("sweep.json").exists());
+    for stem in ["fig11-normal-load-pp", "fig14-bearing-oloa-pp", "fig16-force-ratios"] {
+        assert!(d.join(format!("{stem}-4875rpm.png")).exists() && d.join(format!("{stem}-4875rpm.svg")).exists(), "{stem}");
+    }
+    // CSV columns and JSON keys follow the one naming rule (name + SI unit suffix)
+    let csv = std::fs::read_to_string(d.join("sweep.csv")).unwrap();
+    assert!(csv.starts_with("design,torque_Nm,speed_rpm,ste_pp_m,dte_pp_m,normal_load_pp_N"), "{}", csv.lines().next().unwrap());
+    assert!(v["rows"][0]["bearing_oloa_pp_N"].is_number() && v["rows"][0]["speed_rad_s"].is_number());
     let (ok, _, err) = gearopt(&[
         "sweep",
         "--config",
