@@ -5,7 +5,7 @@
 //! Stated assumptions for the inputs (not given by the sources):
 //! * NASA: cutter tip radius ρ_fP = 0.3 m; the given root diameter 3.139 in fixes the
 //!   cutter dedendum (1.444 m); profile shift x = 0 (the thickness 0.191 in < 0.19635 in
-//!   is backlash thinning); bore radius 0.75 in (spec/model.md).
+//!   is backlash thinning); bore radius 0.75 in (docs/model.md).
 //! * FZG C: standard basic rack h_fP = 1.25 m, ρ_fP = 0.25 m, no backlash thinning,
 //!   root radius r + x m − 1.25 m; bore radius 15 mm (30 mm shaft diameter) for both
 //!   gears, h_f = r_f/r_int = 2.08 / 3.27. (A 30 mm bore *radius* would leave a 1.2 mm

@@ -96,7 +96,7 @@ fn w_500() -> f64 {
 #[test]
 fn geometry_sanity() {
     let g = nasa();
-    // contact ratio ≈ 1.570 (model.md)
+    // contact ratio ≈ 1.570 (`docs/model.md`)
     let sigma = g.z() / (2.0 * PI * g.rb / 28.0);
     assert!((sigma - 1.570).abs() < 0.005, "contact ratio {sigma}");
     assert!(g.l_xa < g.l_xb && g.l_xb < g.l_xp && g.l_xp < g.l_xc && g.l_xc < g.l_xd);
@@ -144,7 +144,7 @@ fn benedict_kelley_hand() {
 fn xu_kahraman_hand() {
     let g = nasa();
     let m = FrictionModel::from_name("xu-kahraman", 0.0, 1.0, Some(lub())).unwrap();
-    // coefficients typed from friction-models.md (independent of the crate constant)
+    // coefficients typed from `docs/friction-models.md` (independent of the crate constant)
     let b = [-8.916465, 1.03303, 1.036077, -0.354068, 2.812084, -0.100601, 0.752755, -0.390958, 0.620305];
     assert_eq!(b, XU_KAHRAMAN_B);
     let omega = RPM * 2.0 * PI / 60.0;
@@ -178,7 +178,7 @@ fn xu_kahraman_hand() {
 
 #[test]
 fn xu_kahraman_magnitude_nasa_700_lbin_4000_rpm() {
-    // friction-models.md: typical μ 0.02–0.03 away from P at 700 lb-in.
+    // `docs/friction-models.md`: typical μ 0.02–0.03 away from P at 700 lb-in.
     let g = nasa();
     let m = FrictionModel::from_name("xu-kahraman", 0.0, 1.0, Some(lub())).unwrap();
     let w = 700.0 * LBF * IN / g.rb;

@@ -1,4 +1,4 @@
-//! Every rejection class of spec/measurement-format.md gives a clear error naming
+//! Every rejection class of docs/measurement-format.md gives a clear error naming
 //! the file (and line/column or key where relevant); every valid variant is accepted.
 
 use std::path::Path;

@@ -1,5 +1,5 @@
 //! `gearopt paper` (reduced settings): every figure written and readable, the claims of
-//! spec/model.md present, deterministic JSON, output folder safety.
+//! docs/model.md present, deterministic JSON, output folder safety.
 
 use gearopt::paper::{run_paper_with, PaperError, PaperSettings, PaperSummary};
 use std::path::Path;

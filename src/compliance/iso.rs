@@ -6,7 +6,7 @@
 //! correction), C_R = 1 (solid blanks), C_B = [1 + 0.5(1.2 − h_fP/m_n)][1 − 0.02(20° − α_Pn)]
 //! (basic rack), cos β = 1 (spur); c_γα = c'(0.75 ε_α + 0.25). Values in N/(mm·µm),
 //! multiplied here by the face width to give N/m (1 N/(mm·µm) = 1e9 N/m²).
-//! (ISO 6336-1:2006, Method B tooth stiffness; as restated in spec/friction-models.md.)
+//! (ISO 6336-1:2006, Method B tooth stiffness; as restated in docs/friction-models.md.)
 //! Spur gears: z_n = z. External gears only.
 
 use super::ToothBlank;

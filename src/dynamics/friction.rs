@@ -18,7 +18,7 @@
 //! [`FrictionModel::mu`] returns a **signed** coefficient: positive in recess
 //! (contact beyond the pitch point, `x_from_pitch_m > 0`), negative in approach,
 //! exactly as the seed's `sgn[mod(Ω_p r_bp t, λ) + (n−i)λ − L_AP]` factor.
-//! With the OLOA axis `y` oriented as in `model.md` (friction on the pinion is
+//! With the OLOA axis `y` oriented as in `docs/model.md` (friction on the pinion is
 //! `F = +μ N` along `y`, and `y` points against the surfaces' motion at the
 //! contact), the friction power `μ N v_s` is non-negative: friction always
 //! dissipates. For kinematically consistent inputs (`Ω_p r_bp = Ω_g r_bg`)
@@ -142,7 +142,7 @@ pub const BENEDICT_KELLEY_LEADING: f64 = 0.0127;
 
 /// Xu & Kahraman (2007) regression coefficients `b1 … b9` (index 0 = b1), for a
 /// 75W90 gear oil (Xu, Kahraman, Anderson, Maddock, J. Mech. Des. 129 (2007)
-/// 58–68; quoted in the seed's eq. 12 and `friction-models.md`).
+/// 58–68; quoted in the seed's eq. 12 and `docs/friction-models.md`).
 ///
 /// Units implied by the regression: P_h in GPa, R in m, η in cP (mPa·s),
 /// V_e in m/s, S in µm, SR dimensionless. They are lubricant-specific.
@@ -243,7 +243,7 @@ pub struct Lubricant {
 }
 
 impl Lubricant {
-    /// Default for the NASA pair (`model.md`, stated assumption): 12 cP at
+    /// Default for the NASA pair (`docs/model.md`, stated assumption): 12 cP at
     /// 60 °C (140 °F) and 0.4 µm composite roughness.
     pub fn nasa_default() -> Self {
         Lubricant { viscosity_Pa_s: 12e-3, roughness_m: 0.4e-6 }
@@ -562,7 +562,7 @@ pub fn coulomb_mu(mu_avg: f64, x_from_pitch_m: f64) -> f64 {
 ///
 /// Odd, monotonic (dμ/dx = μ_avg (4φ/π)/(1 + φ²x²)² > 0), |μ| < μ_avg, slope
 /// 4 φ μ_avg/π at P. (The OCR of eq. 13 is garbled; this is the reading of
-/// `friction-models.md`.)
+/// `docs/friction-models.md`.)
 pub fn smooth_mu(mu_avg: f64, phi_per_m: f64, x_from_pitch_m: f64) -> f64 {
     let u = phi_per_m * x_from_pitch_m;
     if u.is_nan() {

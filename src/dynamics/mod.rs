@@ -1,6 +1,6 @@
 //! 6-DOF spur-pair dynamics with sliding friction (seed §2–4), periodic steady state.
 //!
-//! # Model (seed eqs. 1–9, 14; conventions of `spec/model.md`)
+//! # Model (seed eqs. 1–9, 14; conventions of `docs/model.md`)
 //!
 //! Mesh phase τ = mod(Ω_p r_bp t, λ); with n = floor(σ) = 1 (1 ≤ σ < 2) pair i ∈ {0, 1}
 //! sits at s_i = τ + (n − i)λ from A and is in contact while 0 ≤ s_i ≤ Z (pair #1 enters at

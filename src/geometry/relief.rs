@@ -6,7 +6,7 @@
 //! - gear:   e_g(s) = Δ_g ((L_g − s)/L_g)^γ       for s < L_g,
 //!
 //! with γ = 1 (linear) or 2 (parabolic); a pair at s is separated by e(s) = e_p + e_g
-//! before it can carry load (initial separation of the static contact, model.md).
+//! before it can carry load (initial separation of the static contact, `docs/model.md`).
 //!
 //! Classical designs (the seed's Table 2 is not available; these are gearopt's rules,
 //! built on the constant-stiffness closed form below and stated so they can be

@@ -3,7 +3,7 @@
 //!
 //! A measurement set is one folder holding a `dataset.toml` (what was measured,
 //! under which conditions) and one CSV per steady-state operating point (see
-//! `spec/measurement-format.md`). [`read_dataset`] accepts every valid folder and
+//! `docs/measurement-format.md`). [`read_dataset`] accepts every valid folder and
 //! rejects invalid ones with a [`MeasureError`] that names the file, and the line and
 //! column where applicable; [`write_dataset`] writes a folder atomically.
 //!
@@ -39,7 +39,7 @@ pub const MAX_RELATIVE_JITTER: f64 = 1e-6;
 
 /// A signal column of a run CSV (everything except `time_s`).
 ///
-/// The sign conventions are those of `model.md`: the LOA bearing force is the
+/// The sign conventions are those of `docs/model.md`: the LOA bearing force is the
 /// force of the bearing on the pinion (positive on average under load); the OLOA
 /// axis is oriented so that the friction force on the pinion is +μN in recess.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]

@@ -128,7 +128,7 @@ impl<'a> TomlDoc<'a> {
 }
 
 /// Read a measurement folder (`dataset.toml` and its run CSVs) and validate it
-/// against `spec/measurement-format.md`.
+/// against `docs/measurement-format.md`.
 ///
 /// `mesh_period_s(gear_pair, pinion_rpm)` resolves the `gear_pair` value (passed
 /// verbatim: a gear pair name, or a path relative to `dir`) and returns the mesh

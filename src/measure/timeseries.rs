@@ -1,5 +1,5 @@
 //! A dynamic solution as a time-series CSV with the measurement format's column names
-//! (`measurement-format.md`), plus per-pair columns, for `gearopt simulate --out`.
+//! (`docs/measurement-format.md`), plus per-pair columns, for `gearopt simulate --out`.
 
 use crate::dynamics::{tooth_load_series, DynamicSolution};
 use std::fmt::Write;

@@ -1,4 +1,4 @@
-//! The findings of the paper (spec/model.md, "What the paper reports"), each checked
+//! The findings of the paper (docs/model.md, "What the paper reports"), each checked
 //! against the numbers gearopt computes. Nothing here is typed in: every value comes
 //! from the studies, and every criterion is fixed before looking at the result.
 //!

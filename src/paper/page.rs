@@ -187,8 +187,8 @@ pub(crate) fn notes(res: &Results) -> Vec<String> {
     let lost: usize = res.sweep.points.iter().filter(|p| p.contact_lost).count();
     let total: usize = res.sweep.points.len();
     vec![
-        format!("Masses and inertias: solid steel disks of pitch radius and face width (m = {:.3} kg, J = {:.3e} kg·m²), model.md default; the seed gives none.", p.pinion.mass_kg, p.pinion.inertia_kg_m2),
-        format!("Bore radius {:.2} in, bearing damping ratio {}, mesh damping ratio {}, oil 12 cP at 60 °C, roughness 0.4 µm: model.md defaults (config).", p.pinion.bore_radius_m / crate::units::us::M_PER_IN, res.model.config.rig.bearing_damping_ratio, res.model.config.rig.mesh_damping_ratio),
+        format!("Masses and inertias: solid steel disks of pitch radius and face width (m = {:.3} kg, J = {:.3e} kg·m²), `docs/model.md` default; the seed gives none.", p.pinion.mass_kg, p.pinion.inertia_kg_m2),
+        format!("Bore radius {:.2} in, bearing damping ratio {}, mesh damping ratio {}, oil 12 cP at 60 °C, roughness 0.4 µm: `docs/model.md` defaults (config).", p.pinion.bore_radius_m / crate::units::us::M_PER_IN, res.model.config.rig.bearing_damping_ratio, res.model.config.rig.mesh_damping_ratio),
         format!("Dynamic studies use {} friction with μ_avg = {} (config); the seed takes the magnitude from a time average of the Benedict–Kelley model, which gearopt puts at ⟨|μ|⟩ = {:.4} (500 lb-in, {:.0} rpm).", res.friction_name, res.mu, bk, res.speed_rpm),
         "Relief designs: the seed's Table 2 is not available; short/medium/long follow the classical rules (Harris, Niemann, Munro) of the relief module, medium and long amounts chosen to minimise p-p STE at 75 % and 100 % of 550 lb-in.".into(),
         "Fig. 4: the measured points of Rebbechi et al. [10] are not available; the figure shows the prediction only. The seed's fitted value \"≈ 0.004\" (symbol lost in the OCR) is not used.".into(),
