@@ -177,10 +177,13 @@ fn statics(a: StaticArgs) -> Result<()> {
         Some(dir) => analysis::write_static_figures(&m, &designs, &results, dir, reference)?,
         None => vec![],
     };
+    let mut v = m.geometry_json(speed);
+    v["designs"] = serde_json::to_value(&results)?;
+    v["figures"] = serde_json::to_value(&files)?;
+    if let Some(dir) = &a.out {
+        gearopt::report::write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&v)?.as_bytes())?;
+    }
     if a.json {
-        let mut v = m.geometry_json(speed);
-        v["designs"] = serde_json::to_value(&results)?;
-        v["figures"] = serde_json::to_value(&files)?;
         return emit_json(&v);
     }
     emit(&m.static_text(&results))?;

@@ -60,13 +60,8 @@ fn low_speed_dte_equals_ste() {
     for j in 0..n {
         let tau = j as f64 / n as f64 * cfg.pair.base_pitch_m;
         let stat = [relief.static_load(tau + cfg.pair.base_pitch_m), relief.static_load(tau)];
-        for i in 0..2 {
-            assert!(
-                (sol.normal_load_n[i][j] - stat[i]).abs() < 0.01 * w,
-                "sample {j} pair {i}: {} vs static {}",
-                sol.normal_load_n[i][j],
-                stat[i]
-            );
+        for (i, st) in stat.iter().enumerate() {
+            assert!((sol.normal_load_n[i][j] - st).abs() < 0.01 * w, "sample {j} pair {i}: {} vs static {st}", sol.normal_load_n[i][j],);
         }
     }
     // unmodified involute: the stiffness jumps at pair entry / exit ring for ~1 ms even at
@@ -214,8 +209,8 @@ fn torsional_reference(torque_lbin: f64, speed_rpm: f64, n_out: usize) -> Vec<f6
     let mut out = vec![0.0; n_out];
     for _period in 0..80 {
         let mut tt = 0.0;
-        for k in 0..n_out {
-            out[k] = y[0];
+        for o in out.iter_mut() {
+            *o = y[0];
             for _ in 0..sub {
                 // split the step at t_B if it straddles it
                 let mut segs = vec![(tt, tt + h)];

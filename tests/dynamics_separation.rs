@@ -52,14 +52,9 @@ fn both_formulations_give_the_static_loads_at_the_mean_torque() {
     for j in 0..n {
         let tau = j as f64 / n as f64 * pair.base_pitch_m;
         let stat = [mesh.static_load(tau + pair.base_pitch_m), mesh.static_load(tau)];
-        for i in 0..2 {
-            assert!((lin.normal_load_n[i][j] - stat[i]).abs() < 0.01 * w, "linear, sample {j}");
-            assert!(
-                (sep.normal_load_n[i][j] - stat[i]).abs() < 0.01 * w,
-                "separation, sample {j}: {} vs {}",
-                sep.normal_load_n[i][j],
-                stat[i]
-            );
+        for (i, st) in stat.iter().enumerate() {
+            assert!((lin.normal_load_n[i][j] - st).abs() < 0.01 * w, "linear, sample {j}");
+            assert!((sep.normal_load_n[i][j] - st).abs() < 0.01 * w, "separation, sample {j}: {} vs {st}", sep.normal_load_n[i][j],);
         }
     }
 }

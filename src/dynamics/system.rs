@@ -180,7 +180,7 @@ impl Params {
         // RK4 resolves the fastest mode (ω_max h ≤ max_omega_h), so the steps per mesh
         // period grow like 1/Ω_p; refuse speeds that would need more than MAX_STEPS.
         let steps_needed = period * omega_max / settings.max_omega_h + settings.steps_per_cycle as f64;
-        if !(steps_needed <= MAX_STEPS_PER_PERIOD) {
+        if steps_needed.is_nan() || steps_needed > MAX_STEPS_PER_PERIOD {
             let min_rpm = rad_s_to_rpm(omega_p) * steps_needed / MAX_STEPS_PER_PERIOD;
             return Err(invalid("operating.speed_rad_s", format!(
                 "{:.4} rpm needs {steps_needed:.3e} RK4 steps per mesh period (limit {MAX_STEPS_PER_PERIOD:.0e}); use ≥ {min_rpm:.3} rpm (quasi-static: use the static model)",
@@ -391,7 +391,7 @@ impl Coefs<'_> {
         let p = self.p;
         let tau = t / p.period * p.lambda;
         let mut pc = [PairCoef::default(); 2];
-        for i in 0..2 {
+        for (i, coef) in pc.iter_mut().enumerate() {
             if !step.contact[i] {
                 continue;
             }
@@ -404,7 +404,7 @@ impl Coefs<'_> {
             let xg = p.l_ya - s;
             let [k_eff, k_c, e] = interp3(self.mesh, s);
             let c = p.rho_c * if self.formulation == Formulation::Linear { k_eff } else { k_c };
-            pc[i] = PairCoef {
+            *coef = PairCoef {
                 active: true,
                 k_eff,
                 k_c,

@@ -82,6 +82,9 @@ impl Evaluation {
     }
 }
 
+/// A design's nominal evaluation: its points, their duty-cycle weights, the terms and J.
+type Nominal = (Vec<PointResult>, Vec<f64>, Vec<TermValue>, f64);
+
 /// Evaluates designs for one pair and one objective; holds everything that does not
 /// depend on the design (the problem: pair model, stiffness, friction, dynamics
 /// settings; the operating points and the perfect involute's reference metrics).
@@ -214,7 +217,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// J of a design, or the failure message.
-    fn nominal(&self, design: &ReliefDesign) -> std::result::Result<(Vec<PointResult>, Vec<f64>, Vec<TermValue>, f64), String> {
+    fn nominal(&self, design: &ReliefDesign) -> std::result::Result<Nominal, String> {
         let points = self.points(design, &self.spec.torques_nm, false)?;
         let weights = self.weights(&self.spec.torque_weights);
         let terms = self.terms(design, &points, &weights);

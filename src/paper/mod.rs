@@ -302,10 +302,9 @@ fn friction_of(model: &PairModel, kind: FrictionKind, mu: f64) -> Result<Frictio
 /// The single-run studies: friction models (Figs. 2, 3), Rebbechi's tooth loads (Fig. 4),
 /// the four designs at 400 lb-in (Figs. 9, 10).
 type Runs = Vec<(String, crate::dynamics::DynamicSolution)>;
-fn single_runs(
-    problem: &Problem,
-    designs: &[ReliefDesign],
-) -> Result<(Runs, Vec<(f64, crate::dynamics::DynamicSolution)>, Runs), PaperError> {
+/// Rebbechi's runs: (speed in rpm, solution).
+type SpeedRuns = Vec<(f64, crate::dynamics::DynamicSolution)>;
+fn single_runs(problem: &Problem, designs: &[ReliefDesign]) -> Result<(Runs, SpeedRuns, Runs), PaperError> {
     let model = &problem.model;
     let speed_rad_s = model.config.operating.speed_rad_s;
     let lbin = |v: f64| v * NM_PER_LBIN;

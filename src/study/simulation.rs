@@ -113,19 +113,20 @@ impl Simulation {
         let d = &self.design;
         let mut out = Vec::new();
         let same = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1e-12);
-        let side =
-            match (d.pinion, d.gear) {
-                (None, None) => None,
-                (Some(p), Some(g)) if same(p.amount_m, g.amount_m) && same(p.length_m, g.length_m) && p.shape == g.shape => {
-                    Some((GearSide::Both, p))
-                }
-                (Some(p), None) => Some((GearSide::Pinion, p)),
-                (None, Some(g)) => Some((GearSide::Gear, g)),
-                _ => return refuse(format!(
+        let side = match (d.pinion, d.gear) {
+            (None, None) => None,
+            (Some(p), Some(g)) if same(p.amount_m, g.amount_m) && same(p.length_m, g.length_m) && p.shape == g.shape => {
+                Some((GearSide::Both, p))
+            }
+            (Some(p), None) => Some((GearSide::Pinion, p)),
+            (None, Some(g)) => Some((GearSide::Gear, g)),
+            _ => {
+                return refuse(format!(
                     "relief `{}` differs between pinion and gear; the tip_relief effect has one amount and length (use an explicit effect)",
                     d.name
-                )),
-            };
+                ))
+            }
+        };
         if let Some((side, r)) = side {
             if r.shape != Shape::Linear {
                 return refuse(format!("the tip_relief effect is linear; relief `{}` is parabolic", d.name));
