@@ -311,6 +311,9 @@ fn run() -> Result<()> {
 fn main() {
     if let Err(e) = run() {
         eprintln!("error: {e:#}");
+        if format!("{e:#}").contains("(set force to replace it)") {
+            eprintln!("hint: pass --force to replace it");
+        }
         std::process::exit(2);
     }
 }

@@ -47,7 +47,7 @@ pub enum ReportError {
         source: std::io::Error,
     },
     /// The output exists and replacing it was not requested.
-    #[error("{} already exists; use --force to replace it", path.display())]
+    #[error("{} already exists (set force to replace it)", path.display())]
     AlreadyExists {
         /// The existing path.
         path: PathBuf,

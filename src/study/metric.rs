@@ -39,6 +39,8 @@ pub enum Metric {
     BearingOloaPp,
     /// Mean pinion bearing force along the LOA (N) (= ⟨ΣN⟩).
     BearingLoaMean,
+    /// p-p gear bearing force off the LOA F_gby (N).
+    BearingGearOloaPp,
     /// Mean friction power dissipated in the mesh (W).
     FrictionPower,
     /// Mesh efficiency 1 − P_loss/(T_p Ω_p) (dimensionless).
@@ -63,7 +65,7 @@ pub struct MetricInfo {
 }
 
 /// The table, in CSV column order.
-pub const METRICS: [MetricInfo; 9] = [
+pub const METRICS: [MetricInfo; 10] = [
     row(Metric::StePp, "ste_pp_m", "p-p STE (m)", Quantity::Length, false, |p| p.ste_pp_m),
     row(Metric::DtePp, "dte_pp_m", "p-p DTE (m)", Quantity::Length, true, |p| p.metrics.dte.pp),
     row(Metric::NormalLoadPp, "normal_load_pp_N", "p-p ΣN (N)", Quantity::Force, true, |p| p.metrics.normal_load_total.pp),
@@ -74,6 +76,9 @@ pub const METRICS: [MetricInfo; 9] = [
     }),
     row(Metric::BearingLoaMean, "bearing_loa_mean_N", "mean LOA bearing force (N)", Quantity::Force, true, |p| {
         p.metrics.bearing_pinion_loa.mean
+    }),
+    row(Metric::BearingGearOloaPp, "bearing_gear_oloa_pp_N", "p-p gear OLOA bearing force (N)", Quantity::Force, true, |p| {
+        p.metrics.bearing_gear_oloa.pp
     }),
     row(Metric::FrictionPower, "friction_power_W", "friction power loss (W)", Quantity::Power, true, |p| p.metrics.friction_power_w),
     row(Metric::MeshEfficiency, "mesh_efficiency", "mesh efficiency (–)", Quantity::Ratio, true, |p| p.metrics.mesh_efficiency),
@@ -109,5 +114,26 @@ impl Metric {
     /// Needs the dynamic model.
     pub fn needs_dynamics(self) -> bool {
         self.info().dynamic
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_metric_has_one_row_and_its_key_names_its_unit() {
+        for (i, r) in METRICS.iter().enumerate() {
+            assert_eq!(METRICS.iter().filter(|o| o.metric == r.metric).count(), 1, "{:?}", r.metric);
+            assert!(METRICS[..i].iter().all(|o| o.key != r.key), "duplicate key {}", r.key);
+            let suffix_ok = match r.quantity {
+                Quantity::Length => r.key.ends_with("_m"),
+                Quantity::Force => r.key.ends_with("_N"),
+                Quantity::Power => r.key.ends_with("_W"),
+                Quantity::Ratio => !["_m", "_N", "_W", "_s"].iter().any(|s| r.key.ends_with(s)),
+            };
+            assert!(suffix_ok, "{} does not carry the unit of {:?}", r.key, r.quantity);
+            assert_eq!(r.metric.key(), r.key);
+        }
     }
 }
