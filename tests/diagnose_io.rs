@@ -78,9 +78,9 @@ fn export_writes_the_measurement_format_with_noise_and_random_phase() {
     for (a, b) in ds.runs.iter().zip(&back.runs) {
         assert_eq!(a.record.time_s, b.record.time_s);
         assert_eq!(a.record.channels, b.record.channels);
-        assert!(b.record.duration_s() >= 32.0 * model.pair().mesh_period_s(a.pinion_speed_rpm * std::f64::consts::PI / 30.0) * 0.999);
+        assert!(b.record.duration_s() >= 32.0 * model.pair().mesh_period_s(rpm(a.pinion_speed_rpm)) * 0.999);
     }
-    // resolution by name (./configs or the crate's configs) works without --config
+    // resolution by name (./configs/<name>.toml; the tests run in the package root) works without a config
     let (_, m2) = load_dataset(&dir, None).unwrap();
     assert_eq!(m2.config.name, "nasa-28t");
     // different seeds give different phase origins and noise; same seed is reproducible

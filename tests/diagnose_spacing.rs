@@ -36,10 +36,10 @@ fn hidden_spacing_error_is_found() {
 /// included): nothing is named.
 #[test]
 fn noise_only_revolution_records_name_nothing() {
-    use gearopt::diagnose::{diagnose_dataset, export::export_variant, DiagnoseOptions, ModelVariant, EFFECT_NAMES};
+    use gearopt::diagnose::{candidate, diagnose_dataset, export::export_variant, DiagnoseOptions, ModelVariant};
     let model = nasa();
     let z = model.pair().pinion.teeth as usize;
-    let opts = DiagnoseOptions { candidates: EFFECT_NAMES.iter().map(|s| s.to_string()).collect(), ..diag_opts() };
+    let opts = DiagnoseOptions { candidates: candidate::ALL.to_vec(), ..diag_opts() };
     for i in 0..3 {
         let mut eo = export_opts(500 + i);
         eo.cycles = 2 * z;

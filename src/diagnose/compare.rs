@@ -27,6 +27,7 @@
 use super::effect::ModelSignals;
 use crate::dynamics::OperatingPoint;
 use crate::measure::{Channel, Run};
+use crate::units::rpm_to_rad_s;
 use serde::Serialize;
 
 /// Mesh bins of the synchronous average (fewer when a cycle has fewer samples).
@@ -135,7 +136,7 @@ impl RunData {
     /// As [`RunData::new`]; with `revolution`, the mesh-periodic channels are compared on
     /// the revolution-synchronous average (the record should span ≥ 1 revolution).
     pub fn with_mode(run: &Run, pair: &crate::geometry::GearPair, k_mean: f64, revolution: bool) -> RunData {
-        let speed = run.pinion_speed_rpm * std::f64::consts::PI / 30.0;
+        let speed = rpm_to_rad_s(run.pinion_speed_rpm);
         let op = OperatingPoint { torque_nm: run.pinion_torque_Nm, speed_rad_s: speed };
         let period = pair.mesh_period_s(speed);
         let rec = &run.record;
@@ -288,12 +289,7 @@ pub struct RunFit {
     pub channels: Vec<ChannelFit>,
     /// Total χ².
     pub chi2: f64,
-    /// The simulation converged.
-    pub ok: bool,
 }
-
-/// Penalty χ² per bin for a failed simulation (finite, never NaN).
-const FAIL_CHI2_PER_BIN: f64 = 1e6;
 
 fn model_harmonics(sig: &ModelSignals, ch: Channel, h_max: usize) -> Vec<(f64, f64)> {
     let n = sig.samples_per_cycle;
@@ -393,23 +389,34 @@ pub fn model_bins(cd: &ChannelData, sig: &ModelSignals, tp: f64, u0: f64, entry:
     msum.iter().zip(&cd.count).map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN }).collect()
 }
 
-/// Weighted misfit of bin averages `avg` vs `model` (DC offset removed), as in [`compare_run`].
-fn bins_chi2(cd: &ChannelData, model: &[f64], eps: f64) -> f64 {
+/// DC offset d of `model` against the measured bin averages (count-weighted mean of
+/// ȳ_b − m_b over the used bins) and the samples counted.
+fn dc_offset(cd: &ChannelData, model: &[f64]) -> (f64, f64) {
     let (mut d, mut nn) = (0.0, 0.0);
-    for b in 0..cd.nbins {
-        if cd.count[b] > 0 {
-            d += (cd.avg[b] - model[b]) * cd.count[b] as f64;
-            nn += cd.count[b] as f64;
+    for ((&c, &a), &m) in cd.count.iter().zip(&cd.avg).zip(model) {
+        if c > 0 {
+            d += (a - m) * c as f64;
+            nn += c as f64;
         }
     }
-    d /= nn.max(1.0);
+    (d / nn.max(1.0), nn)
+}
+
+/// Variance of the residual of a bin with `count` samples: σ²/n_b + (ε s_c)² (`tol` =
+/// (ε s_c)²), at least the smallest positive number.
+pub fn bin_variance(cd: &ChannelData, count: usize, tol: f64) -> f64 {
+    (cd.sigma * cd.sigma / count as f64 + tol).max(f64::MIN_POSITIVE)
+}
+
+/// Weighted misfit of bin averages `avg` vs `model` (DC offset removed), as in [`compare_run`].
+fn bins_chi2(cd: &ChannelData, model: &[f64], eps: f64) -> f64 {
+    let (d, _) = dc_offset(cd, model);
     let tol = (eps * cd.rms_avg).powi(2);
     let mut chi2 = 0.0;
-    for b in 0..cd.nbins {
-        let c = cd.count[b];
+    for ((&c, &a), &m) in cd.count.iter().zip(&cd.avg).zip(model) {
         if c > 0 {
-            let r = cd.avg[b] - model[b] - d;
-            chi2 += r * r / (cd.sigma * cd.sigma / c as f64 + tol).max(f64::MIN_POSITIVE);
+            let r = a - m - d;
+            chi2 += r * r / bin_variance(cd, c, tol);
         }
     }
     chi2
@@ -451,126 +458,109 @@ pub fn revolution_offset(run: &RunData, sig: &ModelSignals, phi: f64, eps: f64) 
 
 /// Compares one run with a model (aligning it), with model-form tolerance `eps`.
 /// `entry_hint`: the instrumented tooth's entry cycle found before (only it and its
-/// neighbours are tried); `None` searches all z_p cycles.
-pub fn compare_run(run: &RunData, sig: &ModelSignals, eps: f64, keep_samples: bool, entry_hint: Option<i64>) -> RunFit {
+/// neighbours are tried); `None` searches all z_p cycles. `None` when the model has no
+/// converged periodic steady state or its misfit is not finite.
+pub fn compare_run(run: &RunData, sig: &ModelSignals, eps: f64, keep_samples: bool, entry_hint: Option<i64>) -> Option<RunFit> {
     if !sig.ok {
-        let channels: Vec<ChannelFit> = run
-            .channels
-            .iter()
-            .map(|cd| {
-                let bins = cd.count.iter().filter(|&&c| c > 0).count();
-                ChannelFit {
-                    channel: cd.channel,
-                    gap: 1e3,
-                    noise_floor: 0.0,
-                    offset: 0.0,
-                    residual_power: f64::MAX / 1e10,
-                    signal_power: cd.rms_avg * cd.rms_avg,
-                    chi2: FAIL_CHI2_PER_BIN * bins as f64,
-                    bins,
-                    residual_bins: vec![],
-                    model_bins: vec![],
-                    residual_samples: vec![],
-                }
-            })
-            .collect();
-        let chi2 = channels.iter().map(|c| c.chi2).sum();
-        return RunFit { phase_cycles: 0.0, tooth_entry_cycle: None, revolution_offset: 0, channels, chi2, ok: false };
+        return None;
     }
     let phi_mesh = align_phase(run, sig);
-    let tp = run.mesh_period_s;
     let rev_off = if run.revolution && sig.cycles > 1 { revolution_offset(run, sig, phi_mesh, eps) } else { 0 };
     let phi = phi_mesh + rev_off as f64;
-    // entry cycle of the instrumented tooth
-    let mut entry = None;
-    if run.channels.iter().any(|c| is_tooth(c.channel)) {
-        let z = run.teeth as i64;
-        let mut best = (f64::INFINITY, 0i64);
-        let tries: Vec<i64> = match entry_hint {
-            Some(h) => vec![h, (h - 1).rem_euclid(z), (h + 1).rem_euclid(z)],
-            None => (0..z).collect(),
-        };
-        for c0 in tries {
-            let mut s = 0.0;
-            for cd in run.channels.iter().filter(|c| is_tooth(c.channel)) {
-                let mut ym = 0.0;
-                let mut mm = 0.0;
-                let mut r = Vec::with_capacity(cd.y.len());
-                for (k, &t) in cd.t.iter().enumerate() {
-                    let m = sig.eval(cd.channel, t / tp + phi, c0);
-                    r.push(cd.y[k] - m);
-                    ym += cd.y[k];
-                    mm += m;
-                }
-                let d = (ym - mm) / cd.y.len() as f64;
-                s += r.iter().map(|v| (v - d).powi(2)).sum::<f64>() / (cd.scale * cd.scale).max(f64::MIN_POSITIVE);
-            }
-            if s < best.0 {
-                best = (s, c0);
-            }
-        }
-        entry = Some(best.1);
-    }
+    let entry = tooth_entry_cycle(run, sig, phi, entry_hint);
     let c0 = entry.unwrap_or(0);
-    let mut channels = Vec::with_capacity(run.channels.len());
-    for cd in &run.channels {
-        let nb = cd.nbins;
-        let mut msum = vec![0.0; nb];
-        let model: Vec<f64> = cd.t.iter().map(|&t| sig.eval(cd.channel, t / tp + phi, c0)).collect();
-        for (k, &b) in cd.bin.iter().enumerate() {
-            msum[b] += model[k];
-        }
-        let mbins: Vec<f64> = msum.iter().zip(&cd.count).map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN }).collect();
-        let mut d = 0.0;
-        let mut nn = 0.0;
-        for b in 0..nb {
-            if cd.count[b] > 0 {
-                d += (cd.avg[b] - mbins[b]) * cd.count[b] as f64;
-                nn += cd.count[b] as f64;
-            }
-        }
-        d /= nn.max(1.0);
-        let tol = (eps * cd.rms_avg).powi(2);
-        let mut chi2 = 0.0;
-        let mut rp = 0.0;
-        let mut noise = 0.0;
-        let mut used = 0;
-        let mut rb = vec![f64::NAN; nb];
-        for b in 0..nb {
-            let c = cd.count[b];
-            if c == 0 {
-                continue;
-            }
-            let r = cd.avg[b] - mbins[b] - d;
-            rb[b] = r;
-            let var = cd.sigma * cd.sigma / c as f64 + tol;
-            chi2 += r * r / var.max(f64::MIN_POSITIVE);
-            rp += r * r * c as f64;
-            noise += cd.sigma * cd.sigma;
-            used += 1;
-        }
-        let rp = rp / nn.max(1.0);
-        let noise_pow = noise / nn.max(1.0);
-        let sp = cd.rms_avg * cd.rms_avg;
-        let gap = if sp > 0.0 { (rp / sp).sqrt() } else { 0.0 };
-        let noise_floor = if sp > 0.0 { (noise_pow / sp).sqrt() } else { 0.0 };
-        let residual_samples = if keep_samples { cd.y.iter().zip(&model).map(|(y, m)| y - m - d).collect() } else { vec![] };
-        channels.push(ChannelFit {
-            channel: cd.channel,
-            gap: if gap.is_finite() { gap } else { 1e3 },
-            noise_floor,
-            offset: d,
-            residual_power: rp,
-            signal_power: sp,
-            chi2: if chi2.is_finite() { chi2 } else { FAIL_CHI2_PER_BIN * used as f64 },
-            bins: used,
-            residual_bins: rb,
-            model_bins: mbins.iter().map(|m| m + d).collect(),
-            residual_samples,
-        });
-    }
+    let channels =
+        run.channels.iter().map(|cd| channel_fit(cd, sig, run.mesh_period_s, phi, c0, eps, keep_samples)).collect::<Option<Vec<_>>>()?;
     let chi2 = channels.iter().map(|c| c.chi2).sum();
-    RunFit { phase_cycles: phi_mesh, tooth_entry_cycle: entry, revolution_offset: rev_off, channels, chi2, ok: true }
+    Some(RunFit { phase_cycles: phi_mesh, tooth_entry_cycle: entry, revolution_offset: rev_off, channels, chi2 })
+}
+
+/// Entry cycle of the instrumented tooth (from the record start) that fits the one-tooth
+/// channels best at model phase `phi`; `None` without a one-tooth channel.
+fn tooth_entry_cycle(run: &RunData, sig: &ModelSignals, phi: f64, entry_hint: Option<i64>) -> Option<i64> {
+    if !run.channels.iter().any(|c| is_tooth(c.channel)) {
+        return None;
+    }
+    let tp = run.mesh_period_s;
+    let z = run.teeth as i64;
+    let mut best = (f64::INFINITY, 0i64);
+    let tries: Vec<i64> = match entry_hint {
+        Some(h) => vec![h, (h - 1).rem_euclid(z), (h + 1).rem_euclid(z)],
+        None => (0..z).collect(),
+    };
+    for c0 in tries {
+        let mut s = 0.0;
+        for cd in run.channels.iter().filter(|c| is_tooth(c.channel)) {
+            let mut ym = 0.0;
+            let mut mm = 0.0;
+            let mut r = Vec::with_capacity(cd.y.len());
+            for (k, &t) in cd.t.iter().enumerate() {
+                let m = sig.eval(cd.channel, t / tp + phi, c0);
+                r.push(cd.y[k] - m);
+                ym += cd.y[k];
+                mm += m;
+            }
+            let d = (ym - mm) / cd.y.len() as f64;
+            s += r.iter().map(|v| (v - d).powi(2)).sum::<f64>() / (cd.scale * cd.scale).max(f64::MIN_POSITIVE);
+        }
+        if s < best.0 {
+            best = (s, c0);
+        }
+    }
+    Some(best.1)
+}
+
+/// Comparison of one channel with the model at phase `phi` (instrumented tooth entering
+/// in cycle `c0`); `None` when the misfit or the gap is not finite.
+fn channel_fit(cd: &ChannelData, sig: &ModelSignals, tp: f64, phi: f64, c0: i64, eps: f64, keep_samples: bool) -> Option<ChannelFit> {
+    let nb = cd.nbins;
+    let mut msum = vec![0.0; nb];
+    let model: Vec<f64> = cd.t.iter().map(|&t| sig.eval(cd.channel, t / tp + phi, c0)).collect();
+    for (k, &b) in cd.bin.iter().enumerate() {
+        msum[b] += model[k];
+    }
+    let mbins: Vec<f64> = msum.iter().zip(&cd.count).map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN }).collect();
+    let (d, nn) = dc_offset(cd, &mbins);
+    let tol = (eps * cd.rms_avg).powi(2);
+    let mut chi2 = 0.0;
+    let mut rp = 0.0;
+    let mut noise = 0.0;
+    let mut used = 0;
+    let mut rb = vec![f64::NAN; nb];
+    for b in 0..nb {
+        let c = cd.count[b];
+        if c == 0 {
+            continue;
+        }
+        let r = cd.avg[b] - mbins[b] - d;
+        rb[b] = r;
+        chi2 += r * r / bin_variance(cd, c, tol);
+        rp += r * r * c as f64;
+        noise += cd.sigma * cd.sigma;
+        used += 1;
+    }
+    let rp = rp / nn.max(1.0);
+    let noise_pow = noise / nn.max(1.0);
+    let sp = cd.rms_avg * cd.rms_avg;
+    let gap = if sp > 0.0 { (rp / sp).sqrt() } else { 0.0 };
+    if !(chi2.is_finite() && gap.is_finite()) {
+        return None;
+    }
+    let noise_floor = if sp > 0.0 { (noise_pow / sp).sqrt() } else { 0.0 };
+    let residual_samples = if keep_samples { cd.y.iter().zip(&model).map(|(y, m)| y - m - d).collect() } else { vec![] };
+    Some(ChannelFit {
+        channel: cd.channel,
+        gap,
+        noise_floor,
+        offset: d,
+        residual_power: rp,
+        signal_power: sp,
+        chi2,
+        bins: used,
+        residual_bins: rb,
+        model_bins: mbins.iter().map(|m| m + d).collect(),
+        residual_samples,
+    })
 }
 
 /// Overall gap of several runs: √(Σ residual/scale² ÷ Σ signal/scale²).
@@ -579,12 +569,12 @@ pub fn overall_gap(runs: &[RunData], fits: &[RunFit]) -> f64 {
     for (r, f) in runs.iter().zip(fits) {
         for (cd, cf) in r.channels.iter().zip(&f.channels) {
             let s2 = (cd.scale * cd.scale).max(f64::MIN_POSITIVE);
-            num += cf.residual_power.min(1e300) / s2;
+            num += cf.residual_power / s2;
             den += cf.signal_power / s2;
         }
     }
     if den > 0.0 {
-        (num / den).sqrt().min(1e3)
+        (num / den).sqrt()
     } else {
         0.0
     }

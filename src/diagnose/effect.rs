@@ -100,12 +100,8 @@ pub enum Effect {
     },
 }
 
-/// The candidate effect names, exactly as in the issue and on the CLI.
-pub const EFFECT_NAMES: [&str; 7] =
-    ["sliding_friction", "tip_relief", "spacing_error", "eccentricity", "contact_loss", "bearing_stiffness", "mesh_damping"];
-
 impl Effect {
-    /// The effect's name (one of [`EFFECT_NAMES`]).
+    /// The effect's name (that of its candidate, [`super::candidate::names`]).
     pub fn name(&self) -> &'static str {
         match self {
             Effect::SlidingFriction { .. } => "sliding_friction",
@@ -225,7 +221,7 @@ pub fn parse_effect(s: &str, pinion_teeth: u32) -> Result<Effect, DiagnoseError>
         "contact_loss" => &[],
         "bearing_stiffness" => &["loa", "oloa", "scale"],
         "mesh_damping" => &["ratio"],
-        other => return Err(err(format!("unknown effect `{other}`; allowed: {}", EFFECT_NAMES.join(", ")))),
+        other => return Err(err(format!("unknown effect `{other}`; allowed: {}", super::candidate::names().join(", ")))),
     };
     if let Some(k) = kv.keys().find(|k| !allowed.contains(&k.as_str())) {
         return Err(err(format!(

@@ -7,6 +7,7 @@ use super::DiagnoseError;
 use crate::analysis::PairModel;
 use crate::dynamics::OperatingPoint;
 use crate::measure::{self, Channel, Dataset, Record, Run};
+use crate::units::rad_s_to_rpm;
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Normal};
 use std::collections::BTreeMap;
@@ -70,26 +71,26 @@ pub fn export_variant(
 ) -> Result<Dataset, DiagnoseError> {
     let bad = |f: &str, m: &str| DiagnoseError::Invalid { field: f.into(), message: m.into() };
     if !(opts.noise_rel.is_finite() && opts.noise_rel >= 0.0) {
-        return Err(bad("--noise", "must be finite and ≥ 0"));
+        return Err(bad("export.noise_rel", "must be finite and ≥ 0"));
     }
     if opts.cycles < 8 || opts.cycles > 100_000 {
-        return Err(bad("cycles", "must be within 8…100000 mesh cycles"));
+        return Err(bad("export.cycles", "must be within 8…100000 mesh cycles"));
     }
     if !(opts.sample_rate_hz.is_finite() && opts.sample_rate_hz > 0.0) {
-        return Err(bad("sample_rate_hz", "must be > 0"));
+        return Err(bad("export.sample_rate_hz", "must be > 0"));
     }
     if runs.is_empty() {
-        return Err(bad("runs", "at least one operating point is needed"));
+        return Err(bad("export.runs", "at least one operating point is needed"));
     }
     if opts.channels.is_empty() {
-        return Err(bad("channels", "at least one channel is needed"));
+        return Err(bad("export.channels", "at least one channel is needed"));
     }
     let teeth = model.pair().pinion.teeth.max(2) as usize;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(opts.seed);
     let mut out = Vec::new();
     for (i, &(torque, speed)) in runs.iter().enumerate() {
         if !(torque.is_finite() && torque > 0.0 && speed.is_finite() && speed > 0.0) {
-            return Err(bad("runs", "torque and speed must be > 0"));
+            return Err(bad("export.runs", "torque and speed must be > 0"));
         }
         let op = OperatingPoint { torque_nm: torque, speed_rad_s: speed };
         let sig = variant.signals(model, &op, opts.steps_per_cycle)?;
@@ -112,14 +113,14 @@ pub fn export_variant(
             let m = clean.iter().sum::<f64>() / n as f64;
             let sd = (clean.iter().map(|v| (v - m).powi(2)).sum::<f64>() / n as f64).sqrt();
             let sigma = opts.noise_rel * sd + if opts.noise_rel > 0.0 { noise_floor(c) } else { 0.0 };
-            let normal = Normal::new(0.0, sigma.max(0.0)).map_err(|e| bad("--noise", &e.to_string()))?;
+            let normal = Normal::new(0.0, sigma.max(0.0)).map_err(|e| bad("export.noise_rel", &e.to_string()))?;
             let noisy: Vec<Option<f64>> = clean.iter().map(|v| Some(v + normal.sample(&mut rng))).collect();
             channels.insert(c, noisy);
         }
         out.push(Run {
             file: format!("run-{:02}.csv", i + 1),
             pinion_torque_Nm: torque,
-            pinion_speed_rpm: speed * 30.0 / std::f64::consts::PI,
+            pinion_speed_rpm: rad_s_to_rpm(speed),
             oil_temperature_C: None,
             note: None,
             record: Record { time_s, channels },

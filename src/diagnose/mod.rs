@@ -31,21 +31,25 @@
 //!    list; with records shorter than a revolution they are dropped and the evidence says so.
 //! 4. **Report** ([`report`]): `report.md`, `index.html`, `summary.json`, SVG + PNG figures.
 
+pub mod candidate;
 pub mod compare;
 pub mod effect;
 pub mod excitation;
 pub mod export;
 pub mod fit;
+pub mod linear;
 pub mod report;
 
-pub use effect::{parse_effect, Calibration, Effect, GearSide, ModelSignals, ModelVariant, EFFECT_NAMES};
+pub use candidate::{Candidate, CandidateRef};
+pub use effect::{parse_effect, Calibration, Effect, GearSide, ModelSignals, ModelVariant};
 pub use export::{export_measurement, ExportOptions};
 
 use crate::analysis::PairModel;
 use crate::config::Config;
 use crate::measure::{self, Channel, Dataset, MeasureError};
+use crate::units::rpm_to_rad_s;
 use compare::{RunData, RunFit};
-use fit::{Evaluation, Kind, Problem};
+use fit::{Evaluation, Fitted, Problem};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -76,6 +80,12 @@ pub enum DiagnoseError {
         /// What is wrong.
         message: String,
     },
+    /// A run where the model has no converged periodic steady state (or no finite misfit).
+    #[error("run {run}: the model has no converged periodic steady state with a finite misfit")]
+    NoSteadyState {
+        /// Run file.
+        run: String,
+    },
     /// Invalid input to the simulation.
     #[error("simulation: {message}")]
     Simulation {
@@ -104,8 +114,8 @@ pub struct DiagnoseOptions {
     pub bic_margin: f64,
     /// Maximum number of effects named.
     pub max_effects: usize,
-    /// Candidates considered (names of [`EFFECT_NAMES`]).
-    pub candidates: Vec<String>,
+    /// Candidates considered (serialised by name; [`candidate::parse_list`] reads names).
+    pub candidates: Vec<CandidateRef>,
     /// Dynamic-model samples per mesh cycle.
     pub steps_per_cycle: usize,
     /// Single-pair stiffness table replacing the compliance model (`--stiffness-table`).
@@ -127,18 +137,7 @@ impl Default for DiagnoseOptions {
             model_tolerance: 0.03,
             bic_margin: 10.0,
             max_effects: 3,
-            candidates: [
-                "sliding_friction",
-                "tip_relief",
-                "contact_loss",
-                "bearing_stiffness",
-                "mesh_damping",
-                "spacing_error",
-                "eccentricity",
-            ]
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
+            candidates: candidate::ALL.to_vec(),
             steps_per_cycle: 256,
             stiffness_table: None,
             max_iters: 60,
@@ -264,31 +263,30 @@ pub struct DiagnosisSummary {
     pub warnings: Vec<String>,
 }
 
-/// Resolves the config of a dataset: `--config` override, then `<dataset>/<gear_pair>`
-/// when it is a path, then `./configs/<name>.toml`, then the crate's `configs/`.
+/// Resolves the config of a dataset: the `config` override, else the dataset's
+/// `gear_pair`, relative to the dataset folder and to the current directory only:
+/// a path (with `/` or `\`, or ending in `.toml`) as `<dataset>/<path>`, then `./<path>`;
+/// a name as `./configs/<name>.toml`, then `<dataset>/<name>.toml`. The error lists the
+/// paths tried.
 pub fn resolve_config(dataset_dir: &Path, gear_pair: &str, config: Option<&Path>) -> Result<PathBuf, DiagnoseError> {
     if let Some(c) = config {
         return Ok(c.to_path_buf());
     }
-    let mut searched = Vec::new();
     let looks_like_path = gear_pair.contains('/') || gear_pair.contains('\\') || gear_pair.ends_with(".toml");
-    if looks_like_path {
-        let p = dataset_dir.join(gear_pair);
-        if p.is_file() {
-            return Ok(p);
-        }
-        searched.push(p);
+    let tried: Vec<PathBuf> = if looks_like_path {
+        vec![dataset_dir.join(gear_pair), PathBuf::from(gear_pair)]
     } else {
         let file = format!("{gear_pair}.toml");
-        for base in [PathBuf::from("configs"), Path::new(env!("CARGO_MANIFEST_DIR")).join("configs")] {
-            let p = base.join(&file);
-            if p.is_file() {
-                return Ok(p);
-            }
-            searched.push(p);
-        }
+        vec![Path::new("configs").join(&file), dataset_dir.join(&file)]
+    };
+    match tried.iter().find(|p| p.is_file()) {
+        Some(p) => Ok(p.clone()),
+        None => Err(DiagnoseError::GearPair {
+            dataset: dataset_dir.join(measure::DATASET_FILE),
+            gear_pair: gear_pair.to_string(),
+            searched: tried,
+        }),
     }
-    Err(DiagnoseError::GearPair { dataset: dataset_dir.join(measure::DATASET_FILE), gear_pair: gear_pair.to_string(), searched })
 }
 
 /// Reads a dataset, resolving its gear pair to a config (see [`resolve_config`]).
@@ -300,7 +298,7 @@ pub fn load_dataset(dir: &Path, config: Option<&Path>) -> Result<(Dataset, PairM
             *slot = Some(resolve_config(dir, gp, config).and_then(|p| Config::load(&p).map(|c| (p, c)).map_err(DiagnoseError::from)));
         }
         match slot.as_ref() {
-            Some(Ok((_, c))) => Ok(c.pair.mesh_period_s(rpm * std::f64::consts::PI / 30.0)),
+            Some(Ok((_, c))) => Ok(c.pair.mesh_period_s(rpm_to_rad_s(rpm))),
             Some(Err(e)) => Err(e.to_string()),
             None => Err("unresolved".into()),
         }
@@ -318,18 +316,15 @@ pub fn load_dataset(dir: &Path, config: Option<&Path>) -> Result<(Dataset, PairM
     Ok((ds, model))
 }
 
-/// Nominal mean mesh stiffness (N/m) at `torque_nm`.
-pub fn mean_mesh_stiffness(model: &PairModel, torque_nm: f64) -> f64 {
+/// Nominal mean mesh stiffness (N/m) at `torque_nm`; `None` when it is not finite and
+/// positive.
+pub fn mean_mesh_stiffness(model: &PairModel, torque_nm: f64) -> Option<f64> {
     let none = crate::geometry::relief::ReliefDesign::none();
     let k = |s: f64| model.k(s);
     let sol = model.static_model(&none, &k).solve(torque_nm);
     let v = &sol.mesh_k_n_per_m;
     let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
-    if m.is_finite() && m > 0.0 {
-        m
-    } else {
-        1e8
-    }
+    (m.is_finite() && m > 0.0).then_some(m)
 }
 
 /// Result of the in-memory diagnosis (the report is drawn from it).
@@ -347,50 +342,48 @@ pub struct Diagnosis {
     pub variant: ModelVariant,
 }
 
-/// The diagnosis of a dataset in memory (no file written).
-pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions) -> Result<Diagnosis, DiagnoseError> {
-    let started = std::time::Instant::now();
+fn check_options(opts: &DiagnoseOptions) -> Result<(), DiagnoseError> {
     if !(opts.model_tolerance.is_finite() && opts.model_tolerance >= 0.0) {
-        return Err(DiagnoseError::Invalid { field: "model_tolerance".into(), message: "must be finite and ≥ 0".into() });
+        return Err(DiagnoseError::Invalid { field: "diagnose.model_tolerance".into(), message: "must be finite and ≥ 0".into() });
     }
-    let mut kinds = Vec::new();
-    for c in &opts.candidates {
-        let k = Kind::from_name(c).ok_or_else(|| DiagnoseError::Invalid {
-            field: "candidates".into(),
-            message: format!("unknown effect `{c}`; allowed: {}", EFFECT_NAMES.join(", ")),
-        })?;
-        kinds.push(k);
-    }
+    Ok(())
+}
+
+/// The candidates that can be tested on `ds`: the once-per-revolution ones need records
+/// of at least one pinion revolution in every run (else they are dropped and the
+/// evidence says so). Also returns whether the comparison is revolution-synchronous.
+fn testable_candidates(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions, evidence: &mut Vec<String>) -> (Vec<CandidateRef>, bool) {
     let pair = model.pair();
     let teeth = pair.pinion.teeth as usize;
-    let mut evidence = Vec::new();
-    // once-per-revolution candidates need records of ≥ 1 revolution and the
-    // revolution-synchronous comparison
-    let rev_kinds = kinds.iter().any(|k| matches!(k, Kind::SpacingError | Kind::Eccentricity));
-    let long_enough = ds
-        .runs
-        .iter()
-        .all(|r| r.record.duration_s() >= 0.999 * pair.mesh_period_s(r.pinion_speed_rpm * std::f64::consts::PI / 30.0) * teeth as f64);
+    let mut kinds = opts.candidates.clone();
+    let rev_kinds = kinds.iter().any(|k| k.revolution_basis().is_some());
+    let long_enough =
+        ds.runs.iter().all(|r| r.record.duration_s() >= 0.999 * pair.mesh_period_s(rpm_to_rad_s(r.pinion_speed_rpm)) * teeth as f64);
     if rev_kinds && !long_enough {
+        let names: Vec<&str> = kinds.iter().filter(|k| k.revolution_basis().is_some()).map(|k| k.name()).collect();
         evidence.push(format!(
-            "spacing_error and eccentricity not tested: they need records of at least one pinion revolution ({teeth} mesh cycles) in every run"
+            "{} not tested: they need records of at least one pinion revolution ({teeth} mesh cycles) in every run",
+            names.join(" and ")
         ));
-        kinds.retain(|k| !matches!(k, Kind::SpacingError | Kind::Eccentricity));
+        kinds.retain(|k| k.revolution_basis().is_none());
     }
-    let revolution = rev_kinds && long_enough;
-    let runs: Vec<RunData> =
-        ds.runs.iter().map(|r| RunData::with_mode(r, pair, mean_mesh_stiffness(model, r.pinion_torque_Nm), revolution)).collect();
-    let mut problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: vec![] };
-    let nominal = ModelVariant::nominal();
-    let baseline = problem.evaluate(&nominal, true);
-    problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
-    let problem = problem;
-    // calibration
+    (kinds, rev_kinds && long_enough)
+}
+
+/// The calibrated nominal model (or the nominal one without calibration), its BIC
+/// counting the calibration's parameter.
+fn calibrated(
+    problem: &Problem<'_>,
+    nominal: &ModelVariant,
+    baseline: &Evaluation,
+    opts: &DiagnoseOptions,
+) -> Result<Fitted, DiagnoseError> {
     let mut current = if opts.calibrate {
-        fit::fit_candidate(&problem, &nominal, None, true, 0, opts.max_iters)
+        fit::fit_calibration(problem, nominal, opts.max_iters)
+            .ok_or_else(|| DiagnoseError::Simulation { message: "the calibrated nominal model cannot be simulated on every run".into() })?
     } else {
-        fit::Fitted {
-            kind: None,
+        Fitted {
+            effect: None,
             variant: nominal.clone(),
             chi2: baseline.chi2,
             gap: baseline.gap,
@@ -398,84 +391,126 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
             evaluations: 0,
         }
     };
-    let calibrated_eval = problem.evaluate(&current.variant, false);
-    let k_cal = usize::from(opts.calibrate);
-    current.bic = problem.bic(current.chi2, k_cal);
-    let mut k_used = k_cal;
-    let mut named: Vec<NamedEffect> = Vec::new();
-    let mut candidates = Vec::new();
-    for round in 1..=opts.max_effects {
-        if current.gap <= opts.explained_gap {
-            evidence.push(format!(
-                "round {round}: the overall gap {:.4} is within the explained level {:.3} (noise and model-form tolerance): no further effect needed",
-                current.gap, opts.explained_gap
-            ));
-            break;
+    current.bic = problem.bic(current.chi2, usize::from(opts.calibrate));
+    Ok(current)
+}
+
+/// The state of the effect search: the current model, the named effects, every
+/// candidate tried and the evidence.
+struct Search<'p, 'a> {
+    problem: &'p Problem<'a>,
+    opts: &'p DiagnoseOptions,
+    kinds: Vec<CandidateRef>,
+    current: Fitted,
+    k_used: usize,
+    named: Vec<NamedEffect>,
+    candidates: Vec<CandidateResult>,
+    evidence: Vec<String>,
+}
+
+impl Search<'_, '_> {
+    /// Searches effects round by round until nothing improves the criterion.
+    fn run(mut self) -> Self {
+        for round in 1..=self.opts.max_effects {
+            if !self.round(round) {
+                break;
+            }
         }
-        let remaining: Vec<Kind> = kinds.iter().copied().filter(|k| !named.iter().any(|n| n.name == k.name())).collect();
-        if remaining.is_empty() {
-            break;
-        }
+        self
+    }
+
+    /// One round: fits every remaining candidate on top of the current model and accepts
+    /// the best if it lowers the BIC and the gap enough. False when the search ends.
+    fn round(&mut self, round: usize) -> bool {
         use rayon::prelude::*;
-        let fits: Vec<fit::Fitted> = remaining
-            .par_iter()
-            .map(|&k| fit::fit_candidate(&problem, &current.variant, Some(k), opts.calibrate, k_used, opts.max_iters))
-            .collect();
-        for f in &fits {
-            let k = f.kind.expect("candidate");
-            let e = f.variant.effects.iter().find(|e| e.name() == k.name());
-            candidates.push(CandidateResult {
-                round,
-                name: k.name().into(),
-                parameters: e.map(|e| e.parameters()).unwrap_or_default(),
-                mesh_stiffness_scale: f.variant.calibration.mesh_stiffness_scale,
-                chi2: f.chi2,
-                bic: f.bic,
-                delta_bic: current.bic - f.bic,
-                gap: f.gap,
-            });
+        let (opts, problem) = (self.opts, self.problem);
+        if self.current.gap <= opts.explained_gap {
+            self.evidence.push(format!(
+                "round {round}: the overall gap {:.4} is within the explained level {:.3} (noise and model-form tolerance): no further effect needed",
+                self.current.gap, opts.explained_gap
+            ));
+            return false;
         }
-        let gap_limit = (1.0 - opts.min_gap_reduction) * current.gap;
-        let (ok, rejected): (Vec<fit::Fitted>, Vec<fit::Fitted>) =
-            fits.into_iter().filter(|f| f.bic.is_finite()).partition(|f| current.bic - f.bic > opts.bic_margin && f.gap <= gap_limit);
-        let best = ok.into_iter().min_by(|a, b| a.bic.total_cmp(&b.bic));
-        let Some(best) = best else {
-            let top = rejected.iter().min_by(|a, b| a.bic.total_cmp(&b.bic));
-            evidence.push(match top {
-                Some(t) => format!(
-                    "round {round}: no candidate lowers the BIC by > {:.1} and the gap by ≥ {:.0} % (best {}: ΔBIC {:.1}, gap {:.4} → {:.4}): no further effect needed",
-                    opts.bic_margin, 100.0 * opts.min_gap_reduction, t.kind.map_or("-", |k| k.name()), current.bic - t.bic, current.gap, t.gap
-                ),
-                None => format!("round {round}: no candidate could be fitted"),
-            });
-            break;
-        };
-        let delta = current.bic - best.bic;
-        let kind = best.kind.expect("candidate");
-        evidence.push(format!(
+        let remaining: Vec<CandidateRef> = self.kinds.iter().copied().filter(|k| !self.named.iter().any(|n| n.name == k.name())).collect();
+        if remaining.is_empty() {
+            return false;
+        }
+        let base = &self.current.variant;
+        let fits: Vec<(CandidateRef, Option<Fitted>)> =
+            remaining.par_iter().map(|&k| (k, fit::fit_candidate(problem, base, k, opts.calibrate, self.k_used, opts.max_iters))).collect();
+        let failed: Vec<&str> = fits.iter().filter(|(_, f)| f.is_none()).map(|(k, _)| k.name()).collect();
+        if !failed.is_empty() {
+            self.evidence.push(format!("round {round}: {} could not be fitted (a simulation failed)", failed.join(", ")));
+        }
+        let fits: Vec<(CandidateRef, Fitted)> = fits.into_iter().filter_map(|(k, f)| Some((k, f?))).collect();
+        for (k, f) in &fits {
+            self.candidates.push(self.candidate_result(round, *k, f));
+        }
+        let gap_limit = (1.0 - opts.min_gap_reduction) * self.current.gap;
+        let cur_bic = self.current.bic;
+        let (ok, rejected): (Vec<_>, Vec<_>) =
+            fits.into_iter().filter(|(_, f)| f.bic.is_finite()).partition(|(_, f)| cur_bic - f.bic > opts.bic_margin && f.gap <= gap_limit);
+        match ok.into_iter().min_by(|a, b| a.1.bic.total_cmp(&b.1.bic)) {
+            Some((kind, best)) => {
+                self.accept(round, kind, best);
+                true
+            }
+            None => {
+                let top = rejected.iter().min_by(|a, b| a.1.bic.total_cmp(&b.1.bic));
+                self.evidence.push(match top {
+                    Some((k, t)) => format!(
+                        "round {round}: no candidate lowers the BIC by > {:.1} and the gap by ≥ {:.0} % (best {}: ΔBIC {:.1}, gap {:.4} → {:.4}): no further effect needed",
+                        opts.bic_margin, 100.0 * opts.min_gap_reduction, k.name(), cur_bic - t.bic, self.current.gap, t.gap
+                    ),
+                    None => format!("round {round}: no candidate could be fitted"),
+                });
+                false
+            }
+        }
+    }
+
+    fn candidate_result(&self, round: usize, kind: CandidateRef, f: &Fitted) -> CandidateResult {
+        CandidateResult {
+            round,
+            name: kind.name().into(),
+            parameters: f.effect.as_ref().map(|e| e.parameters()).unwrap_or_default(),
+            mesh_stiffness_scale: f.variant.calibration.mesh_stiffness_scale,
+            chi2: f.chi2,
+            bic: f.bic,
+            delta_bic: self.current.bic - f.bic,
+            gap: f.gap,
+        }
+    }
+
+    /// Names `kind`'s fitted effect (with the uncertainties of its parameters) and makes
+    /// `best` the current model.
+    fn accept(&mut self, round: usize, kind: CandidateRef, best: Fitted) {
+        let delta = self.current.bic - best.bic;
+        self.evidence.push(format!(
             "round {round}: {} lowers the BIC by {:.1}; overall gap {:.4} → {:.4}",
             kind.name(),
             delta,
-            current.gap,
+            self.current.gap,
             best.gap
         ));
-        let unc = fit::uncertainty(&problem, &best.variant, kind);
-        let eff = best.variant.effects.iter().find(|e| e.name() == kind.name()).cloned().unwrap_or(Effect::ContactLoss);
-        let parameters = eff
+        let unc = fit::uncertainty(self.problem, &best.variant, kind);
+        let effect = best.effect.clone().expect("a candidate's fit carries its effect");
+        let parameters = effect
             .parameters()
             .into_iter()
             .enumerate()
-            .map(|(i, (n, v))| ParameterEstimate { name: n, value: v, std_error: unc.get(i).copied().filter(|x| x.is_finite()) })
+            .map(|(i, (n, v))| ParameterEstimate { name: n, value: v, std_error: unc.get(i).copied().flatten() })
             .collect();
-        named.push(NamedEffect { name: kind.name().into(), effect: eff, parameters, delta_bic: delta, gap_after: best.gap });
-        k_used += if kind == Kind::BearingStiffness && !fit::has_friction(&current.variant) { 1 } else { kind.n_params(teeth) };
-        current = best;
+        self.named.push(NamedEffect { name: kind.name().into(), effect, parameters, delta_bic: delta, gap_after: best.gap });
+        self.k_used += kind.n_params(self.problem.model, &self.current.variant);
+        self.current = best;
     }
-    let final_eval = problem.evaluate(&current.variant, true);
-    let per_channel = report::channel_gaps(&runs, &baseline, &calibrated_eval, &final_eval, model);
-    evidence.extend(report::evidence_lines(&runs, &baseline, &per_channel));
+}
+
+/// Fitted parameters by effect name: {"sliding_friction": {"model": …, "mu": 0.045, "mu_std": …}}.
+fn parameter_map(named: &[NamedEffect]) -> serde_json::Map<String, serde_json::Value> {
     let mut parameters = serde_json::Map::new();
-    for n in &named {
+    for n in named {
         let mut m = serde_json::Map::new();
         if let Effect::SlidingFriction { model, .. } = &n.effect {
             m.insert("model".into(), serde_json::Value::String(model.clone()));
@@ -486,11 +521,47 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
         }
         parameters.insert(n.name.clone(), serde_json::Value::Object(m));
     }
+    parameters
+}
+
+/// The runs of `ds` prepared for comparison (revolution-synchronous with `revolution`).
+fn prepare_runs(ds: &Dataset, model: &PairModel, revolution: bool) -> Result<Vec<RunData>, DiagnoseError> {
+    ds.runs
+        .iter()
+        .map(|r| {
+            let k_mean = mean_mesh_stiffness(model, r.pinion_torque_Nm).ok_or_else(|| DiagnoseError::Simulation {
+                message: format!("{}: the nominal mean mesh stiffness at {} N·m is not finite and positive", r.file, r.pinion_torque_Nm),
+            })?;
+            Ok(RunData::with_mode(r, model.pair(), k_mean, revolution))
+        })
+        .collect()
+}
+
+/// The diagnosis of a dataset in memory (no file written).
+pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions) -> Result<Diagnosis, DiagnoseError> {
+    let started = std::time::Instant::now();
+    check_options(opts)?;
+    let mut evidence = Vec::new();
+    let (kinds, revolution) = testable_candidates(ds, model, opts, &mut evidence);
+    let runs = prepare_runs(ds, model, revolution)?;
+    let mut problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: vec![] };
+    let nominal = ModelVariant::nominal();
+    let baseline = problem.evaluate(&nominal, true)?;
+    problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
+    let problem = problem;
+    let current = calibrated(&problem, &nominal, &baseline, opts)?;
+    let calibrated_eval = problem.evaluate(&current.variant, false)?;
+    let k_used = usize::from(opts.calibrate);
+    let search = Search { problem: &problem, opts, kinds, current, k_used, named: Vec::new(), candidates: Vec::new(), evidence }.run();
+    let Search { current, named, candidates, mut evidence, .. } = search;
+    let final_eval = problem.evaluate(&current.variant, true)?;
+    let per_channel = report::channel_gaps(&runs, &baseline, &calibrated_eval, &final_eval, model);
+    evidence.extend(report::evidence_lines(&runs, &baseline, &per_channel));
     let summary = DiagnosisSummary {
         dataset: ds.name.clone(),
         config: model.config.path.clone(),
         named_effects: named.iter().map(|n| n.name.clone()).collect(),
-        parameters,
+        parameters: parameter_map(&named),
         effects: named,
         gap_before: baseline.gap,
         gap_calibrated: calibrated_eval.gap,

@@ -12,9 +12,9 @@ use std::path::Path;
 
 pub mod revolution;
 
-/// rad/s per rpm.
+/// `v` rpm in rad/s.
 pub fn rpm(v: f64) -> f64 {
-    v * std::f64::consts::PI / 30.0
+    gearopt::units::rpm_to_rad_s(v)
 }
 
 /// The NASA pair.
