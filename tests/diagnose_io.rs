@@ -199,3 +199,39 @@ fn bad_measurement_files_are_rejected_through_diagnose_and_nothing_is_written() 
         assert!(leftovers.is_empty(), "{name}: left {leftovers:?}");
     }
 }
+
+#[test]
+fn unknown_candidate_names_the_field_and_the_allowed_list() {
+    use gearopt::diagnose::candidate;
+    let ok = candidate::parse_list("diagnose.candidates", &["sliding_friction", "eccentricity"]).unwrap();
+    assert_eq!(ok.iter().map(|c| c.name()).collect::<Vec<_>>(), vec!["sliding_friction", "eccentricity"]);
+    let e = candidate::parse_list("diagnose.candidates", &["sliding_friction", "friction"]).expect_err("unknown name");
+    let msg = e.to_string();
+    println!("{msg}");
+    assert!(matches!(e, DiagnoseError::Invalid { .. }), "{msg}");
+    assert!(msg.contains("diagnose.candidates") && msg.contains("`friction`"), "{msg}");
+    for n in candidate::names() {
+        assert!(msg.contains(n), "{msg} lacks {n}");
+    }
+    // the options serialise the candidates by name
+    let v = serde_json::to_value(gearopt::diagnose::DiagnoseOptions::default()).unwrap();
+    assert_eq!(v["candidates"][0], "sliding_friction");
+}
+
+#[test]
+fn gear_pair_resolves_next_to_the_dataset_and_the_error_lists_the_paths_tried() {
+    use gearopt::diagnose::resolve_config;
+    let tmp = tempfile::tempdir().unwrap();
+    let e = resolve_config(tmp.path(), "no-such-pair", None).expect_err("unknown pair");
+    let msg = e.to_string();
+    println!("{msg}");
+    assert!(
+        msg.contains("configs/no-such-pair.toml") && msg.contains(&tmp.path().join("no-such-pair.toml").display().to_string()),
+        "{msg}"
+    );
+    // next to the dataset
+    std::fs::copy(config(), tmp.path().join("my-pair.toml")).unwrap();
+    assert_eq!(resolve_config(tmp.path(), "my-pair", None).unwrap(), tmp.path().join("my-pair.toml"));
+    // a relative path from the dataset folder
+    assert_eq!(resolve_config(tmp.path(), "./my-pair.toml", None).unwrap(), tmp.path().join("./my-pair.toml"));
+}

@@ -2,9 +2,9 @@
 //! the mesh cycle, shaft orders, operating points), figures (SVG + PNG), `report.md`,
 //! `index.html` and `summary.json`, written atomically into one folder.
 
-use super::compare::{is_tooth, RunData};
+use super::compare::{is_tooth, ChannelData, ChannelFit, RunData};
 use super::fit::Evaluation;
-use super::{ChannelGap, DiagnoseError, Diagnosis};
+use super::{ChannelGap, DiagnoseError, Diagnosis, DiagnosisSummary};
 use crate::analysis::PairModel;
 use crate::report::{save_figure, write_atomic, Grid, LinePlot, Page, Series, StagedDir};
 use std::f64::consts::PI;
@@ -183,14 +183,19 @@ fn fmt(x: f64) -> String {
     }
 }
 
-/// Writes the report into `out` (atomically) and returns the files.
-pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) -> Result<Vec<PathBuf>, DiagnoseError> {
-    let staged = StagedDir::create(out, force)?;
-    let dir = staged.path().to_path_buf();
-    let mut files: Vec<PathBuf> = Vec::new();
-    let s = &d.summary;
-    let mut page = Page::new(format!("Diagnosis of {}", s.dataset));
-    page = page.heading(2, "Result");
+/// Column headers.
+fn header(names: &[&str]) -> Vec<String> {
+    names.iter().map(|x| x.to_string()).collect()
+}
+
+/// `items` formatted with `f`, joined by "; ".
+fn joined<T>(items: &[T], f: impl Fn(&T) -> String) -> String {
+    items.iter().map(f).collect::<Vec<_>>().join("; ")
+}
+
+/// The named effects with their parameters, and the calibration.
+fn result_section(page: Page, s: &DiagnosisSummary) -> Page {
+    let mut page = page.heading(2, "Result");
     if s.named_effects.is_empty() {
         page = page.paragraph(
             "No effect is needed: the calibrated nominal model explains the data within the noise and the model-form tolerance.",
@@ -208,14 +213,17 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
         }
     }
     if !rows.is_empty() {
-        page = page
-            .table(vec!["effect".into(), "parameter (SI)".into(), "value".into(), "std. uncertainty".into(), "BIC decrease".into()], rows);
+        page = page.table(header(&["effect", "parameter (SI)", "value", "std. uncertainty", "BIC decrease"]), rows);
     }
-    page = page.paragraph(format!(
+    page.paragraph(format!(
         "Calibration (not an effect): mesh-stiffness scale {:.4}; a DC offset per channel. Overall gap: nominal {:.4}, calibrated {:.4}, final {:.4}.",
         s.calibration.mesh_stiffness_scale, s.gap_before, s.gap_calibrated, s.gap_after
-    ));
-    page = page.heading(2, "Gap per channel");
+    ))
+}
+
+/// The gap per run and channel, the evidence and the localisation of the residual.
+fn gap_section(page: Page, s: &DiagnosisSummary) -> Page {
+    let mut page = page.heading(2, "Gap per channel");
     let rows: Vec<Vec<String>> = s
         .per_channel
         .iter()
@@ -232,13 +240,8 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
             ]
         })
         .collect();
-    page = page.table(
-        ["run", "torque N·m", "speed rpm", "channel", "gap nominal", "gap calibrated", "gap final", "noise floor"]
-            .iter()
-            .map(|x| x.to_string())
-            .collect(),
-        rows,
-    );
+    page = page
+        .table(header(&["run", "torque N·m", "speed rpm", "channel", "gap nominal", "gap calibrated", "gap final", "noise floor"]), rows);
     page = page.heading(2, "Evidence");
     for e in &s.evidence {
         page = page.paragraph(e.clone());
@@ -249,26 +252,21 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
         .map(|g| {
             vec![
                 format!("{} {}", g.run, g.channel),
-                g.top_harmonics.iter().map(|(h, a)| format!("{h}: {}", fmt(*a))).collect::<Vec<_>>().join("; "),
-                g.cycle_parts.iter().map(|(n, a)| format!("{n}: {}", fmt(*a))).collect::<Vec<_>>().join("; "),
+                joined(&g.top_harmonics, |(h, a)| format!("{h}: {}", fmt(*a))),
+                joined(&g.cycle_parts, |(n, a)| format!("{n}: {}", fmt(*a))),
                 if g.shaft_orders.is_empty() {
                     "record < 1 rev".into()
                 } else {
-                    g.shaft_orders.iter().map(|(k, a)| format!("{k:.0}: {}", fmt(*a))).collect::<Vec<_>>().join("; ")
+                    joined(&g.shaft_orders, |(k, a)| format!("{k:.0}: {}", fmt(*a)))
                 },
             ]
         })
         .collect();
-    page = page.table(
-        vec![
-            "run / channel".into(),
-            "top residual mesh harmonics".into(),
-            "residual RMS by part of mesh cycle".into(),
-            "top shaft orders".into(),
-        ],
-        rows,
-    );
-    page = page.heading(2, "Candidates");
+    page.table(header(&["run / channel", "top residual mesh harmonics", "residual RMS by part of mesh cycle", "top shaft orders"]), rows)
+}
+
+/// Every candidate of every round.
+fn candidates_section(page: Page, s: &DiagnosisSummary) -> Page {
     let rows: Vec<Vec<String>> = s
         .candidates
         .iter()
@@ -283,47 +281,60 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
             ]
         })
         .collect();
-    page = page.table(vec!["round".into(), "candidate".into(), "parameters".into(), "κ".into(), "BIC decrease".into(), "gap".into()], rows);
+    page.heading(2, "Candidates").table(header(&["round", "candidate", "parameters", "κ", "BIC decrease", "gap"]), rows)
+}
 
-    // figures
-    page = page.heading(2, "Figures");
+/// Measured synchronous average vs the baseline and final models of one channel.
+fn overlay_plot(r: &RunData, cd: &ChannelData, b: &ChannelFit, f: &ChannelFit) -> LinePlot {
+    let per_cycle = if is_tooth(cd.channel) { r.mesh_bins } else { r.bins_per_cycle.max(1) };
+    let x: Vec<f64> = (0..cd.nbins).map(|k| (k as f64 + 0.5) / per_cycle as f64).collect();
+    let unit = cd.channel.unit();
+    let p = LinePlot::new(cd.channel.column(), "time from record start [mesh cycles]", format!("[{unit}]"))
+        .with_series(Series::scatter("measured", x.clone(), cd.avg.clone()))
+        .with_series(Series::line("baseline", x.clone(), b.model_bins.clone()).dashed())
+        .with_series(Series::line("final", x.clone(), f.model_bins.clone()));
+    if !is_tooth(cd.channel) {
+        return p;
+    }
+    // zoom on the passage of the instrumented tooth
+    let peak = cd.avg.iter().filter(|v| v.is_finite()).fold(0.0f64, |a, v| a.max(v.abs()));
+    let hot: Vec<f64> = x.iter().zip(&cd.avg).filter(|(_, v)| v.is_finite() && v.abs() > 0.1 * peak).map(|(x, _)| *x).collect();
+    match (hot.first(), hot.last()) {
+        (Some(&a), Some(&b)) if peak > 0.0 => p.with_x_range(a - 0.5, b + 0.5),
+        _ => p,
+    }
+}
+
+/// Residual amplitude at the mesh harmonics before and after, with the noise level;
+/// `None` for a one-tooth channel or without residual bins.
+fn spectrum_plot(r: &RunData, cd: &ChannelData, b: &ChannelFit, f: &ChannelFit) -> Option<LinePlot> {
+    if is_tooth(cd.channel) || b.residual_bins.is_empty() || f.residual_bins.is_empty() {
+        return None;
+    }
+    let hb = bin_harmonics(&b.residual_bins);
+    let hf = bin_harmonics(&f.residual_bins);
+    let h: Vec<f64> = (1..=hb.len()).map(|h| h as f64).collect();
+    let floor = vec![cd.sigma * (2.0 * r.mesh_bins as f64 / cd.y.len().max(1) as f64).sqrt(); hb.len()];
+    Some(
+        LinePlot::new(cd.channel.column(), "mesh harmonic", format!("residual amplitude [{}]", cd.channel.unit()))
+            .with_series(Series::line("baseline", h.clone(), hb).with_markers())
+            .with_series(Series::line("final", h.clone(), hf).with_markers())
+            .with_series(Series::line("noise level", h, floor).dotted())
+            .with_log_y(),
+    )
+}
+
+/// The overlay and residual-spectrum figures of every run, saved into `dir`.
+fn run_figures(mut page: Page, d: &Diagnosis, dir: &Path, files: &mut Vec<PathBuf>) -> Result<Page, DiagnoseError> {
     for (i, r) in d.runs.iter().enumerate() {
         let mut g = Grid::new(format!("{}: measured vs baseline vs final model (synchronous average)", r.file), 2);
         let mut spec = Grid::new(format!("{}: residual at mesh harmonics", r.file), 2);
         for (j, cd) in r.channels.iter().enumerate() {
             let b = &d.baseline.fits[i].channels[j];
             let f = &d.final_eval.fits[i].channels[j];
-            let per_cycle = if is_tooth(cd.channel) { r.mesh_bins } else { r.bins_per_cycle.max(1) };
-            let x: Vec<f64> = (0..cd.nbins).map(|k| (k as f64 + 0.5) / per_cycle as f64).collect();
-            let unit = cd.channel.unit();
-            let p = LinePlot::new(cd.channel.column(), "time from record start [mesh cycles]", format!("[{unit}]"))
-                .with_series(Series::scatter("measured", x.clone(), cd.avg.clone()))
-                .with_series(Series::line("baseline", x.clone(), b.model_bins.clone()).dashed())
-                .with_series(Series::line("final", x.clone(), f.model_bins.clone()));
-            let p = if is_tooth(cd.channel) {
-                // zoom on the passage of the instrumented tooth
-                let peak = cd.avg.iter().filter(|v| v.is_finite()).fold(0.0f64, |a, v| a.max(v.abs()));
-                let hot: Vec<f64> = x.iter().zip(&cd.avg).filter(|(_, v)| v.is_finite() && v.abs() > 0.1 * peak).map(|(x, _)| *x).collect();
-                match (hot.first(), hot.last()) {
-                    (Some(&a), Some(&b)) if peak > 0.0 => p.with_x_range(a - 0.5, b + 0.5),
-                    _ => p,
-                }
-            } else {
-                p
-            };
-            g = g.with_panel(p);
-            if !is_tooth(cd.channel) && !b.residual_bins.is_empty() && !f.residual_bins.is_empty() {
-                let hb = bin_harmonics(&b.residual_bins);
-                let hf = bin_harmonics(&f.residual_bins);
-                let h: Vec<f64> = (1..=hb.len()).map(|h| h as f64).collect();
-                let floor = vec![cd.sigma * (2.0 * r.mesh_bins as f64 / cd.y.len().max(1) as f64).sqrt(); hb.len()];
-                spec = spec.with_panel(
-                    LinePlot::new(cd.channel.column(), "mesh harmonic", format!("residual amplitude [{unit}]"))
-                        .with_series(Series::line("baseline", h.clone(), hb).with_markers())
-                        .with_series(Series::line("final", h.clone(), hf).with_markers())
-                        .with_series(Series::line("noise level", h, floor).dotted())
-                        .with_log_y(),
-                );
+            g = g.with_panel(overlay_plot(r, cd, b, f));
+            if let Some(p) = spectrum_plot(r, cd, b, f) {
+                spec = spec.with_panel(p);
             }
         }
         let stem = format!("overlay-run-{:02}", i + 1);
@@ -335,7 +346,11 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
             page = page.figure(&stem, &format!("{}: residual amplitude at mesh harmonics, before and after", r.file));
         }
     }
-    // gap chart
+    Ok(page)
+}
+
+/// The gap chart (nominal, calibrated, final, noise floor per run and channel).
+fn gap_figure(page: Page, s: &DiagnosisSummary, dir: &Path, files: &mut Vec<PathBuf>) -> Result<Page, DiagnoseError> {
     let idx: Vec<f64> = (0..s.per_channel.len()).map(|i| i as f64 + 1.0).collect();
     let gp = LinePlot::new("Gap per run and channel", "run/channel index (see table)", "normalised RMS residual")
         .with_series(Series::line("nominal", idx.clone(), s.per_channel.iter().map(|g| g.gap_before).collect()).with_markers())
@@ -346,8 +361,19 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
         .with_series(Series::line("noise floor", idx, s.per_channel.iter().map(|g| g.noise_floor).collect()).dotted())
         .with_log_y();
     files.extend(save_figure(&gp.into(), &dir.join("gaps"), (900, 600))?);
-    page = page.figure("gaps", "Gap before (nominal), after calibration and after the named effects");
+    Ok(page.figure("gaps", "Gap before (nominal), after calibration and after the named effects"))
+}
 
+/// Writes the report into `out` (atomically) and returns the files.
+pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) -> Result<Vec<PathBuf>, DiagnoseError> {
+    let staged = StagedDir::create(out, force)?;
+    let dir = staged.path().to_path_buf();
+    let mut files: Vec<PathBuf> = Vec::new();
+    let s = &d.summary;
+    let page = Page::new(format!("Diagnosis of {}", s.dataset));
+    let page = candidates_section(gap_section(result_section(page, s), s), s);
+    let page = run_figures(page.heading(2, "Figures"), d, &dir, &mut files)?;
+    let page = gap_figure(page, s, &dir, &mut files)?;
     let (md, html) = page.save(&dir)?;
     files.push(md);
     files.push(html);
