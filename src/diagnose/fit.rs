@@ -126,8 +126,8 @@ impl CostFunction for Cost<'_, '_> {
     type Output = f64;
     /// Nelder–Mead needs a finite cost everywhere. Here, and only here, a non-finite
     /// point or a run whose simulation fails counts as a large finite misfit
-    /// ([`FAIL_CHI2_PER_BIN`] per bin of the run, at most `PENALTY`), so that the simplex
-    /// moves away from it; everywhere else a failure is an `Err`/`None`.
+    /// (`FAIL_CHI2_PER_BIN` per bin of the run; `PENALTY` when the sum is not finite), so
+    /// that the simplex moves away from it; everywhere else a failure is an `Err`/`None`.
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
         /// χ² per bin of a run whose simulation fails.
         const FAIL_CHI2_PER_BIN: f64 = 1e6;

@@ -14,7 +14,8 @@
 //!    the nominal parameters an independent implementation or a real rig does not pin
 //!    down. κ is refitted jointly with every candidate, so it cannot swallow an effect
 //!    whose signature it does not share.
-//! 3. **Candidates** ([`Effect`]): each fitted by Nelder–Mead (argmin) in a bounded
+//! 3. **Candidates** ([`candidate`]: one [`Candidate`] type per effect, described by an
+//!    [`Effect`]): each fitted by Nelder–Mead (argmin) in a bounded
 //!    transformed space, in parallel (rayon). The best is accepted when it lowers the
 //!    BIC = χ² + k ln n by more than [`DiagnoseOptions::bic_margin`]; χ² counts the
 //!    residual of the synchronous average against the noise of the average plus a
@@ -22,7 +23,7 @@
 //!    model-form differences are not evidence. Then the next effect is searched on top,
 //!    until nothing improves the criterion.
 //!    `spacing_error` and `eccentricity` (once-per-revolution content) are fitted by linear
-//!    least squares on the responses to unit excitations ([`fit::fit_excitation`]), then
+//!    least squares on the responses to unit excitations ([`linear::fit_excitation`]), then
 //!    evaluated by the full simulation. They are tested only when every record spans at
 //!    least one pinion revolution; the comparison of *all* candidates then switches to the
 //!    revolution-synchronous average (z_p cycles, [`compare::RunData::revolution_bins_per_cycle`]
