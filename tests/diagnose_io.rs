@@ -78,9 +78,9 @@ fn export_writes_the_measurement_format_with_noise_and_random_phase() {
     for (a, b) in ds.runs.iter().zip(&back.runs) {
         assert_eq!(a.record.time_s, b.record.time_s);
         assert_eq!(a.record.channels, b.record.channels);
-        assert!(b.record.duration_s() >= 32.0 * model.pair().mesh_period_s(a.pinion_speed_rpm * std::f64::consts::PI / 30.0) * 0.999);
+        assert!(b.record.duration_s() >= 32.0 * model.pair().mesh_period_s(rpm(a.pinion_speed_rpm)) * 0.999);
     }
-    // resolution by name (./configs or the crate's configs) works without --config
+    // resolution by name (./configs/<name>.toml; the tests run in the package root) works without a config
     let (_, m2) = load_dataset(&dir, None).unwrap();
     assert_eq!(m2.config.name, "nasa-28t");
     // different seeds give different phase origins and noise; same seed is reproducible
@@ -198,4 +198,40 @@ fn bad_measurement_files_are_rejected_through_diagnose_and_nothing_is_written() 
         let leftovers: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().flatten().map(|e| e.file_name()).filter(|n| n != "set").collect();
         assert!(leftovers.is_empty(), "{name}: left {leftovers:?}");
     }
+}
+
+#[test]
+fn unknown_candidate_names_the_field_and_the_allowed_list() {
+    use gearopt::diagnose::candidate;
+    let ok = candidate::parse_list("diagnose.candidates", &["sliding_friction", "eccentricity"]).unwrap();
+    assert_eq!(ok.iter().map(|c| c.name()).collect::<Vec<_>>(), vec!["sliding_friction", "eccentricity"]);
+    let e = candidate::parse_list("diagnose.candidates", &["sliding_friction", "friction"]).expect_err("unknown name");
+    let msg = e.to_string();
+    println!("{msg}");
+    assert!(matches!(e, DiagnoseError::Invalid { .. }), "{msg}");
+    assert!(msg.contains("diagnose.candidates") && msg.contains("`friction`"), "{msg}");
+    for n in candidate::names() {
+        assert!(msg.contains(n), "{msg} lacks {n}");
+    }
+    // the options serialise the candidates by name
+    let v = serde_json::to_value(gearopt::diagnose::DiagnoseOptions::default()).unwrap();
+    assert_eq!(v["candidates"][0], "sliding_friction");
+}
+
+#[test]
+fn gear_pair_resolves_next_to_the_dataset_and_the_error_lists_the_paths_tried() {
+    use gearopt::diagnose::resolve_config;
+    let tmp = tempfile::tempdir().unwrap();
+    let e = resolve_config(tmp.path(), "no-such-pair", None).expect_err("unknown pair");
+    let msg = e.to_string();
+    println!("{msg}");
+    assert!(
+        msg.contains("configs/no-such-pair.toml") && msg.contains(&tmp.path().join("no-such-pair.toml").display().to_string()),
+        "{msg}"
+    );
+    // next to the dataset
+    std::fs::copy(config(), tmp.path().join("my-pair.toml")).unwrap();
+    assert_eq!(resolve_config(tmp.path(), "my-pair", None).unwrap(), tmp.path().join("my-pair.toml"));
+    // a relative path from the dataset folder
+    assert_eq!(resolve_config(tmp.path(), "./my-pair.toml", None).unwrap(), tmp.path().join("./my-pair.toml"));
 }
