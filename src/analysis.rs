@@ -24,6 +24,9 @@ pub struct PairModel {
     pub iso_single_n_per_m: f64,
     /// ISO 6336-1 mesh stiffness c_γα·b (N/m), for reference.
     pub iso_mesh_n_per_m: f64,
+    /// Factor on the single-pair stiffness (1: as computed or tabulated). The diagnose
+    /// calibration sets it; every static and dynamic result uses k(s) × this factor.
+    pub stiffness_scale: f64,
 }
 
 /// The compliance module's view of one gear.
@@ -71,7 +74,7 @@ impl PairModel {
         // spec quotes: c'b ≈ 8.0e7 N/m for the NASA pair).
         let iso_single = compliance::iso6336_single_stiffness(&p, &g, pair.face_width_m, 1.25 * pair.module_m);
         let iso_mesh = compliance::iso6336_mesh_stiffness(iso_single, pair.contact_ratio);
-        Ok(PairModel { config, stiffness, iso_single_n_per_m: iso_single, iso_mesh_n_per_m: iso_mesh })
+        Ok(PairModel { config, stiffness, iso_single_n_per_m: iso_single, iso_mesh_n_per_m: iso_mesh, stiffness_scale: 1.0 })
     }
 
     /// Load a config file and build.
@@ -84,9 +87,14 @@ impl PairModel {
         &self.config.pair
     }
 
-    /// Single-pair stiffness at s (N/m).
+    /// Single-pair stiffness at s (N/m), times [`PairModel::stiffness_scale`].
     pub fn k(&self, s: f64) -> f64 {
-        self.stiffness.at(s)
+        self.stiffness_scale * self.stiffness.at(s)
+    }
+
+    /// The same model with the single-pair stiffness scaled by `f` (calibration).
+    pub fn with_stiffness_scale(&self, f: f64) -> PairModel {
+        PairModel { stiffness_scale: f, ..self.clone() }
     }
 
     /// A classical design with the config's peak torque and shape.

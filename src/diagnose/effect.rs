@@ -12,12 +12,11 @@ use super::excitation::{self, Excitation};
 
 use super::DiagnoseError;
 use crate::analysis::PairModel;
-use crate::config::Rig;
-use crate::contact::MeshStiffnessProfile;
 use crate::dynamics::friction::{FrictionModel, Lubricant};
 use crate::dynamics::{self, DynamicSettings, DynamicSolution, Formulation, OperatingPoint};
 use crate::geometry::relief::{ReliefDesign, Shape, ToothRelief};
 use crate::measure::Channel;
+use crate::study::Problem;
 use crate::units::{self, Dimension};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -320,21 +319,6 @@ pub struct ModelVariant {
     pub effects: Vec<Effect>,
 }
 
-/// The inputs of [`dynamics::simulate`] for one operating point.
-#[derive(Debug, Clone)]
-pub struct SimInputs {
-    /// Rig (bearing stiffness, damping).
-    pub rig: Rig,
-    /// Mesh profile of the (relief) design at the run's torque.
-    pub mesh: MeshStiffnessProfile,
-    /// Friction model.
-    pub friction: FrictionModel,
-    /// Normal-load formulation.
-    pub formulation: Formulation,
-    /// Kinematic displacement excitation (spacing error, eccentricity), if any.
-    pub excitation: Option<Excitation>,
-}
-
 /// Friction lubricant of the config (NASA default when the config has none).
 pub fn lubricant_of(model: &PairModel) -> Lubricant {
     model.config.lubricant.unwrap_or_else(Lubricant::nasa_default)
@@ -354,19 +338,21 @@ impl ModelVariant {
         v
     }
 
-    /// The simulate() inputs at `torque_nm`.
-    pub fn inputs(&self, model: &PairModel, torque_nm: f64) -> Result<SimInputs, DiagnoseError> {
-        let mut rig = model.config.rig.clone();
+    /// The study problem of this variant: the pair model with the calibrated stiffness,
+    /// and the plant with the variant's rig, friction law, formulation and kinematic
+    /// excitation; plus the relief design it implies (each effect modifies one part).
+    pub fn problem(&self, model: &PairModel, steps_per_cycle: usize) -> Result<(Problem, ReliefDesign), DiagnoseError> {
+        let settings = DynamicSettings { steps_per_cycle, output_cycles: 2, ..Default::default() };
+        let mut plant = dynamics::Plant::new(model.pair(), &model.config.rig, &FrictionModel::None, &settings);
         let mut relief = ReliefDesign::none();
-        let mut friction = FrictionModel::None;
-        let mut formulation = Formulation::Linear;
         let mut exc_parts: Vec<&Effect> = Vec::new();
         for e in &self.effects {
             e.validate()?;
+            let fail = |x: String| DiagnoseError::Effect { effect: e.name().into(), message: x };
             match e {
                 Effect::SlidingFriction { model: name, mu } => {
-                    friction = FrictionModel::from_name(name, *mu, model.config.friction.phi_per_m, Some(lubricant_of(model)))
-                        .map_err(|x| DiagnoseError::Effect { effect: e.name().into(), message: x.to_string() })?;
+                    plant.friction = FrictionModel::from_name(name, *mu, model.config.friction.phi_per_m, Some(lubricant_of(model)))
+                        .map_err(|x| fail(x.to_string()))?;
                 }
                 Effect::TipRelief { amount_m, length_m, side } => {
                     let r = ToothRelief { amount_m: *amount_m, length_m: *length_m, shape: Shape::Linear };
@@ -375,18 +361,18 @@ impl ModelVariant {
                         pinion: matches!(side, GearSide::Both | GearSide::Pinion).then_some(r),
                         gear: matches!(side, GearSide::Both | GearSide::Gear).then_some(r),
                     };
-                    relief.validate(model.pair()).map_err(|x| DiagnoseError::Effect { effect: e.name().into(), message: x.to_string() })?;
+                    relief.validate(model.pair()).map_err(|x| fail(x.to_string()))?;
                 }
                 Effect::SpacingError { .. } | Effect::Eccentricity { .. } => exc_parts.push(e),
-                Effect::ContactLoss => formulation = Formulation::Separation,
+                Effect::ContactLoss => plant.settings.formulation = Formulation::Separation,
                 Effect::BearingStiffness { loa_scale, oloa_scale } => {
-                    let b = &model.config.rig;
+                    let (b, rig) = (&model.config.rig, &mut plant.rig);
                     rig.k_pinion_loa = b.k_pinion_loa * loa_scale;
                     rig.k_gear_loa = b.k_gear_loa * loa_scale;
                     rig.k_pinion_oloa = b.k_pinion_oloa * oloa_scale;
                     rig.k_gear_oloa = b.k_gear_oloa * oloa_scale;
                 }
-                Effect::MeshDamping { ratio } => rig.mesh_damping_ratio = *ratio,
+                Effect::MeshDamping { ratio } => plant.rig.mesh_damping_ratio = *ratio,
             }
         }
         let f = self.calibration.mesh_stiffness_scale;
@@ -396,25 +382,19 @@ impl ModelVariant {
                 message: format!("mesh stiffness scale {f} outside 0.1…10"),
             });
         }
-        let k = move |s: f64| f * model.k(s);
-        let mesh = model.static_model(&relief, &k).mesh_profile(torque_nm);
-        let excitation = if exc_parts.is_empty() { None } else { Some(Excitation::from_effects(&exc_parts)) };
-        Ok(SimInputs { rig, mesh, friction, formulation, excitation })
+        if !exc_parts.is_empty() {
+            plant.excitation = Excitation::from_effects(&exc_parts).terms;
+        }
+        Ok((Problem { model: model.with_stiffness_scale(f), plant }, relief))
     }
 
     /// Simulates one operating point and extracts the measurable signals.
     pub fn signals(&self, model: &PairModel, op: &OperatingPoint, steps_per_cycle: usize) -> Result<ModelSignals, DiagnoseError> {
-        let inp = self.inputs(model, op.torque_nm)?;
-        let settings = DynamicSettings { steps_per_cycle, output_cycles: 2, formulation: inp.formulation, ..Default::default() };
-        let plant = dynamics::Plant::new(model.pair(), &inp.rig, &inp.friction, &settings);
-        let sol = match &inp.excitation {
-            None => dynamics::simulate(&plant, &inp.mesh, op),
-            Some(exc) => dynamics::simulate_excited(&plant, &inp.mesh, op, &exc.terms),
-        }
-        .map_err(|e| DiagnoseError::Simulation { message: e.to_string() })?;
-        let cycles = if inp.excitation.is_some() { dynamics::excitation_period_cycles(model.pair()).unwrap_or(1) } else { 1 };
-        let sig = ModelSignals::from_solution(&sol, model.pair().pinion.teeth, cycles);
-        Ok(sig)
+        let (problem, relief) = self.problem(model, steps_per_cycle)?;
+        let sol = problem.simulate(&relief, op).map_err(|e| DiagnoseError::Simulation { message: e.to_string() })?;
+        let excited = !problem.plant.excitation.is_empty();
+        let cycles = if excited { dynamics::excitation_period_cycles(model.pair()).unwrap_or(1) } else { 1 };
+        Ok(ModelSignals::from_solution(&sol, model.pair().pinion.teeth, cycles))
     }
 }
 

@@ -212,12 +212,16 @@ pub struct Plant {
     pub friction: FrictionModel,
     /// Solver settings.
     pub settings: DynamicSettings,
+    /// Kinematic transmission-error excitation (tooth spacing errors, runout); empty for
+    /// the mesh-periodic model. With excitation, [`simulate`] solves over the excitation
+    /// period ([`simulate_excited`]).
+    pub excitation: Vec<Excitation>,
 }
 
 impl Plant {
-    /// A plant from borrowed parts (cloned).
+    /// A plant from borrowed parts (cloned), without kinematic excitation.
     pub fn new(pair: &GearPair, rig: &Rig, friction: &FrictionModel, settings: &DynamicSettings) -> Plant {
-        Plant { pair: pair.clone(), rig: rig.clone(), friction: friction.clone(), settings: *settings }
+        Plant { pair: pair.clone(), rig: rig.clone(), friction: friction.clone(), settings: *settings, excitation: vec![] }
     }
 
     /// The same plant with another friction model.
@@ -363,11 +367,15 @@ pub struct DynamicSolution {
     pub contact_loss_fraction: f64,
 }
 
-/// Validates the inputs and computes the periodic steady state.
+/// Validates the inputs and computes the periodic steady state (over one mesh period;
+/// over the excitation period when the plant has kinematic excitation).
 ///
 /// Errors only for bad input (a message names the field); numerical trouble is the
 /// solution's [`DynamicSolution::status`].
 pub fn simulate(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint) -> Result<DynamicSolution, DynamicsError> {
+    if !plant.excitation.is_empty() {
+        return simulate_excited(plant, mesh, op, &plant.excitation);
+    }
     let (friction, settings) = (&plant.friction, &plant.settings);
     let p = Params::new(plant, mesh, op)?;
     let n_out = settings.steps_per_cycle;
