@@ -1,8 +1,64 @@
 //! Arguments of the subcommands (the binary's clap definitions; `main.rs` runs them).
 
-use super::{DynamicArgs, ModelArgs};
-use gearopt::analysis::ReliefChoice;
+use anyhow::{Context, Result};
+use gearopt::analysis::{PairModel, ReliefChoice};
+use gearopt::dynamics::friction::FrictionKind;
+use gearopt::dynamics::{DynamicSettings, Formulation};
+use gearopt::study::{FrictionChoice, Problem};
+use gearopt::units::Dimension;
 use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct ModelArgs {
+    /// Gear-pair config (TOML), e.g. configs/nasa-28t.toml.
+    #[arg(long, default_value = "configs/nasa-28t.toml")]
+    pub config: PathBuf,
+    /// Single-pair stiffness table (CSV `s_m,k_N_per_m`), replacing the compliance model.
+    #[arg(long)]
+    pub stiffness_table: Option<PathBuf>,
+}
+
+impl ModelArgs {
+    pub fn load(&self) -> Result<PairModel> {
+        Ok(PairModel::load(&self.config, self.stiffness_table.as_deref())?)
+    }
+}
+
+#[derive(clap::Args)]
+pub struct DynamicArgs {
+    /// Friction model (default: the config's).
+    #[arg(long, value_enum)]
+    pub friction: Option<FrictionKind>,
+    /// μ_avg of models I and IV, 0…0.5 (default: the config's).
+    #[arg(long)]
+    pub mu: Option<f64>,
+    /// φ of model IV, e.g. "5000 1/m" (default: the config's).
+    #[arg(long)]
+    pub phi: Option<String>,
+    /// Normal-load formulation: linear (seed eq. 3 with eq. 14) or separation (contact loss).
+    #[arg(long, value_enum, default_value = "linear")]
+    pub formulation: Formulation,
+    /// Samples (and minimum RK4 steps) per mesh period.
+    #[arg(long, default_value_t = 256)]
+    pub steps_per_cycle: usize,
+    /// Mesh periods in the output series.
+    #[arg(long, default_value_t = 2)]
+    pub cycles: usize,
+}
+
+impl DynamicArgs {
+    pub fn problem(&self, model: PairModel) -> Result<Problem> {
+        let phi_per_m = self.phi.as_ref().map(|p| super::quantity("phi", p, Dimension::InverseLength)).transpose()?;
+        let choice = FrictionChoice { kind: self.friction, mu: self.mu, phi_per_m };
+        let settings = DynamicSettings {
+            steps_per_cycle: self.steps_per_cycle,
+            output_cycles: self.cycles,
+            formulation: self.formulation,
+            ..Default::default()
+        };
+        Problem::with_choice(model, &choice, settings).context("--friction/--mu/--phi")
+    }
+}
 
 #[derive(clap::Args)]
 pub struct StaticArgs {

@@ -3,13 +3,11 @@
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use gearopt::analysis::{self, PairModel};
-use gearopt::dynamics::friction::FrictionKind;
-use gearopt::dynamics::{DynamicSettings, Formulation, OperatingPoint};
-use gearopt::study::{self, Analysis, FrictionChoice, OperatingGrid, Problem, Progress, Simulation};
+use gearopt::analysis;
+use gearopt::dynamics::OperatingPoint;
+use gearopt::study::{self, Analysis, OperatingGrid, Progress, Simulation};
 use gearopt::units::{self, Dimension, Range};
 use std::io::Write;
-use std::path::PathBuf;
 
 #[derive(Parser)]
 #[command(
@@ -20,58 +18,6 @@ use std::path::PathBuf;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-}
-
-#[derive(clap::Args)]
-struct ModelArgs {
-    /// Gear-pair config (TOML), e.g. configs/nasa-28t.toml.
-    #[arg(long, default_value = "configs/nasa-28t.toml")]
-    config: PathBuf,
-    /// Single-pair stiffness table (CSV `s_m,k_N_per_m`), replacing the compliance model.
-    #[arg(long)]
-    stiffness_table: Option<PathBuf>,
-}
-
-impl ModelArgs {
-    fn load(&self) -> Result<PairModel> {
-        Ok(PairModel::load(&self.config, self.stiffness_table.as_deref())?)
-    }
-}
-
-#[derive(clap::Args)]
-struct DynamicArgs {
-    /// Friction model (default: the config's).
-    #[arg(long, value_enum)]
-    friction: Option<FrictionKind>,
-    /// μ_avg of models I and IV, 0…0.5 (default: the config's).
-    #[arg(long)]
-    mu: Option<f64>,
-    /// φ of model IV, e.g. "5000 1/m" (default: the config's).
-    #[arg(long)]
-    phi: Option<String>,
-    /// Normal-load formulation: linear (seed eq. 3 with eq. 14) or separation (contact loss).
-    #[arg(long, value_enum, default_value = "linear")]
-    formulation: Formulation,
-    /// Samples (and minimum RK4 steps) per mesh period.
-    #[arg(long, default_value_t = 256)]
-    steps_per_cycle: usize,
-    /// Mesh periods in the output series.
-    #[arg(long, default_value_t = 2)]
-    cycles: usize,
-}
-
-impl DynamicArgs {
-    fn problem(&self, model: PairModel) -> Result<Problem> {
-        let phi_per_m = self.phi.as_ref().map(|p| quantity("phi", p, Dimension::InverseLength)).transpose()?;
-        let choice = FrictionChoice { kind: self.friction, mu: self.mu, phi_per_m };
-        let settings = DynamicSettings {
-            steps_per_cycle: self.steps_per_cycle,
-            output_cycles: self.cycles,
-            formulation: self.formulation,
-            ..Default::default()
-        };
-        Problem::with_choice(model, &choice, settings).context("--friction/--mu/--phi")
-    }
 }
 
 #[derive(Subcommand)]
@@ -102,7 +48,7 @@ enum Command {
 }
 
 mod args;
-use args::{DiagnoseArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs, SweepArgs};
+use args::{DiagnoseArgs, ModelArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs, SweepArgs};
 
 /// The binary's progress bar (stderr), hidden with `--json`.
 struct Bar(indicatif::ProgressBar);

@@ -130,7 +130,8 @@ fn staged_dir_refuses_existing_without_force() {
     let err = StagedDir::create(&final_dir, false).unwrap_err();
     assert!(matches!(err, ReportError::AlreadyExists { .. }));
     let msg = err.to_string();
-    assert!(msg.contains("--force") && msg.contains("report"), "{msg}");
+    // the library names the option, the binary adds the `--force` hint (tests/cli_dynamics.rs)
+    assert!(msg.contains("set force") && msg.contains("report"), "{msg}");
     assert!(final_dir.join("old.txt").is_file(), "existing report untouched");
     assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 1, "no temp dir left");
 }
