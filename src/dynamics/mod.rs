@@ -72,6 +72,7 @@
 
 pub mod excitation;
 pub mod friction;
+pub mod support;
 mod solver;
 mod system;
 

@@ -1,0 +1,357 @@
+//! Gear on a shaft between two rolling bearings, rigid housing (layout (b) of
+//! `../shared/spec/support-model.md`, restated in `docs/model.md`): the seed's lumped
+//! "shaft-bearing" spring (seed §2, Table 1) built from physical data.
+//!
+//! # Equations (one gear, one direction d ∈ {LOA, OLOA})
+//!
+//! Shaft from bearing 1 (x = 0) through bearing 2 (x = L); the gear sits at x = a between
+//! them (straddle, b = L − a) or at x = L + c beyond bearing 2 (overhung). The shaft is
+//! massless in statics. Unit load at the gear, rigid supports: bending moment m(x) and shear
+//! v(x) (standard statics):
+//! - straddle: m = x b/L (x ≤ a), a(L − x)/L (x ≥ a); v = b/L, −a/L;
+//! - overhung: m = −c x/L on the span, −(L + c − x) on the overhang; v = −c/L, 1.
+//!
+//! Shaft compliance by Castigliano (δ = ∂U/∂F, U = ∫M²/2EI + ∫V²/2κGA):
+//! 1/k_s = ∫ m²/(E I) dx + ∫ v²/(κ G A) dx, exact for piecewise-constant sections
+//! (Simpson's rule on every interval between breakpoints is exact for m² quadratic).
+//! Closed forms (tests): straddle 3EIL/(a²b²) (centre 48EI/L³), overhung 3EI/(c²(L+c)),
+//! shear terms ab/(κGAL) and c(L+c)/(κGAL). κ: Cowper (1966), solid circle
+//! 6(1+ν)/(7+6ν), hollow circle 6(1+ν)(1+m²)²/((7+6ν)(1+m²)² + (20+12ν)m²), m = d_i/d_o.
+//!
+//! Bearings in series (the bearing deflections R_i/k_bi move the shaft chord): with the
+//! unit-load reactions R1 = b/L, R2 = a/L (overhung R1 = −c/L, R2 = (L+c)/L),
+//! 1/k_sb = 1/k_s + R1²/k_b1 + R2²/k_b2 (a massless pedestal compliance adds to 1/k_bi).
+//!
+//! Participating shaft mass (Rayleigh): m_se = ∫ ρ A(x) φ(x)² dx with φ the static
+//! deflection shape of a unit load at the gear (shaft bending and shear by the unit-load
+//! method, plus the bearing rigid-body line), φ = 1 at the gear. Closed forms (tests):
+//! uniform shaft on rigid bearings, centre 17/35 m_s, a/L = 1/3 41/70 m_s; rigid shaft on
+//! soft equal bearings, centre: m_s.
+//!
+//! The dynamic model then uses k_sb as the bearing stiffness of the seed's eqs. (6)–(9) and
+//! m + m_se as the gear's translational mass in that direction (its polar inertia is
+//! unchanged). The reported bearing force is F_b = −k_sb x − c_sb ẋ: the force transmitted
+//! through the shaft and bearings into the (rigid) housing, with the sign of the seed's
+//! force on the gear body.
+//!
+//! # Bearing stiffness fallback
+//!
+//! [`ball_bearing_stiffness`] and [`roller_bearing_stiffness`]: Gargiulo (1980), in the SI
+//! form of Friswell et al. (2010, pp. 182–185) as implemented in ROSS
+//! (`ross/bearing_seal_element.py`); k_⊥ = ρ k_r with ρ(Z) interpolated quadratically
+//! through 0.46/0.64/0.73 (balls), 0.49/0.66/0.74 (rollers) at Z = 8/12/16.
+
+use serde::Serialize;
+
+/// One shaft section of constant cross-section (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ShaftSection {
+    /// Axial length (m), > 0.
+    pub length_m: f64,
+    /// Outer diameter (m), > 0.
+    pub outer_diameter_m: f64,
+    /// Inner (bore) diameter (m), 0 ≤ · < outer.
+    pub inner_diameter_m: f64,
+}
+
+impl ShaftSection {
+    fn area(&self) -> f64 {
+        std::f64::consts::PI / 4.0 * (self.outer_diameter_m.powi(2) - self.inner_diameter_m.powi(2))
+    }
+    fn second_moment(&self) -> f64 {
+        std::f64::consts::PI / 64.0 * (self.outer_diameter_m.powi(4) - self.inner_diameter_m.powi(4))
+    }
+    /// Cowper (1966) shear coefficient of a (hollow) circle.
+    fn shear_coefficient(&self, poisson: f64) -> f64 {
+        let m2 = (self.inner_diameter_m / self.outer_diameter_m).powi(2);
+        let n = 6.0 * (1.0 + poisson) * (1.0 + m2).powi(2);
+        n / ((7.0 + 6.0 * poisson) * (1.0 + m2).powi(2) + (20.0 + 12.0 * poisson) * m2)
+    }
+}
+
+/// Where the gear sits on the shaft.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Mounting {
+    /// Between the bearings, at `gear_position_m` from bearing 1 (0 < a < span).
+    Straddle {
+        /// a (m).
+        gear_position_m: f64,
+    },
+    /// Beyond bearing 2 by `overhang_m` (c > 0).
+    Overhung {
+        /// c (m).
+        overhang_m: f64,
+    },
+}
+
+/// Shaft, bearings and mounting of one gear (rigid housing).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShaftSupport {
+    /// Sections from bearing 1 (x = 0) to the gear end: they cover [0, L] (straddle) or
+    /// [0, L + c] (overhung).
+    pub sections: Vec<ShaftSection>,
+    /// Bearing span L (m).
+    pub span_m: f64,
+    /// Gear position.
+    pub mounting: Mounting,
+    /// Young's modulus of the shaft (Pa).
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio of the shaft.
+    pub poisson: f64,
+    /// Density of the shaft (kg/m³).
+    pub density_kg_m3: f64,
+    /// Radial stiffness of bearings 1 and 2 along the LOA (N/m), pedestal included.
+    pub bearing_loa_n_per_m: [f64; 2],
+    /// Radial stiffness of bearings 1 and 2 off the LOA (N/m), pedestal included.
+    pub bearing_oloa_n_per_m: [f64; 2],
+}
+
+/// Direction of the support.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// Along the line of action (x).
+    Loa,
+    /// Off the line of action (y).
+    Oloa,
+}
+
+/// The equivalent lumped support of one direction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LumpedSupport {
+    /// Shaft stiffness at the gear on rigid bearings, bending + shear (N/m).
+    pub shaft_n_per_m: f64,
+    /// Shaft and bearings in series, k_sb (N/m).
+    pub stiffness_n_per_m: f64,
+    /// Participating shaft mass m_se (kg).
+    pub participating_mass_kg: f64,
+}
+
+impl ShaftSupport {
+    /// Axial position of the gear (m).
+    pub fn gear_position_m(&self) -> f64 {
+        match self.mounting {
+            Mounting::Straddle { gear_position_m } => gear_position_m,
+            Mounting::Overhung { overhang_m } => self.span_m + overhang_m,
+        }
+    }
+
+    /// Total shaft length covered by the sections (m).
+    pub fn length_m(&self) -> f64 {
+        self.sections.iter().map(|s| s.length_m).sum()
+    }
+
+    /// Checks sizes and positions; the message names the field and the allowed range.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let bad = |f: &str, m: String| Err((f.to_string(), m));
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        if self.sections.is_empty() {
+            return bad("shaft.sections", "at least one section".into());
+        }
+        for (i, s) in self.sections.iter().enumerate() {
+            if !pos(s.length_m) || !pos(s.outer_diameter_m) {
+                return bad(&format!("shaft.sections[{i}]"), "length and outer diameter must be finite and > 0".into());
+            }
+            if !(s.inner_diameter_m.is_finite() && s.inner_diameter_m >= 0.0 && s.inner_diameter_m < s.outer_diameter_m) {
+                return bad(&format!("shaft.sections[{i}].inner_diameter"), "must be within [0, outer diameter)".into());
+            }
+        }
+        if !pos(self.span_m) {
+            return bad("shaft.span", format!("must be finite and > 0, got {} m", self.span_m));
+        }
+        match self.mounting {
+            Mounting::Straddle { gear_position_m: a } if !(a > 0.0 && a < self.span_m) => {
+                return bad("shaft.gear_position", format!("{a} m is outside the bearing span (0, {} m)", self.span_m));
+            }
+            Mounting::Overhung { overhang_m: c } if !pos(c) => {
+                return bad("shaft.overhang", format!("must be finite and > 0, got {c} m"));
+            }
+            _ => {}
+        }
+        let end = match self.mounting {
+            Mounting::Straddle { .. } => self.span_m,
+            Mounting::Overhung { .. } => self.gear_position_m(),
+        };
+        if (self.length_m() - end).abs() > 1e-9 * end {
+            return bad("shaft.sections", format!("lengths sum to {} m; they must cover the shaft to {end} m", self.length_m()));
+        }
+        if !pos(self.youngs_modulus_pa) || !pos(self.density_kg_m3) || !(self.poisson > 0.0 && self.poisson < 0.5) {
+            return bad("shaft.material", "E and density finite and > 0, Poisson's ratio within (0, 0.5)".into());
+        }
+        for (f, k) in [("bearings.stiffness_loa", self.bearing_loa_n_per_m), ("bearings.stiffness_oloa", self.bearing_oloa_n_per_m)] {
+            if !(pos(k[0]) && pos(k[1])) {
+                return bad(f, format!("both bearings must be finite and > 0 N/m, got {k:?}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Unit-load reactions (R1, R2) of the bearings.
+    fn reactions(&self) -> (f64, f64) {
+        let l = self.span_m;
+        match self.mounting {
+            Mounting::Straddle { gear_position_m: a } => ((l - a) / l, a / l),
+            Mounting::Overhung { overhang_m: c } => (-c / l, (l + c) / l),
+        }
+    }
+
+    /// Moment and shear at `x` of a unit load at `at` on the rigid supports.
+    fn unit_load(&self, at: f64, x: f64) -> (f64, f64) {
+        let l = self.span_m;
+        if at <= l {
+            // load inside the span (or at the bearing 2): simply supported, overhang unloaded
+            let (r1, r2) = ((l - at) / l, at / l);
+            if x <= at {
+                (r1 * x, r1)
+            } else if x <= l {
+                (r2 * (l - x), -r2)
+            } else {
+                (0.0, 0.0)
+            }
+        } else {
+            let c = at - l;
+            if x <= l {
+                (-c * x / l, -c / l)
+            } else if x <= at {
+                (-(at - x), 1.0)
+            } else {
+                (0.0, 0.0)
+            }
+        }
+    }
+
+    /// Section at `x` (the one whose span contains it; the last for the end point).
+    fn section_at(&self, x: f64) -> &ShaftSection {
+        let mut end = 0.0;
+        for s in &self.sections {
+            end += s.length_m;
+            if x < end {
+                return s;
+            }
+        }
+        self.sections.last().expect("validated: at least one section")
+    }
+
+    /// Breakpoints of the piecewise description: section ends, bearings, the gear, `extra`.
+    fn breakpoints(&self, extra: &[f64]) -> Vec<f64> {
+        let mut b = vec![0.0, self.span_m, self.gear_position_m()];
+        let mut end = 0.0;
+        for s in &self.sections {
+            end += s.length_m;
+            b.push(end);
+        }
+        b.extend_from_slice(extra);
+        b.sort_by(f64::total_cmp);
+        b.dedup_by(|x, y| (*x - *y).abs() <= 1e-12 * self.length_m());
+        b
+    }
+
+    /// ∫ [m_p m_q/(EI) + v_p v_q/(κGA)] dx for unit loads at p and q (Simpson on every
+    /// interval between breakpoints: exact, the integrands are quadratic there).
+    fn mutual_compliance(&self, p: f64, q: f64) -> f64 {
+        let e = self.youngs_modulus_pa;
+        let g = e / (2.0 * (1.0 + self.poisson));
+        let pts = self.breakpoints(&[p, q]);
+        let mut acc = 0.0;
+        for w in pts.windows(2) {
+            let (x0, x1) = (w[0], w[1]);
+            let xm = 0.5 * (x0 + x1);
+            let s = self.section_at(xm);
+            let (ei, kga) = (e * s.second_moment(), s.shear_coefficient(self.poisson) * g * s.area());
+            let f = |x: f64| {
+                let (mp, _) = self.unit_load(p, x);
+                let (mq, _) = self.unit_load(q, x);
+                mp * mq / ei
+            };
+            acc += (x1 - x0) / 6.0 * (f(x0) + 4.0 * f(xm) + f(x1));
+            // shear is constant on the interval (evaluated inside it)
+            let (_, vp) = self.unit_load(p, xm);
+            let (_, vq) = self.unit_load(q, xm);
+            acc += (x1 - x0) * vp * vq / kga;
+        }
+        acc
+    }
+
+    /// Shaft stiffness at the gear on rigid bearings, bending + shear (N/m).
+    pub fn shaft_stiffness(&self) -> f64 {
+        let a = self.gear_position_m();
+        1.0 / self.mutual_compliance(a, a)
+    }
+
+    fn bearings(&self, d: Direction) -> [f64; 2] {
+        match d {
+            Direction::Loa => self.bearing_loa_n_per_m,
+            Direction::Oloa => self.bearing_oloa_n_per_m,
+        }
+    }
+
+    /// Deflection at `x` of a unit load at the gear: shaft (unit-load method) plus the
+    /// bearing rigid-body line.
+    fn deflection(&self, x: f64, d: Direction) -> f64 {
+        let (r1, r2) = self.reactions();
+        let [k1, k2] = self.bearings(d);
+        let (y1, y2) = (r1 / k1, r2 / k2);
+        let l = self.span_m;
+        self.mutual_compliance(self.gear_position_m(), x) + y1 + (y2 - y1) * x / l
+    }
+
+    /// The equivalent lumped support in direction `d`.
+    pub fn lumped(&self, d: Direction) -> LumpedSupport {
+        let ks = self.shaft_stiffness();
+        let (r1, r2) = self.reactions();
+        let [k1, k2] = self.bearings(d);
+        let ksb = 1.0 / (1.0 / ks + r1 * r1 / k1 + r2 * r2 / k2);
+        LumpedSupport { shaft_n_per_m: ks, stiffness_n_per_m: ksb, participating_mass_kg: self.participating_mass(d) }
+    }
+
+    /// Rayleigh participating mass m_se = ∫ ρA φ² dx (kg), φ(gear) = 1; composite Simpson
+    /// with 64 panels between breakpoints.
+    pub fn participating_mass(&self, d: Direction) -> f64 {
+        let y_gear = self.deflection(self.gear_position_m(), d);
+        let pts = self.breakpoints(&[]);
+        let mut acc = 0.0;
+        const PANELS: usize = 64;
+        for w in pts.windows(2) {
+            let (x0, x1) = (w[0], w[1]);
+            let rho_a = self.density_kg_m3 * self.section_at(0.5 * (x0 + x1)).area();
+            let h = (x1 - x0) / PANELS as f64;
+            let f = |x: f64| (self.deflection(x, d) / y_gear).powi(2);
+            let mut s = f(x0) + f(x1);
+            for i in 1..PANELS {
+                s += f(x0 + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+            }
+            acc += rho_a * s * h / 3.0;
+        }
+        acc
+    }
+
+    /// Total shaft mass (kg).
+    pub fn shaft_mass_kg(&self) -> f64 {
+        self.sections.iter().map(|s| self.density_kg_m3 * s.area() * s.length_m).sum()
+    }
+}
+
+/// Load-ratio ρ = k_⊥/k_r at `z` rolling elements: quadratic through (8, 12, 16).
+fn perpendicular_ratio(z: f64, table: [f64; 3]) -> f64 {
+    let (x, y) = ([8.0, 12.0, 16.0], table);
+    let l = |i: usize, j: usize, k: usize| (z - x[j]) * (z - x[k]) / ((x[i] - x[j]) * (x[i] - x[k]));
+    y[0] * l(0, 1, 2) + y[1] * l(1, 0, 2) + y[2] * l(2, 0, 1)
+}
+
+/// Deep-groove / angular ball bearing (Gargiulo 1980; Friswell et al. 2010):
+/// k_r = 1.30e7 Z^(2/3) D^(1/3) F_r^(1/3) cos^(5/3) α (N/m; ball diameter D in m, mean
+/// radial load F_r in N); returns (k_r, k_⊥).
+pub fn ball_bearing_stiffness(balls: u32, ball_diameter_m: f64, radial_load_n: f64, contact_angle_rad: f64) -> (f64, f64) {
+    let z = balls as f64;
+    let kr = 1.30e7 * z.powf(2.0 / 3.0) * ball_diameter_m.cbrt() * radial_load_n.cbrt() * contact_angle_rad.cos().powf(5.0 / 3.0);
+    (kr, perpendicular_ratio(z, [0.46, 0.64, 0.73]) * kr)
+}
+
+/// Cylindrical roller bearing (Gargiulo 1980; Friswell et al. 2010):
+/// k_r = 1.0e9 Z^0.9 l^0.8 F_r^0.1 cos^1.9 α (N/m; effective roller length l in m);
+/// returns (k_r, k_⊥).
+pub fn roller_bearing_stiffness(rollers: u32, roller_length_m: f64, radial_load_n: f64, contact_angle_rad: f64) -> (f64, f64) {
+    let z = rollers as f64;
+    let kr = 1.0e9 * z.powf(0.9) * roller_length_m.powf(0.8) * radial_load_n.powf(0.1) * contact_angle_rad.cos().powf(1.9);
+    (kr, perpendicular_ratio(z, [0.49, 0.66, 0.74]) * kr)
+}

@@ -1,0 +1,140 @@
+//! The shaft–bearing support (layout (b) of the support-model spec): closed forms of beam
+//! statics, series springs, Rayleigh participating mass, the bearing-stiffness formulas
+//! (ROSS documentation vectors), and the lumped limit.
+
+use gearopt::dynamics::support::{ball_bearing_stiffness, roller_bearing_stiffness, Direction, Mounting, ShaftSection, ShaftSupport};
+
+const E: f64 = 206e9;
+const NU: f64 = 0.3;
+const RHO: f64 = 7850.0;
+
+fn uniform(d: f64, length: f64, span: f64, mounting: Mounting, kb: f64) -> ShaftSupport {
+    ShaftSupport {
+        sections: vec![ShaftSection { length_m: length, outer_diameter_m: d, inner_diameter_m: 0.0 }],
+        span_m: span,
+        mounting,
+        youngs_modulus_pa: E,
+        poisson: NU,
+        density_kg_m3: RHO,
+        bearing_loa_n_per_m: [kb, kb],
+        bearing_oloa_n_per_m: [kb, 0.5 * kb],
+    }
+}
+
+fn props(d: f64) -> (f64, f64) {
+    let i = std::f64::consts::PI * d.powi(4) / 64.0;
+    let a = std::f64::consts::PI * d * d / 4.0;
+    let kappa = 6.0 * (1.0 + NU) / (7.0 + 6.0 * NU); // Cowper, solid circle
+    let g = E / (2.0 * (1.0 + NU));
+    (E * i, kappa * g * a)
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn shaft_stiffness_matches_the_beam_closed_forms_with_shear() {
+    let (d, l) = (0.0254, 0.1524);
+    let (ei, kga) = props(d);
+    // centre: 48EI/L³ in series with the shear term L/(4κGA)
+    let s = uniform(d, l, l, Mounting::Straddle { gear_position_m: l / 2.0 }, 1e8);
+    let expect = 1.0 / (l.powi(3) / (48.0 * ei) + l / (4.0 * kga));
+    assert!(rel(s.shaft_stiffness(), expect) < 1e-9, "{} vs {expect}", s.shaft_stiffness());
+    // off centre a = L/3: 3EIL/(a²b²) with ab/(κGAL)
+    let (a, b) = (l / 3.0, 2.0 * l / 3.0);
+    let s = uniform(d, l, l, Mounting::Straddle { gear_position_m: a }, 1e8);
+    let expect = 1.0 / (a * a * b * b / (3.0 * ei * l) + a * b / (kga * l));
+    assert!(rel(s.shaft_stiffness(), expect) < 1e-9);
+    // overhung by c: 3EI/(c²(L+c)) with c(L+c)/(κGAL)
+    let c = 0.05;
+    let s = uniform(d, l + c, l, Mounting::Overhung { overhang_m: c }, 1e8);
+    let expect = 1.0 / (c * c * (l + c) / (3.0 * ei) + c * (l + c) / (kga * l));
+    assert!(rel(s.shaft_stiffness(), expect) < 1e-9);
+}
+
+#[test]
+fn a_stepped_shaft_of_equal_sections_is_the_uniform_shaft() {
+    let (d, l) = (0.03, 0.16);
+    let u = uniform(d, l, l, Mounting::Straddle { gear_position_m: 0.07 }, 1e8);
+    let mut st = u.clone();
+    st.sections = [0.02, 0.05, 0.09].iter().map(|&len| ShaftSection { length_m: len, outer_diameter_m: d, inner_diameter_m: 0.0 }).collect();
+    assert!(rel(st.shaft_stiffness(), u.shaft_stiffness()) < 1e-12);
+    // a thicker seat under the gear stiffens the shaft
+    st.sections[1].outer_diameter_m = 0.038;
+    assert!(st.shaft_stiffness() > 1.2 * u.shaft_stiffness());
+}
+
+#[test]
+fn bearings_add_in_series_with_the_reaction_weights() {
+    let (d, l) = (0.0254, 0.1524);
+    let a = 0.05;
+    let s = uniform(d, l, l, Mounting::Straddle { gear_position_m: a }, 8e7);
+    let ks = s.shaft_stiffness();
+    let (r1, r2) = ((l - a) / l, a / l);
+    assert!((r1 + r2 - 1.0).abs() < 1e-15);
+    let x = s.lumped(Direction::Loa);
+    assert!(rel(x.stiffness_n_per_m, 1.0 / (1.0 / ks + r1 * r1 / 8e7 + r2 * r2 / 8e7)) < 1e-12);
+    // the softer OLOA bearing 2 (½ k) softens only the OLOA support
+    let y = s.lumped(Direction::Oloa);
+    assert!(rel(y.stiffness_n_per_m, 1.0 / (1.0 / ks + r1 * r1 / 8e7 + r2 * r2 / 4e7)) < 1e-12);
+    assert!(y.stiffness_n_per_m < x.stiffness_n_per_m);
+}
+
+#[test]
+fn lumped_limit_rigid_massless_shaft_on_two_half_springs() {
+    let k = 3.5e9; // the seed's 20e6 lb/in
+    let mut s = uniform(0.0254, 0.15, 0.15, Mounting::Straddle { gear_position_m: 0.075 }, 0.5 * k);
+    s.youngs_modulus_pa = 1e30;
+    s.density_kg_m3 = 1e-30;
+    let x = s.lumped(Direction::Loa);
+    // (1/4)/(k/2) × 2 = 1/k exactly; the shaft adds ~1e-21 relative
+    assert!(rel(x.stiffness_n_per_m, k) < 1e-12, "{}", x.stiffness_n_per_m);
+    assert!(x.participating_mass_kg < 1e-20);
+}
+
+#[test]
+fn rayleigh_participating_mass_matches_the_closed_forms() {
+    // slender uniform shaft on (nearly) rigid bearings: Euler–Bernoulli forms hold to the
+    // shear correction 1.5(1+ν)(d/L)²/κ ≈ 2e-4 at L/d = 100
+    let (d, l) = (0.01, 1.0);
+    let rigid = 1e20;
+    let s = uniform(d, l, l, Mounting::Straddle { gear_position_m: 0.5 }, rigid);
+    let ms = s.shaft_mass_kg();
+    let centre = s.participating_mass(Direction::Loa) / ms;
+    assert!(rel(centre, 17.0 / 35.0) < 1e-3, "centre {centre} vs 17/35");
+    let s = uniform(d, l, l, Mounting::Straddle { gear_position_m: 1.0 / 3.0 }, rigid);
+    let third = s.participating_mass(Direction::Loa) / ms;
+    assert!(rel(third, 41.0 / 70.0) < 1e-3, "a/L = 1/3: {third} vs 41/70");
+    // rigid shaft on soft equal bearings, gear at the centre: the whole shaft moves, φ ≡ 1
+    let mut s = uniform(0.03, 0.2, 0.2, Mounting::Straddle { gear_position_m: 0.1 }, 1e6);
+    s.youngs_modulus_pa = 1e25;
+    assert!(rel(s.participating_mass(Direction::Loa), s.shaft_mass_kg()) < 1e-9);
+}
+
+#[test]
+fn bearing_formulas_reproduce_the_ross_documentation_vectors() {
+    let alpha = 30f64.to_radians();
+    let (kr, kp) = ball_bearing_stiffness(8, 0.03, 500.0, alpha);
+    assert!(rel(kr, 1.009e8) < 1e-3 && rel(kp, 4.642e7) < 1e-3, "{kr:e} {kp:e}");
+    let (kr, kp) = roller_bearing_stiffness(8, 0.03, 500.0, alpha);
+    assert!(rel(kr, 5.568e8) < 1e-3 && rel(kp, 2.728e8) < 1e-3, "{kr:e} {kp:e}");
+    // the spec's sanity value: 6205 (9 balls × 7.94 mm), radial, 540 N ≈ 9.1e7 N/m
+    let (kr, _) = ball_bearing_stiffness(9, 7.94e-3, 540.0, 0.0);
+    assert!(rel(kr, 9.1e7) < 0.02, "{kr:e}");
+}
+
+#[test]
+fn bad_geometry_is_refused_naming_the_field() {
+    let l = 0.15;
+    let s = uniform(0.0254, l, l, Mounting::Straddle { gear_position_m: 0.2 }, 1e8);
+    let (f, m) = s.validate().expect_err("gear beyond the span");
+    assert_eq!(f, "shaft.gear_position");
+    assert!(m.contains("outside the bearing span"), "{m}");
+    let mut s = uniform(0.0254, l, l, Mounting::Straddle { gear_position_m: 0.05 }, 1e8);
+    s.bearing_oloa_n_per_m = [1e8, f64::NAN];
+    assert_eq!(s.validate().expect_err("NaN bearing").0, "bearings.stiffness_oloa");
+    let s = uniform(0.0254, 0.1, l, Mounting::Straddle { gear_position_m: 0.05 }, 1e8);
+    assert_eq!(s.validate().expect_err("short sections").0, "shaft.sections");
+    assert!(uniform(0.0254, l, l, Mounting::Straddle { gear_position_m: 0.05 }, 1e8).validate().is_ok());
+}
