@@ -58,7 +58,8 @@ fn a_stepped_shaft_of_equal_sections_is_the_uniform_shaft() {
     let (d, l) = (0.03, 0.16);
     let u = uniform(d, l, l, Mounting::Straddle { gear_position_m: 0.07 }, 1e8);
     let mut st = u.clone();
-    st.sections = [0.02, 0.05, 0.09].iter().map(|&len| ShaftSection { length_m: len, outer_diameter_m: d, inner_diameter_m: 0.0 }).collect();
+    st.sections =
+        [0.02, 0.05, 0.09].iter().map(|&len| ShaftSection { length_m: len, outer_diameter_m: d, inner_diameter_m: 0.0 }).collect();
     assert!(rel(st.shaft_stiffness(), u.shaft_stiffness()) < 1e-12);
     // a thicker seat under the gear stiffens the shaft
     st.sections[1].outer_diameter_m = 0.038;

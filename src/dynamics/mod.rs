@@ -72,8 +72,8 @@
 
 pub mod excitation;
 pub mod friction;
-pub mod support;
 mod solver;
+pub mod support;
 mod system;
 
 use crate::config::Rig;

@@ -45,6 +45,26 @@ pub enum Metric {
     FrictionPower,
     /// Mesh efficiency 1 − P_loss/(T_p Ω_p) (dimensionless).
     MeshEfficiency,
+    /// Amplitude of mesh order `order` (1–3) of a signal: the single-sided FFT amplitude
+    /// over whole mesh periods ([`crate::metrics::harmonic_amplitudes`]). A p-p value is
+    /// dominated by the ringing after the Coulomb jump at the pitch point; the mesh-order
+    /// amplitudes separate the periodic excitation from it.
+    Harmonic(Signal, u8),
+}
+
+/// A periodic signal of the steady state whose mesh-order amplitudes are metrics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Signal {
+    /// DTE δ (m).
+    Dte,
+    /// ΣN (N).
+    NormalLoad,
+    /// ΣF (N).
+    FrictionForce,
+    /// Pinion LOA bearing force F_pbx (N).
+    BearingLoa,
+    /// Pinion OLOA bearing force F_pby (N).
+    BearingOloa,
 }
 
 /// One row of the metric table.
@@ -64,8 +84,18 @@ pub struct MetricInfo {
     pub value: fn(&PointResult) -> f64,
 }
 
+/// A row of the mesh-order amplitude of `$field` (a [`crate::metrics::SignalStats`] of
+/// [`crate::metrics::DynamicMetrics`]), order `$h` (1-based).
+macro_rules! harmonic {
+    ($signal:ident, $h:literal, $key:literal, $label:literal, $q:ident, $field:ident) => {
+        row(Metric::Harmonic(Signal::$signal, $h), $key, $label, Quantity::$q, true, |p| {
+            p.metrics.$field.harmonics.get($h - 1).copied().unwrap_or(f64::NAN)
+        })
+    };
+}
+
 /// The table, in CSV column order.
-pub const METRICS: [MetricInfo; 10] = [
+pub const METRICS: [MetricInfo; 25] = [
     row(Metric::StePp, "ste_pp_m", "p-p STE (m)", Quantity::Length, false, |p| p.ste_pp_m),
     row(Metric::DtePp, "dte_pp_m", "p-p DTE (m)", Quantity::Length, true, |p| p.metrics.dte.pp),
     row(Metric::NormalLoadPp, "normal_load_pp_N", "p-p ΣN (N)", Quantity::Force, true, |p| p.metrics.normal_load_total.pp),
@@ -82,6 +112,21 @@ pub const METRICS: [MetricInfo; 10] = [
     }),
     row(Metric::FrictionPower, "friction_power_W", "friction power loss (W)", Quantity::Power, true, |p| p.metrics.friction_power_w),
     row(Metric::MeshEfficiency, "mesh_efficiency", "mesh efficiency (–)", Quantity::Ratio, true, |p| p.metrics.mesh_efficiency),
+    harmonic!(Dte, 1, "dte_h1_m", "DTE, mesh order 1 (m)", Length, dte),
+    harmonic!(Dte, 2, "dte_h2_m", "DTE, mesh order 2 (m)", Length, dte),
+    harmonic!(Dte, 3, "dte_h3_m", "DTE, mesh order 3 (m)", Length, dte),
+    harmonic!(NormalLoad, 1, "normal_load_h1_N", "ΣN, mesh order 1 (N)", Force, normal_load_total),
+    harmonic!(NormalLoad, 2, "normal_load_h2_N", "ΣN, mesh order 2 (N)", Force, normal_load_total),
+    harmonic!(NormalLoad, 3, "normal_load_h3_N", "ΣN, mesh order 3 (N)", Force, normal_load_total),
+    harmonic!(FrictionForce, 1, "friction_force_h1_N", "ΣF, mesh order 1 (N)", Force, friction_force_total),
+    harmonic!(FrictionForce, 2, "friction_force_h2_N", "ΣF, mesh order 2 (N)", Force, friction_force_total),
+    harmonic!(FrictionForce, 3, "friction_force_h3_N", "ΣF, mesh order 3 (N)", Force, friction_force_total),
+    harmonic!(BearingLoa, 1, "bearing_loa_h1_N", "F_LOA, mesh order 1 (N)", Force, bearing_pinion_loa),
+    harmonic!(BearingLoa, 2, "bearing_loa_h2_N", "F_LOA, mesh order 2 (N)", Force, bearing_pinion_loa),
+    harmonic!(BearingLoa, 3, "bearing_loa_h3_N", "F_LOA, mesh order 3 (N)", Force, bearing_pinion_loa),
+    harmonic!(BearingOloa, 1, "bearing_oloa_h1_N", "F_OLOA, mesh order 1 (N)", Force, bearing_pinion_oloa),
+    harmonic!(BearingOloa, 2, "bearing_oloa_h2_N", "F_OLOA, mesh order 2 (N)", Force, bearing_pinion_oloa),
+    harmonic!(BearingOloa, 3, "bearing_oloa_h3_N", "F_OLOA, mesh order 3 (N)", Force, bearing_pinion_oloa),
 ];
 
 const fn row(

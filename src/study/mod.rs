@@ -24,7 +24,7 @@ mod run;
 mod simulation;
 
 pub use grid::{OperatingGrid, MAX_GRID_POINTS};
-pub use metric::{Metric, MetricInfo, Quantity, METRICS};
+pub use metric::{Metric, MetricInfo, Quantity, Signal, METRICS};
 pub use problem::{FrictionChoice, Problem};
 pub use result::{PointResult, Study};
 pub use run::{run, Analysis};

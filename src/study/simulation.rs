@@ -1,7 +1,7 @@
 //! One operating point of one design (`gearopt simulate`): the solution and the outputs
 //! it owns (JSON summary, text summary, time-series CSV and Figs. 9–10).
 
-use super::Problem;
+use super::{Metric, PointResult, Problem, METRICS};
 use crate::diagnose::{Effect, GearSide};
 use crate::dynamics::friction::FrictionModel;
 use crate::dynamics::{DynamicSolution, Formulation, OperatingPoint};
@@ -40,9 +40,11 @@ impl Simulation {
     }
 
     /// The JSON summary (keys of the README's naming rule; `files` are listed as given).
+    /// The mesh-order amplitudes of the metric table are added as flat keys
+    /// (`bearing_oloa_h1_N`, …).
     pub fn to_json(&self, files: &[PathBuf]) -> serde_json::Value {
         let (sol, me) = (&self.solution, &self.solution.metrics);
-        json!({
+        let mut v = json!({
             "design": self.design, "friction_model": self.friction.name(), "formulation": self.formulation.to_string(),
             "torque_Nm": sol.operating.torque_nm, "speed_rad_s": sol.operating.speed_rad_s,
             "speed_rpm": rad_s_to_rpm(sol.operating.speed_rad_s),
@@ -55,7 +57,13 @@ impl Simulation {
             "friction_power_W": me.friction_power_w, "mesh_efficiency": me.mesh_efficiency,
             "periodic_residual": sol.periodic_residual, "contact_lost": sol.contact_lost,
             "contact_loss_fraction": sol.contact_loss_fraction, "metrics": me, "files": files,
-        })
+        });
+        let mut point = PointResult::static_only(&self.design.name, sol.operating, true, f64::NAN);
+        point.set_dynamic(sol);
+        for row in METRICS.iter().filter(|r| matches!(r.metric, Metric::Harmonic(..))) {
+            v[row.key] = serde_json::Number::from_f64((row.value)(&point)).map_or(serde_json::Value::Null, serde_json::Value::Number);
+        }
+        v
     }
 
     /// The text summary (units on every number).
