@@ -92,56 +92,96 @@ fn missing(b: &mut Builder, id: &str, figure: &str, statement: &str, what: &str)
     b.push(id, figure, statement, "needs the design".into(), "n/a".into(), false, format!("design `{what}` missing from the study"));
 }
 
+/// The torque-sweep curves and design indices the dynamic claims read.
+struct DynSweep<'a> {
+    statics: &'a [StaticDesignResult],
+    sw: &'a Study,
+    t: &'a [f64],
+    nt: usize,
+    n: Vec<Vec<f64>>,
+    f: Vec<Vec<f64>>,
+    loa: Vec<Vec<f64>>,
+    oloa: Vec<Vec<f64>>,
+    inv: Option<usize>,
+    short: Option<usize>,
+    med: Option<usize>,
+    long: Option<usize>,
+}
+
+impl<'a> DynSweep<'a> {
+    /// Reads the p-p curves of the first speed of `sw`.
+    fn new(statics: &'a [StaticDesignResult], sw: &'a Study) -> Self {
+        let t = &sw.torques_nm;
+        DynSweep {
+            statics,
+            sw,
+            t,
+            nt: t.len(),
+            n: sw.values(0, |m| m.normal_load_total.pp),
+            f: sw.values(0, |m| m.friction_force_total.pp),
+            loa: sw.values(0, |m| m.bearing_pinion_loa.pp),
+            oloa: sw.values(0, |m| m.bearing_pinion_oloa.pp),
+            inv: sw.design_index("none"),
+            short: sw.design_index("short"),
+            med: sw.design_index("medium"),
+            long: sw.design_index("long"),
+        }
+    }
+
+    /// Number of designs in the sweep.
+    fn nd(&self) -> usize {
+        self.sw.designs.len()
+    }
+
+    /// Static optimum (lb-in) of the design `name` (NaN if absent).
+    fn stat_opt(&self, name: &str) -> f64 {
+        self.statics.iter().find(|s| s.name == name).map_or(f64::NAN, |s| lbin(s.optimal_torque_nm))
+    }
+
+    /// Dynamic optimum (lb-in, min p-p ΣN) of design `d` (NaN if absent).
+    fn dyn_opt(&self, d: Option<usize>) -> f64 {
+        d.map_or(f64::NAN, |d| optimum_lbin(self.t, &self.n[d]))
+    }
+}
+
 /// The dynamic claims (Figs. 11–16): the part that depends only on a torque sweep and
 /// the static optima (used for every sensitivity variant).
 pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> {
     let mut b = Builder { claims: vec![] };
-    let t = &sw.torques_nm;
-    let nt = t.len();
-    let n = sw.values(0, |m| m.normal_load_total.pp);
-    let f = sw.values(0, |m| m.friction_force_total.pp);
-    let loa = sw.values(0, |m| m.bearing_pinion_loa.pp);
-    let oloa = sw.values(0, |m| m.bearing_pinion_oloa.pp);
-    let stat_opt = |name: &str| statics.iter().find(|s| s.name == name).map_or(f64::NAN, |s| lbin(s.optimal_torque_nm));
-    let (inv, short, med, long) = (sw.design_index("none"), sw.design_index("short"), sw.design_index("medium"), sw.design_index("long"));
-    let dyn_opt = |d: Option<usize>| d.map_or(f64::NAN, |d| optimum_lbin(t, &n[d]));
+    let s = DynSweep::new(statics, sw);
+    fig11_claims(&mut b, &s);
+    fig12_claims(&mut b, &s);
+    fig14_claims(&mut b, &s);
+    fig15_claims(&mut b, &s);
+    fig16_claims(&mut b, &s);
+    b.claims
+}
 
-    // Fig. 11
-    let st = "minimum p-p ΣN of the medium relief at ~300 lb-in";
-    match med {
-        Some(d) => {
-            let o = dyn_opt(Some(d));
-            b.push(
-                "fig11-medium-300",
-                "Fig. 11",
-                st,
-                format!("dynamic optimum within ±{TORQUE_TOL_LBIN} lb-in of 300 lb-in"),
-                format!("{o:.0} lb-in (p-p ΣN {:.1} lb)", argmin(&n[d]).map_or(f64::NAN, |i| lb(n[d][i]))),
-                near(o, 300.0),
-                format!("static optimum {:.0} lb-in", stat_opt("medium")),
-            );
+/// Fig. 11: the dynamic optima of the medium and long reliefs and their shift from the static ones.
+fn fig11_claims(b: &mut Builder, s: &DynSweep<'_>) {
+    for (id, name, idx, target, st) in [
+        ("fig11-medium-300", "medium", s.med, 300.0, "minimum p-p ΣN of the medium relief at ~300 lb-in"),
+        ("fig11-long-400", "long", s.long, 400.0, "minimum p-p ΣN of the long relief at ~400 lb-in"),
+    ] {
+        match idx {
+            Some(d) => {
+                let o = s.dyn_opt(Some(d));
+                b.push(
+                    id,
+                    "Fig. 11",
+                    st,
+                    format!("dynamic optimum within ±{TORQUE_TOL_LBIN} lb-in of {target:.0} lb-in"),
+                    format!("{o:.0} lb-in (p-p ΣN {:.1} lb)", argmin(&s.n[d]).map_or(f64::NAN, |i| lb(s.n[d][i]))),
+                    near(o, target),
+                    format!("static optimum {:.0} lb-in", s.stat_opt(name)),
+                );
+            }
+            None => missing(b, id, "Fig. 11", st, name),
         }
-        None => missing(&mut b, "fig11-medium-300", "Fig. 11", st, "medium"),
-    }
-    let st = "minimum p-p ΣN of the long relief at ~400 lb-in";
-    match long {
-        Some(d) => {
-            let o = dyn_opt(Some(d));
-            b.push(
-                "fig11-long-400",
-                "Fig. 11",
-                st,
-                format!("dynamic optimum within ±{TORQUE_TOL_LBIN} lb-in of 400 lb-in"),
-                format!("{o:.0} lb-in (p-p ΣN {:.1} lb)", argmin(&n[d]).map_or(f64::NAN, |i| lb(n[d][i]))),
-                near(o, 400.0),
-                format!("static optimum {:.0} lb-in", stat_opt("long")),
-            );
-        }
-        None => missing(&mut b, "fig11-long-400", "Fig. 11", st, "long"),
     }
     let st = "the dynamic optimum (min p-p ΣN) lies below the static one (min p-p STE) for medium and long relief";
-    let (om, ol) = (dyn_opt(med), dyn_opt(long));
-    let (sm, sl) = (stat_opt("medium"), stat_opt("long"));
+    let (om, ol) = (s.dyn_opt(s.med), s.dyn_opt(s.long));
+    let (sm, sl) = (s.stat_opt("medium"), s.stat_opt("long"));
     b.push(
         "fig11-dynamic-optimum-shift",
         "Fig. 11",
@@ -151,15 +191,18 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> 
         om < sm && ol < sl,
         "paper: 300 vs 400 (medium) and 400 vs 550 lb-in (long)".into(),
     );
+}
 
-    // Fig. 12
+/// Fig. 12: p-p ΣF flat in load, and nearly the same for all designs.
+fn fig12_claims(b: &mut Builder, s: &DynSweep<'_>) {
+    let (t, nt, f) = (s.t, s.nt, &s.f);
     let st = "p-p ΣF nearly independent of load for all designs";
-    let spans: Vec<(String, f64, f64)> = (0..sw.designs.len())
+    let spans: Vec<(String, f64, f64)> = (0..s.nd())
         .map(|d| {
             let fin: Vec<f64> = f[d].iter().copied().filter(|v| v.is_finite()).collect();
             let lo = fin.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = fin.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            (sw.designs[d].name.clone(), lo, hi)
+            (s.sw.designs[d].name.clone(), lo, hi)
         })
         .collect();
     let worst = spans.iter().map(|(_, lo, hi)| hi / lo).fold(0.0f64, f64::max);
@@ -175,7 +218,7 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> 
     let st = "p-p ΣF almost the same for all designs at a given load (second reading of Fig. 12)";
     let spreads: Vec<f64> = (0..nt)
         .map(|j| {
-            let col: Vec<f64> = (0..sw.designs.len()).map(|d| f[d][j]).filter(|v| v.is_finite()).collect();
+            let col: Vec<f64> = (0..s.nd()).map(|d| f[d][j]).filter(|v| v.is_finite()).collect();
             let mean = col.iter().sum::<f64>() / col.len().max(1) as f64;
             let hi = col.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let lo = col.iter().copied().fold(f64::INFINITY, f64::min);
@@ -197,49 +240,54 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> 
         ms.is_finite() && ms <= 0.25,
         String::new(),
     );
+}
 
-    // Fig. 14
+/// Fig. 14: the involute has the smallest p-p OLOA bearing force, which grows with relief.
+fn fig14_claims(b: &mut Builder, s: &DynSweep<'_>) {
+    let (nt, oloa) = (s.nt, &s.oloa);
     let st = "p-p OLOA bearing force smallest for the perfect involute";
-    match inv {
-        Some(i) => {
-            let count = (0..nt).filter(|&j| (0..sw.designs.len()).filter(|&d| d != i).all(|d| oloa[i][j] <= oloa[d][j])).count();
-            let mean = |d: usize| oloa[d].iter().copied().filter(|v| v.is_finite()).sum::<f64>() / nt.max(1) as f64;
-            let frac = count as f64 / nt.max(1) as f64;
-            b.push(
-                "fig14-involute-smallest-oloa",
-                "Fig. 14",
-                st,
-                "involute has the smallest p-p F_pby at ≥ 80 % of the torques".into(),
-                format!("smallest at {count}/{nt} torques"),
-                frac >= 0.8,
-                format!(
-                    "torque-mean p-p F_pby: {}",
-                    (0..sw.designs.len()).map(|d| format!("{} {:.1} lb", sw.designs[d].name, lb(mean(d)))).collect::<Vec<_>>().join(", ")
-                ),
-            );
-            let st = "p-p OLOA bearing force grows with tip relief";
-            let order: Vec<Option<usize>> = vec![inv, short, med, long];
-            let means: Vec<f64> = order.iter().map(|d| d.map_or(f64::NAN, mean)).collect();
-            let grows = means.windows(2).all(|w| w[1] > w[0]);
-            b.push(
-                "fig14-oloa-grows-with-relief",
-                "Fig. 14",
-                st,
-                "torque-mean p-p F_pby increases none < short < medium < long".into(),
-                format!("none/short/medium/long: {} lb", means.iter().map(|v| format!("{:.1}", lb(*v))).collect::<Vec<_>>().join(" / ")),
-                grows,
-                String::new(),
-            );
-        }
-        None => missing(&mut b, "fig14-involute-smallest-oloa", "Fig. 14", st, "none"),
-    }
+    let Some(i) = s.inv else {
+        missing(b, "fig14-involute-smallest-oloa", "Fig. 14", st, "none");
+        return;
+    };
+    let count = (0..nt).filter(|&j| (0..s.nd()).filter(|&d| d != i).all(|d| oloa[i][j] <= oloa[d][j])).count();
+    let mean = |d: usize| oloa[d].iter().copied().filter(|v| v.is_finite()).sum::<f64>() / nt.max(1) as f64;
+    let frac = count as f64 / nt.max(1) as f64;
+    b.push(
+        "fig14-involute-smallest-oloa",
+        "Fig. 14",
+        st,
+        "involute has the smallest p-p F_pby at ≥ 80 % of the torques".into(),
+        format!("smallest at {count}/{nt} torques"),
+        frac >= 0.8,
+        format!(
+            "torque-mean p-p F_pby: {}",
+            (0..s.nd()).map(|d| format!("{} {:.1} lb", s.sw.designs[d].name, lb(mean(d)))).collect::<Vec<_>>().join(", ")
+        ),
+    );
+    let st = "p-p OLOA bearing force grows with tip relief";
+    let order: Vec<Option<usize>> = vec![s.inv, s.short, s.med, s.long];
+    let means: Vec<f64> = order.iter().map(|d| d.map_or(f64::NAN, mean)).collect();
+    let grows = means.windows(2).all(|w| w[1] > w[0]);
+    b.push(
+        "fig14-oloa-grows-with-relief",
+        "Fig. 14",
+        st,
+        "torque-mean p-p F_pby increases none < short < medium < long".into(),
+        format!("none/short/medium/long: {} lb", means.iter().map(|v| format!("{:.1}", lb(*v))).collect::<Vec<_>>().join(" / ")),
+        grows,
+        String::new(),
+    );
+}
 
-    // Fig. 15
-    let r15: Vec<Vec<f64>> = (0..sw.designs.len()).map(|d| ratio(&oloa[d], &loa[d])).collect();
-    let opts: Vec<f64> = (0..sw.designs.len()).map(|d| if Some(d) == inv { f64::NAN } else { optimum_lbin(t, &n[d]) }).collect();
+/// Fig. 15: the ratio p-p F_OLOA/F_LOA away from and near each design's dynamic optimum.
+fn fig15_claims(b: &mut Builder, s: &DynSweep<'_>) {
+    let (t, nt) = (s.t, s.nt);
+    let r15: Vec<Vec<f64>> = (0..s.nd()).map(|d| ratio(&s.oloa[d], &s.loa[d])).collect();
+    let opts: Vec<f64> = (0..s.nd()).map(|d| if Some(d) == s.inv { f64::NAN } else { optimum_lbin(t, &s.n[d]) }).collect();
     let mut away = Vec::new();
     let mut near_opt: Vec<(f64, usize, usize)> = Vec::new();
-    for d in 0..sw.designs.len() {
+    for d in 0..s.nd() {
         for j in 0..nt {
             let tj = lbin(t[j]);
             let dist = (tj - opts[d]).abs();
@@ -263,17 +311,17 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> 
     let best = near_opt.iter().filter(|x| x.0.is_finite()).max_by(|a, b| a.0.total_cmp(&b.0)).copied();
     let all_max = r15.iter().flatten().copied().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
     let (v, txt) = match best {
-        Some((v, d, j)) => (v, format!("max {v:.2} ({} at {:.0} lb-in); max anywhere {all_max:.2}", sw.designs[d].name, lbin(t[j]))),
+        Some((v, d, j)) => (v, format!("max {v:.2} ({} at {:.0} lb-in); max anywhere {all_max:.2}", s.sw.designs[d].name, lbin(t[j]))),
         None => (f64::NAN, "no point near an optimum".into()),
     };
     // qualitative part: the ratio of each relief design peaks near its dynamic optimum
     let mut grows = Vec::new();
-    for d in [med, long].into_iter().flatten() {
+    for d in [s.med, s.long].into_iter().flatten() {
         let k = argmax(&r15[d]);
         let at = k.map_or(f64::NAN, |k| lbin(t[k]));
         let far: Vec<f64> = (0..nt).filter(|&j| (lbin(t[j]) - opts[d]).abs() > 2.0 * TORQUE_TOL_LBIN).map(|j| r15[d][j]).collect();
         let peak = k.map_or(f64::NAN, |k| r15[d][k]);
-        grows.push((sw.designs[d].name.clone(), at, opts[d], peak / median(&far)));
+        grows.push((s.sw.designs[d].name.clone(), at, opts[d], peak / median(&far)));
     }
     b.push(
         "fig15-ratio-grows-near-optimum",
@@ -293,9 +341,12 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> 
         about(v, 6.0),
         String::new(),
     );
+}
 
-    // Fig. 16
-    let r16a: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&loa[d], &n[d])).filter(|v| v.is_finite()).collect();
+/// Fig. 16: the range of p-p F_LOA/ΣN and the peak of p-p F_OLOA/ΣF for the long relief.
+fn fig16_claims(b: &mut Builder, s: &DynSweep<'_>) {
+    let (t, nt) = (s.t, s.nt);
+    let r16a: Vec<f64> = (0..s.nd()).flat_map(|d| ratio(&s.loa[d], &s.n[d])).filter(|v| v.is_finite()).collect();
     let lo = r16a.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = r16a.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     b.push(
@@ -308,39 +359,46 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> 
         String::new(),
     );
     let st = "p-p F_OLOA/ΣF peaks for the long relief near its optimal load";
-    match long {
-        Some(d) => {
-            let r = ratio(&oloa[d], &f[d]);
-            let k = argmax(&r);
-            let at = k.map_or(f64::NAN, |k| lbin(t[k]));
-            let peak = k.map_or(f64::NAN, |k| r[k]);
-            let med_r = median(&r);
-            let (sl, dl) = (stat_opt("long"), dyn_opt(long));
-            let interior = k.is_some_and(|k| k > 0 && k + 1 < nt);
-            let holds = interior && (near(at, sl) || near(at, dl)) && peak >= 1.25 * med_r;
-            b.push(
-                "fig16-oloa-ratio-peaks-long",
-                "Fig. 16b",
-                st,
-                format!("interior maximum ≥ 1.25 × median, within ±{TORQUE_TOL_LBIN} lb-in of the static or dynamic optimum"),
-                format!("max {peak:.2} at {at:.0} lb-in (median {med_r:.2}); optima static {sl:.0}, dynamic {dl:.0} lb-in"),
-                holds,
-                String::new(),
-            );
-        }
-        None => missing(&mut b, "fig16-oloa-ratio-peaks-long", "Fig. 16b", st, "long"),
-    }
-    b.claims
+    let Some(d) = s.long else {
+        missing(b, "fig16-oloa-ratio-peaks-long", "Fig. 16b", st, "long");
+        return;
+    };
+    let r = ratio(&s.oloa[d], &s.f[d]);
+    let k = argmax(&r);
+    let at = k.map_or(f64::NAN, |k| lbin(t[k]));
+    let peak = k.map_or(f64::NAN, |k| r[k]);
+    let med_r = median(&r);
+    let (sl, dl) = (s.stat_opt("long"), s.dyn_opt(s.long));
+    let interior = k.is_some_and(|k| k > 0 && k + 1 < nt);
+    let holds = interior && (near(at, sl) || near(at, dl)) && peak >= 1.25 * med_r;
+    b.push(
+        "fig16-oloa-ratio-peaks-long",
+        "Fig. 16b",
+        st,
+        format!("interior maximum ≥ 1.25 × median, within ±{TORQUE_TOL_LBIN} lb-in of the static or dynamic optimum"),
+        format!("max {peak:.2} at {at:.0} lb-in (median {med_r:.2}); optima static {sl:.0}, dynamic {dl:.0} lb-in"),
+        holds,
+        String::new(),
+    );
+}
+
+fn uin(m: f64) -> f64 {
+    m / M_PER_UIN
 }
 
 /// All claims: the static ones (Fig. 6), the operating point (Fig. 9), the friction-model
 /// comparison (Fig. 3) and [`dynamic_claims`], in figure order.
 pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
     let mut b = Builder { claims: vec![] };
-    let by = |name: &str| e.statics.iter().find(|s| s.name == name);
-    let uin = |m: f64| m / M_PER_UIN;
+    fig03_claim(&mut b, e);
+    fig06_claims(&mut b, e.statics);
+    fig09_claims(&mut b, e);
+    b.claims.extend(dynamic_claims(e.statics, e.sweep));
+    b.claims
+}
 
-    // Fig. 3
+/// Fig. 3: the friction model hardly changes p-p ΣN.
+fn fig03_claim(b: &mut Builder, e: &Evidence<'_>) {
     let v: Vec<f64> = e.friction_model_normal_pp.iter().map(|x| x.1).collect();
     let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
     let spread = v.iter().map(|x| (x - mean).abs() / mean).fold(0.0f64, f64::max);
@@ -353,8 +411,11 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
         spread.is_finite() && spread <= 0.05,
         format!("largest deviation {:.1} %", 100.0 * spread),
     );
+}
 
-    // Fig. 6
+/// Fig. 6: p-p STE of the involute grows with load, and each relief is optimal at its design load.
+fn fig06_claims(b: &mut Builder, statics: &[StaticDesignResult]) {
+    let by = |name: &str| statics.iter().find(|s| s.name == name);
     let st = "p-p STE of the perfect involute grows with load";
     match by("none") {
         Some(s) => {
@@ -376,7 +437,7 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
                 String::new(),
             );
         }
-        None => missing(&mut b, "fig06-involute-grows", "Fig. 6", st, "none"),
+        None => missing(b, "fig06-involute-grows", "Fig. 6", st, "none"),
     }
     for (id, name, target, statement, note) in [
         (
@@ -404,27 +465,7 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
         match by(name) {
             Some(s) => {
                 let o = lbin(s.optimal_torque_nm);
-                let mut note = note.to_string();
-                if target == 0.0 {
-                    let zero: Vec<String> = e
-                        .statics
-                        .iter()
-                        .filter_map(|d| {
-                            d.torques_nm.iter().position(|&t| t == 0.0).map(|i| format!("{} {:.1}", d.name, uin(d.ste_pp_m[i])))
-                        })
-                        .collect();
-                    let light = s.torques_nm.iter().position(|&t| t > 0.0).map_or(String::new(), |i| {
-                        format!(
-                            "; at {:.0} lb-in its p-p STE is {:.1} µin vs the involute's {:.1}",
-                            lbin(s.torques_nm[i]),
-                            uin(s.ste_pp_m[i]),
-                            by("none").map_or(f64::NAN, |n| uin(n.ste_pp_m.get(i).copied().unwrap_or(f64::NAN)))
-                        )
-                    });
-                    if !zero.is_empty() {
-                        note = format!("{note}. Weak test: at 0 lb-in the static model gives p-p STE (µin) {} — with no load the STE is the unloaded relief geometry of the pair in contact, zero only where the relief stays within double contact{light}", zero.join(", "));
-                    }
-                }
+                let note = if target == 0.0 { zero_load_note(note, s, statics) } else { note.to_string() };
                 b.push(
                     id,
                     "Fig. 6",
@@ -435,11 +476,36 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
                     note,
                 );
             }
-            None => missing(&mut b, id, "Fig. 6", statement, name),
+            None => missing(b, id, "Fig. 6", statement, name),
         }
     }
+}
 
-    // Fig. 9
+/// The note of the light-load claim (Fig. 6, short relief at 0 lb-in): what the static model
+/// gives at zero and at the lightest non-zero load.
+fn zero_load_note(note: &str, s: &StaticDesignResult, statics: &[StaticDesignResult]) -> String {
+    let zero: Vec<String> = statics
+        .iter()
+        .filter_map(|d| d.torques_nm.iter().position(|&t| t == 0.0).map(|i| format!("{} {:.1}", d.name, uin(d.ste_pp_m[i]))))
+        .collect();
+    let involute = statics.iter().find(|s| s.name == "none");
+    let light = s.torques_nm.iter().position(|&t| t > 0.0).map_or(String::new(), |i| {
+        format!(
+            "; at {:.0} lb-in its p-p STE is {:.1} µin vs the involute's {:.1}",
+            lbin(s.torques_nm[i]),
+            uin(s.ste_pp_m[i]),
+            involute.map_or(f64::NAN, |n| uin(n.ste_pp_m.get(i).copied().unwrap_or(f64::NAN)))
+        )
+    });
+    if zero.is_empty() {
+        note.to_string()
+    } else {
+        format!("{note}. Weak test: at 0 lb-in the static model gives p-p STE (µin) {} — with no load the STE is the unloaded relief geometry of the pair in contact, zero only where the relief stays within double contact{light}", zero.join(", "))
+    }
+}
+
+/// Fig. 9: the mesh period at the paper's speed, and the reliefs' lower p-p ΣN at 400 lb-in.
+fn fig09_claims(b: &mut Builder, e: &Evidence<'_>) {
     let tc = e.mesh_period_s * 1e3;
     b.push(
         "fig09-mesh-period",
@@ -468,9 +534,6 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
                 String::new(),
             );
         }
-        _ => missing(&mut b, "fig09-relief-reduces-normal-load", "Fig. 9", st, "400 lb-in or a design"),
+        _ => missing(b, "fig09-relief-reduces-normal-load", "Fig. 9", st, "400 lb-in or a design"),
     }
-
-    b.claims.extend(dynamic_claims(e.statics, e.sweep));
-    b.claims
 }
