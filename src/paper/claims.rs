@@ -92,27 +92,38 @@ fn missing(b: &mut Builder, id: &str, figure: &str, statement: &str, what: &str)
     b.push(id, figure, statement, "needs the design".into(), "n/a".into(), false, format!("design `{what}` missing from the study"));
 }
 
-/// The torque-sweep curves and design indices the dynamic claims read.
-struct DynSweep<'a> {
+/// The p-p curves (one per design, over the torques of the first speed) and the design
+/// indices of a dynamic torque sweep, read by the dynamic claims and the report page.
+pub(super) struct SweepCurves<'a> {
     statics: &'a [StaticDesignResult],
-    sw: &'a Study,
-    t: &'a [f64],
+    /// The sweep.
+    pub sw: &'a Study,
+    /// Its torques (N·m).
+    pub t: &'a [f64],
     nt: usize,
-    n: Vec<Vec<f64>>,
-    f: Vec<Vec<f64>>,
-    loa: Vec<Vec<f64>>,
-    oloa: Vec<Vec<f64>>,
-    inv: Option<usize>,
+    /// p-p ΣN (N).
+    pub n: Vec<Vec<f64>>,
+    /// p-p ΣF (N).
+    pub f: Vec<Vec<f64>>,
+    /// p-p pinion bearing force along the line of action (N).
+    pub loa: Vec<Vec<f64>>,
+    /// p-p pinion bearing force off the line of action (N).
+    pub oloa: Vec<Vec<f64>>,
+    /// p-p DTE (m).
+    pub dte: Vec<Vec<f64>>,
+    /// Index of the perfect involute (`none`).
+    pub inv: Option<usize>,
     short: Option<usize>,
     med: Option<usize>,
-    long: Option<usize>,
+    /// Index of the long relief.
+    pub long: Option<usize>,
 }
 
-impl<'a> DynSweep<'a> {
+impl<'a> SweepCurves<'a> {
     /// Reads the p-p curves of the first speed of `sw`.
-    fn new(statics: &'a [StaticDesignResult], sw: &'a Study) -> Self {
+    pub fn new(statics: &'a [StaticDesignResult], sw: &'a Study) -> Self {
         let t = &sw.torques_nm;
-        DynSweep {
+        SweepCurves {
             statics,
             sw,
             t,
@@ -121,6 +132,7 @@ impl<'a> DynSweep<'a> {
             f: sw.values(0, |m| m.friction_force_total.pp),
             loa: sw.values(0, |m| m.bearing_pinion_loa.pp),
             oloa: sw.values(0, |m| m.bearing_pinion_oloa.pp),
+            dte: sw.values(0, |m| m.dte.pp),
             inv: sw.design_index("none"),
             short: sw.design_index("short"),
             med: sw.design_index("medium"),
@@ -129,7 +141,7 @@ impl<'a> DynSweep<'a> {
     }
 
     /// Number of designs in the sweep.
-    fn nd(&self) -> usize {
+    pub fn nd(&self) -> usize {
         self.sw.designs.len()
     }
 
@@ -148,7 +160,7 @@ impl<'a> DynSweep<'a> {
 /// the static optima (used for every sensitivity variant).
 pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> {
     let mut b = Builder { claims: vec![] };
-    let s = DynSweep::new(statics, sw);
+    let s = SweepCurves::new(statics, sw);
     fig11_claims(&mut b, &s);
     fig12_claims(&mut b, &s);
     fig14_claims(&mut b, &s);
@@ -158,7 +170,7 @@ pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> 
 }
 
 /// Fig. 11: the dynamic optima of the medium and long reliefs and their shift from the static ones.
-fn fig11_claims(b: &mut Builder, s: &DynSweep<'_>) {
+fn fig11_claims(b: &mut Builder, s: &SweepCurves<'_>) {
     for (id, name, idx, target, st) in [
         ("fig11-medium-300", "medium", s.med, 300.0, "minimum p-p ΣN of the medium relief at ~300 lb-in"),
         ("fig11-long-400", "long", s.long, 400.0, "minimum p-p ΣN of the long relief at ~400 lb-in"),
@@ -194,7 +206,7 @@ fn fig11_claims(b: &mut Builder, s: &DynSweep<'_>) {
 }
 
 /// Fig. 12: p-p ΣF flat in load, and nearly the same for all designs.
-fn fig12_claims(b: &mut Builder, s: &DynSweep<'_>) {
+fn fig12_claims(b: &mut Builder, s: &SweepCurves<'_>) {
     let (t, nt, f) = (s.t, s.nt, &s.f);
     let st = "p-p ΣF nearly independent of load for all designs";
     let spans: Vec<(String, f64, f64)> = (0..s.nd())
@@ -243,7 +255,7 @@ fn fig12_claims(b: &mut Builder, s: &DynSweep<'_>) {
 }
 
 /// Fig. 14: the involute has the smallest p-p OLOA bearing force, which grows with relief.
-fn fig14_claims(b: &mut Builder, s: &DynSweep<'_>) {
+fn fig14_claims(b: &mut Builder, s: &SweepCurves<'_>) {
     let (nt, oloa) = (s.nt, &s.oloa);
     let st = "p-p OLOA bearing force smallest for the perfect involute";
     let Some(i) = s.inv else {
@@ -281,7 +293,7 @@ fn fig14_claims(b: &mut Builder, s: &DynSweep<'_>) {
 }
 
 /// Fig. 15: the ratio p-p F_OLOA/F_LOA away from and near each design's dynamic optimum.
-fn fig15_claims(b: &mut Builder, s: &DynSweep<'_>) {
+fn fig15_claims(b: &mut Builder, s: &SweepCurves<'_>) {
     let (t, nt) = (s.t, s.nt);
     let r15: Vec<Vec<f64>> = (0..s.nd()).map(|d| ratio(&s.oloa[d], &s.loa[d])).collect();
     let opts: Vec<f64> = (0..s.nd()).map(|d| if Some(d) == s.inv { f64::NAN } else { optimum_lbin(t, &s.n[d]) }).collect();
@@ -344,7 +356,7 @@ fn fig15_claims(b: &mut Builder, s: &DynSweep<'_>) {
 }
 
 /// Fig. 16: the range of p-p F_LOA/ΣN and the peak of p-p F_OLOA/ΣF for the long relief.
-fn fig16_claims(b: &mut Builder, s: &DynSweep<'_>) {
+fn fig16_claims(b: &mut Builder, s: &SweepCurves<'_>) {
     let (t, nt) = (s.t, s.nt);
     let r16a: Vec<f64> = (0..s.nd()).flat_map(|d| ratio(&s.loa[d], &s.n[d])).filter(|v| v.is_finite()).collect();
     let lo = r16a.iter().copied().fold(f64::INFINITY, f64::min);

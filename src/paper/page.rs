@@ -1,7 +1,7 @@
 //! The report page: claims with the reasons found, one sentence per figure written from
 //! the numbers, the investigation and the sensitivity table.
 
-use super::claims::{self, Claim, Evidence, TORQUE_TOL_LBIN};
+use super::claims::{self, Claim, Evidence, SweepCurves, TORQUE_TOL_LBIN};
 use super::paperfigs::{mean_abs, model_label, rolling_mu};
 use super::studies::{self, argmax, argmin, median, ratio};
 use super::{label, PaperSummary, Results};
@@ -126,58 +126,64 @@ pub(crate) fn claims_with_reasons(res: &Results) -> Vec<Claim> {
     };
     let mut cl = claims::evaluate(&e);
     let inv = investigation(res);
-    let sw = &res.sweep;
-    let t = &sw.torques_nm;
-    let w = |tq: f64| tq / pair.pinion.base_radius_m;
-    let fo = mode(res, "OLOA-pinion");
-    let fm = mesh_hz(res);
-    let n = sw.values(0, |m| m.normal_load_total.pp);
-    let loa = sw.values(0, |m| m.bearing_pinion_loa.pp);
-    let oloa = sw.values(0, |m| m.bearing_pinion_oloa.pp);
-    let f = sw.values(0, |m| m.friction_force_total.pp);
-    let r16a: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&loa[d], &n[d])).collect();
-    let r16b: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&oloa[d], &f[d])).collect();
-    let bearing = format!(
-        "The OLOA bearing mode is at {:.0} Hz = {:.1} × f_mesh (rigid-disk mass {:.3} kg on {:.2e} N/m): the bearings carry the mesh forces almost quasi-statically (p-p F_pbx/ΣN median {:.2}, not 0.05–0.2), and the Coulomb jump 2μN at the pitch point rings the lightly damped bearing mode (ζ_b = {}), so p-p F_pby/ΣF is {:.2} (median) for every design: the OLOA response is set by the jump at P, common to all designs, rather than by the phase of F_0 and F_1 in double contact.",
-        fo,
-        fo / fm,
-        pair.pinion.mass_kg,
-        res.model.config.rig.k_pinion_oloa,
-        median(&r16a),
-        res.model.config.rig.bearing_damping_ratio,
-        median(&r16b)
-    );
+    let bearing = bearing_reason(res);
     for c in cl.iter_mut() {
-        let mut reason = String::new();
-        if !c.holds {
-            reason = match c.id.as_str() {
-                "fig11-medium-300" => format!("With the stated rig, {}. Optimum-vs-speed map (fig11-optimum-vs-speed): the medium optimum is within 300 ± {TORQUE_TOL_LBIN} lb-in at {}.", resonance_text(res), inv.medium_300),
-                "fig11-long-400" => format!("With the stated rig, {}. Optimum-vs-speed map: the long optimum is within 400 ± {TORQUE_TOL_LBIN} lb-in at {}.", resonance_text(res), inv.long_400),
-                "fig11-dynamic-optimum-shift" => format!("The size and sign of the shift depend on where the mesh harmonics sit relative to the mesh mode: {}. Both paper optima (medium 300, long 400 lb-in) are met together at {}.", resonance_text(res), inv.both),
-                "fig12-friction-flat" => {
-                    let (t0, t1) = (t[0], t[t.len() - 1]);
-                    format!(
-                        "With μ independent of load, the friction force jumps by 2μN at the pitch point in single contact, so p-p ΣF ≥ 2μW = {:.1} lb at {:.0} lb-in and {:.1} lb at {:.0} lb-in: it must grow ∝ T_p. The OCR of the paper's Fig. 12 shows a 0–60 lb axis, consistent with this growth; the reading that the designs nearly coincide is claim fig12-friction-design-independent.",
-                        lb(2.0 * res.mu * w(t0)),
-                        lbin(t0),
-                        lb(2.0 * res.mu * w(t1)),
-                        lbin(t1)
-                    )
-                }
-                "fig12-friction-design-independent" => "At light load the reliefs carry less load in double contact, so the dynamic ΣN fluctuation (which F = μN inherits) differs between designs; the Coulomb jump 2μW is common to all.".into(),
-                "fig14-involute-smallest-oloa" => bearing.clone(),
-                "fig14-oloa-grows-with-relief" | "fig16-oloa-ratio-peaks-long" => "The OLOA response is dominated by the ringing of the bearing mode after the Coulomb jump at P, common to all designs (see fig14-involute-smallest-oloa).".into(),
-                "fig15-ratio-away" | "fig15-ratio-peak" | "fig15-ratio-grows-near-optimum" => format!("p-p F_pby ∝ μ while p-p F_pbx is set by the mesh stiffness excitation, so the ratio scales with μ (= {}) and with how the bearings transmit each force; with the rigid-disk masses the bearing modes ({:.0} Hz) sit far above f_mesh (see fig14-involute-smallest-oloa).", res.mu, fo),
-                "fig16-loa-ratio" => format!("The LOA bearing modes ({:.0} and {:.0} Hz) are far above f_mesh = {:.0} Hz, so the bearings transmit ΣN quasi-statically (ratio ≈ 1 or above with the mesh-mode amplification); a ratio of 0.05–0.2 needs bearing modes near or below the mesh frequency, i.e. much heavier bearing-supported masses than the rigid disks.", mode(res, "LOA-2"), mode(res, "LOA-3"), fm),
-                "fig03-normal-load-insensitive" => "Model II's spike at P and Model III's load-dependent μ change the torsional friction moment enough to shift the normal load.".into(),
-                _ => String::new(),
-            };
-        }
+        let reason = if c.holds { String::new() } else { reason(res, &inv, &bearing, &c.id) };
         let sens = if c.figure.starts_with("Fig. 1") && c.id.starts_with("fig1") { sensitivity_text(res, &c.id) } else { String::new() };
         let parts: Vec<&str> = [c.note.as_str(), reason.as_str(), sens.as_str()].into_iter().filter(|s| !s.is_empty()).collect();
         c.note = parts.join(" ");
     }
     cl
+}
+
+/// Why the OLOA claims (Fig. 14) do not hold: the bearing mode rung by the Coulomb jump at P.
+fn bearing_reason(res: &Results) -> String {
+    let pair = res.model.pair();
+    let c = SweepCurves::new(&res.statics, &res.sweep);
+    let fo = mode(res, "OLOA-pinion");
+    let r16a: Vec<f64> = (0..c.nd()).flat_map(|d| ratio(&c.loa[d], &c.n[d])).collect();
+    let r16b: Vec<f64> = (0..c.nd()).flat_map(|d| ratio(&c.oloa[d], &c.f[d])).collect();
+    format!(
+        "The OLOA bearing mode is at {:.0} Hz = {:.1} × f_mesh (rigid-disk mass {:.3} kg on {:.2e} N/m): the bearings carry the mesh forces almost quasi-statically (p-p F_pbx/ΣN median {:.2}, not 0.05–0.2), and the Coulomb jump 2μN at the pitch point rings the lightly damped bearing mode (ζ_b = {}), so p-p F_pby/ΣF is {:.2} (median) for every design: the OLOA response is set by the jump at P, common to all designs, rather than by the phase of F_0 and F_1 in double contact.",
+        fo,
+        fo / mesh_hz(res),
+        pair.pinion.mass_kg,
+        res.model.config.rig.k_pinion_oloa,
+        median(&r16a),
+        res.model.config.rig.bearing_damping_ratio,
+        median(&r16b)
+    )
+}
+
+/// The reason found for the claim `id` that does not hold (empty if none is known).
+fn reason(res: &Results, inv: &Investigation, bearing: &str, id: &str) -> String {
+    let pair = res.model.pair();
+    let t = &res.sweep.torques_nm;
+    let w = |tq: f64| tq / pair.pinion.base_radius_m;
+    let fo = mode(res, "OLOA-pinion");
+    let fm = mesh_hz(res);
+    match id {
+        "fig11-medium-300" => format!("With the stated rig, {}. Optimum-vs-speed map (fig11-optimum-vs-speed): the medium optimum is within 300 ± {TORQUE_TOL_LBIN} lb-in at {}.", resonance_text(res), inv.medium_300),
+        "fig11-long-400" => format!("With the stated rig, {}. Optimum-vs-speed map: the long optimum is within 400 ± {TORQUE_TOL_LBIN} lb-in at {}.", resonance_text(res), inv.long_400),
+        "fig11-dynamic-optimum-shift" => format!("The size and sign of the shift depend on where the mesh harmonics sit relative to the mesh mode: {}. Both paper optima (medium 300, long 400 lb-in) are met together at {}.", resonance_text(res), inv.both),
+        "fig12-friction-flat" => {
+            let (t0, t1) = (t[0], t[t.len() - 1]);
+            format!(
+                "With μ independent of load, the friction force jumps by 2μN at the pitch point in single contact, so p-p ΣF ≥ 2μW = {:.1} lb at {:.0} lb-in and {:.1} lb at {:.0} lb-in: it must grow ∝ T_p. The OCR of the paper's Fig. 12 shows a 0–60 lb axis, consistent with this growth; the reading that the designs nearly coincide is claim fig12-friction-design-independent.",
+                lb(2.0 * res.mu * w(t0)),
+                lbin(t0),
+                lb(2.0 * res.mu * w(t1)),
+                lbin(t1)
+            )
+        }
+        "fig12-friction-design-independent" => "At light load the reliefs carry less load in double contact, so the dynamic ΣN fluctuation (which F = μN inherits) differs between designs; the Coulomb jump 2μW is common to all.".into(),
+        "fig14-involute-smallest-oloa" => bearing.to_string(),
+        "fig14-oloa-grows-with-relief" | "fig16-oloa-ratio-peaks-long" => "The OLOA response is dominated by the ringing of the bearing mode after the Coulomb jump at P, common to all designs (see fig14-involute-smallest-oloa).".into(),
+        "fig15-ratio-away" | "fig15-ratio-peak" | "fig15-ratio-grows-near-optimum" => format!("p-p F_pby ∝ μ while p-p F_pbx is set by the mesh stiffness excitation, so the ratio scales with μ (= {}) and with how the bearings transmit each force; with the rigid-disk masses the bearing modes ({:.0} Hz) sit far above f_mesh (see fig14-involute-smallest-oloa).", res.mu, fo),
+        "fig16-loa-ratio" => format!("The LOA bearing modes ({:.0} and {:.0} Hz) are far above f_mesh = {:.0} Hz, so the bearings transmit ΣN quasi-statically (ratio ≈ 1 or above with the mesh-mode amplification); a ratio of 0.05–0.2 needs bearing modes near or below the mesh frequency, i.e. much heavier bearing-supported masses than the rigid disks.", mode(res, "LOA-2"), mode(res, "LOA-3"), fm),
+        "fig03-normal-load-insensitive" => "Model II's spike at P and Model III's load-dependent μ change the torsional friction moment enough to shift the normal load.".into(),
+        _ => String::new(),
+    }
 }
 
 /// Stated assumptions and limitations.
@@ -206,12 +212,21 @@ fn at(t: &[f64], lbin_value: f64) -> Option<usize> {
 
 /// Builds the page.
 pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
+    let pg = Page::new(format!("He, Gunda & Singh (2007) reproduced with gearopt: {}", res.model.pair().name)).paragraph(intro(res, sum));
+    let pg = claims_section(pg, sum).heading(2, "Figures");
+    let pg = static_figures(friction_figures(pg, res), res);
+    let c = SweepCurves::new(&res.statics, &res.sweep);
+    let pg = bearing_figures(load_figures(pg, res, &c), &c);
+    let pg = sensitivity_section(investigation_section(pg, res), res);
+    notes_section(pg, sum)
+}
+
+/// The opening paragraph: the pair, the operating point, the designs and how many claims hold.
+fn intro(res: &Results, sum: &PaperSummary) -> String {
     let pair = res.model.pair();
-    let sw = &res.sweep;
-    let t = &sw.torques_nm;
-    let names: Vec<String> = sw.designs.iter().map(|d| label(&d.name)).collect();
+    let t = &res.sweep.torques_nm;
     let held = sum.claims.iter().filter(|c| c.holds).count();
-    let mut pg = Page::new(format!("He, Gunda & Singh (2007) reproduced with gearopt: {}", pair.name)).paragraph(format!(
+    format!(
         "All studies of the seed run on the NASA pair ({}/{} teeth, contact ratio {:.3}) at {:.0} rpm with {} friction (μ_avg = {}), four classical relief designs, torques {:.0}–{:.0} lb-in. {held} of {} findings hold; the others are explained below with the investigation that locates the reason.",
         pair.pinion.teeth,
         pair.gear.teeth,
@@ -222,9 +237,11 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
         lbin(t[0]),
         lbin(t[t.len() - 1]),
         sum.claims.len()
-    ));
+    )
+}
 
-    // Claims table.
+/// The claims table and the tolerances it applies.
+fn claims_section(pg: Page, sum: &PaperSummary) -> Page {
     let rows: Vec<Vec<String>> = sum
         .claims
         .iter()
@@ -239,8 +256,7 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             ]
         })
         .collect();
-    pg = pg
-        .heading(2, "Claims")
+    pg.heading(2, "Claims")
         .table(
             vec!["id".into(), "figure".into(), "paper".into(), "gearopt".into(), "result".into(), "criterion — evidence / reason".into()],
             rows,
@@ -249,17 +265,19 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             "Tolerances: torque locations ±{TORQUE_TOL_LBIN} lb-in, stated ranges widened by ×{} on each bound, \"about x\" within ×{}.",
             claims::RANGE_FACTOR,
             claims::ABOUT_FACTOR
-        ));
+        ))
+}
 
-    // Figures.
-    pg = pg.heading(2, "Figures");
+/// Figs. 2–4: the friction models over one pass, their loads at 500 lb-in, and the Rebbechi prediction.
+fn friction_figures(pg: Page, res: &Results) -> Page {
+    let pair = res.model.pair();
     let fr = &res.friction_runs;
     let mus: Vec<f64> = fr.iter().map(|(_, s)| mean_abs(&rolling_mu(s).1)).collect();
     let bk_peak = fr
         .iter()
         .find(|(n, _)| n == "benedict-kelley")
         .map_or(f64::NAN, |(_, s)| rolling_mu(s).1.iter().fold(0.0f64, |a, v| a.max(v.abs())));
-    pg = pg.figure(
+    let pg = pg.figure(
         "fig02-friction-models",
         &format!(
             "Fig. 2: over one pass of a pair, μ reverses at the pitch point (t/t_c = {:.3}); mean |μ| of Models I–IV is {} and Model II peaks at {:.3} next to P (capped), while Models III and IV pass through zero smoothly.",
@@ -270,7 +288,7 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
     );
     let npp: Vec<f64> = fr.iter().map(|(_, s)| lb(s.metrics.normal_load_total.pp)).collect();
     let fpp: Vec<f64> = fr.iter().map(|(_, s)| lb(s.metrics.friction_force_total.pp)).collect();
-    pg = pg.figure("fig03-friction-models-loads", &format!("Fig. 3: at 500 lb-in the p-p ΣN of Models I–IV is {} lb while p-p ΣF is {} lb: the friction model changes the friction force, hardly the normal load.", join(&npp, 1), join(&fpp, 1)));
+    let pg = pg.figure("fig03-friction-models-loads", &format!("Fig. 3: at 500 lb-in the p-p ΣN of Models I–IV is {} lb while p-p ΣF is {} lb: the friction model changes the friction force, hardly the normal load.", join(&npp, 1), join(&fpp, 1)));
     let rb: Vec<String> = res
         .rebbechi
         .iter()
@@ -280,13 +298,17 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             format!("{v:.0} rpm: peak N {:.0} lb, peak |F| {:.2} lb", lb(nmax), lb(fmax))
         })
         .collect();
-    pg = pg.figure(
+    pg.figure(
         "fig04-rebbechi-prediction",
         &format!(
             "Fig. 4 (prediction only, the measured points of Rebbechi et al. are not available): Model III at 700 lb-in gives {}.",
             rb.join("; ")
         ),
-    );
+    )
+}
+
+/// Figs. 5–8: the Harris maps, p-p STE vs torque, and the single-pair and combined stiffness.
+fn static_figures(mut pg: Page, res: &Results) -> Page {
     for s in &res.statics {
         let v = |x: f64| at(&s.torques_nm, x).map_or(f64::NAN, |i| uin(s.ste_pp_m[i]));
         pg = pg.figure(&format!("fig05-harris-map-{}", s.name), &format!("Fig. 5 ({}): p-p STE {:.0} / {:.0} / {:.0} µin at 100 / 550 / 900 lb-in (curves: STE(t) at 100, 300, 550, 700, 900 lb-in).", label(&s.name), v(100.0), v(550.0), v(900.0)));
@@ -309,42 +331,52 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             format!("{} {:.0}→{:.0}", label(&d.name), pp(100.0), pp(900.0))
         })
         .collect();
-    pg = pg.figure("fig08-mesh-stiffness", &format!("Fig. 8: p-p of the combined stiffness at 100 → 900 lb-in: {} N/µm.", k8.join(", ")));
-    let j = at(t, 400.0).unwrap_or(0);
-    let col = |v: &Vec<Vec<f64>>, conv: &dyn Fn(f64) -> f64| (0..sw.designs.len()).map(|d| conv(v[d][j])).collect::<Vec<f64>>();
-    let n = sw.values(0, |m| m.normal_load_total.pp);
-    let f = sw.values(0, |m| m.friction_force_total.pp);
-    let loa = sw.values(0, |m| m.bearing_pinion_loa.pp);
-    let oloa = sw.values(0, |m| m.bearing_pinion_oloa.pp);
-    let dte = sw.values(0, |m| m.dte.pp);
-    pg = pg.figure(
+    pg.figure("fig08-mesh-stiffness", &format!("Fig. 8: p-p of the combined stiffness at 100 → 900 lb-in: {} N/µm.", k8.join(", ")))
+}
+
+/// The report labels of the sweep's designs.
+fn labels(c: &SweepCurves<'_>) -> Vec<String> {
+    c.sw.designs.iter().map(|d| label(&d.name)).collect()
+}
+
+/// The values of the curves `v` at the sweep torque nearest 400 lb-in, one per design, converted by `conv`.
+fn at_400(c: &SweepCurves<'_>, v: &[Vec<f64>], conv: fn(f64) -> f64) -> Vec<f64> {
+    let j = at(c.t, 400.0).unwrap_or(0);
+    (0..c.nd()).map(|d| conv(v[d][j])).collect()
+}
+
+/// Figs. 9–12: tooth loads and DTE at 400 lb-in, the dynamic optima of p-p ΣN, and p-p ΣF vs load.
+fn load_figures(pg: Page, res: &Results, c: &SweepCurves<'_>) -> Page {
+    let pair = res.model.pair();
+    let t = c.t;
+    let names = labels(c);
+    let pg = pg.figure(
         "fig09-tooth-loads",
         &format!(
             "Fig. 9: at 400 lb-in, {:.0} rpm (t_c = {:.3} ms) p-p ΣN is {} lb and p-p ΣF {} lb for {}.",
             res.speed_rpm,
             1e3 * pair.mesh_period_s(rpm_to_rad_s(res.speed_rpm)),
-            join(&col(&n, &lb), 1),
-            join(&col(&f, &lb), 1),
+            join(&at_400(c, &c.n, lb), 1),
+            join(&at_400(c, &c.f, lb), 1),
             names.join(", ")
         ),
     );
-    pg = pg.figure(
+    let pg = pg.figure(
         "fig10-dte-bearing-forces",
         &format!(
             "Fig. 10: p-p DTE {} µin, p-p F_pbx {} lb, p-p F_pby {} lb (same order).",
-            join(&col(&dte, &uin), 0),
-            join(&col(&loa, &lb), 1),
-            join(&col(&oloa, &lb), 1)
+            join(&at_400(c, &c.dte, uin), 0),
+            join(&at_400(c, &c.loa, lb), 1),
+            join(&at_400(c, &c.oloa, lb), 1)
         ),
     );
-    let dopt: Vec<String> = (0..sw.designs.len()).map(|d| format!("{} {:.0}", names[d], claims::optimum_lbin(t, &n[d]))).collect();
-    pg = pg.figure(
+    let dopt: Vec<String> = (0..c.nd()).map(|d| format!("{} {:.0}", names[d], claims::optimum_lbin(t, &c.n[d]))).collect();
+    let pg = pg.figure(
         "fig11-normal-load-pp",
         &format!("Fig. 11: torque of minimum p-p ΣN — {} lb-in (paper: medium 300, long 400).", dopt.join(", ")),
     );
-    let fr_span: Vec<String> =
-        (0..sw.designs.len()).map(|d| format!("{} {:.1}→{:.1}", names[d], lb(f[d][0]), lb(f[d][t.len() - 1]))).collect();
-    pg = pg.figure(
+    let fr_span: Vec<String> = (0..c.nd()).map(|d| format!("{} {:.1}→{:.1}", names[d], lb(c.f[d][0]), lb(c.f[d][t.len() - 1]))).collect();
+    pg.figure(
         "fig12-friction-pp",
         &format!(
             "Fig. 12: p-p ΣF from {:.0} to {:.0} lb-in — {} lb: it grows with load for every design.",
@@ -352,24 +384,29 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             lbin(t[t.len() - 1]),
             fr_span.join(", ")
         ),
-    );
-    pg = pg.figure(
+    )
+}
+
+/// Figs. 13–16 and the p-p DTE sweep: bearing forces, their ratios and the DTE optima.
+fn bearing_figures(pg: Page, c: &SweepCurves<'_>) -> Page {
+    let t = c.t;
+    let (n, f, loa, oloa) = (&c.n, &c.f, &c.loa, &c.oloa);
+    let pg = pg.figure(
         "fig13-bearing-loa-pp",
-        &format!("Fig. 13: p-p F_pbx at 400 lb-in is {} lb; it follows p-p ΣN (Fig. 11).", join(&col(&loa, &lb), 1)),
+        &format!("Fig. 13: p-p F_pbx at 400 lb-in is {} lb; it follows p-p ΣN (Fig. 11).", join(&at_400(c, loa, lb), 1)),
     );
-    let inv = sw.design_index("none");
-    let count = inv.map_or(0, |i| (0..t.len()).filter(|&k| (0..sw.designs.len()).all(|d| oloa[i][k] <= oloa[d][k])).count());
-    pg = pg.figure(
+    let count = c.inv.map_or(0, |i| (0..t.len()).filter(|&k| (0..c.nd()).all(|d| oloa[i][k] <= oloa[d][k])).count());
+    let pg = pg.figure(
         "fig14-bearing-oloa-pp",
         &format!(
             "Fig. 14: p-p F_pby at 400 lb-in is {} lb; the involute has the smallest at {count}/{} torques.",
-            join(&col(&oloa, &lb), 1),
+            join(&at_400(c, oloa, lb), 1),
             t.len()
         ),
     );
-    let r15: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&oloa[d], &loa[d])).collect();
+    let r15: Vec<f64> = (0..c.nd()).flat_map(|d| ratio(&oloa[d], &loa[d])).collect();
     let r15max = r15.iter().copied().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
-    pg = pg.figure(
+    let pg = pg.figure(
         "fig15-oloa-over-loa",
         &format!(
             "Fig. 15: p-p F_pby/F_pbx has median {:.2} and maximum {:.2} (paper: 0.3–0.5 away from the optimum, up to ≈ 6 near it).",
@@ -377,12 +414,12 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             r15max
         ),
     );
-    let r16a: Vec<f64> = (0..sw.designs.len()).flat_map(|d| ratio(&loa[d], &n[d])).filter(|v| v.is_finite()).collect();
-    let long_peak = sw.design_index("long").map_or(String::from("n/a"), |d| {
+    let r16a: Vec<f64> = (0..c.nd()).flat_map(|d| ratio(&loa[d], &n[d])).filter(|v| v.is_finite()).collect();
+    let long_peak = c.long.map_or(String::from("n/a"), |d| {
         let r = ratio(&oloa[d], &f[d]);
         argmax(&r).map_or("n/a".into(), |k| format!("{:.2} at {:.0} lb-in", r[k], lbin(t[k])))
     });
-    pg = pg.figure(
+    let pg = pg.figure(
         "fig16-force-ratios",
         &format!(
             "Fig. 16: p-p F_pbx/ΣN spans {:.2}–{:.2} (paper 0.05–0.2); the long relief's p-p F_pby/ΣF peaks at {long_peak}.",
@@ -390,22 +427,13 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
             r16a.iter().copied().fold(f64::NEG_INFINITY, f64::max)
         ),
     );
-    let dopt2: Vec<String> = (0..sw.designs.len()).map(|d| format!("{} {:.0}", names[d], claims::optimum_lbin(t, &dte[d]))).collect();
-    pg =
-        pg.figure("sweep-dte-pp", &format!("p-p DTE vs torque (the seed's \"results not shown\"): minimum at {} lb-in.", dopt2.join(", ")));
+    let names = labels(c);
+    let dopt2: Vec<String> = (0..c.nd()).map(|d| format!("{} {:.0}", names[d], claims::optimum_lbin(t, &c.dte[d]))).collect();
+    pg.figure("sweep-dte-pp", &format!("p-p DTE vs torque (the seed's \"results not shown\"): minimum at {} lb-in.", dopt2.join(", ")))
+}
 
-    // Investigation.
-    let sp = &res.speed;
-    let sp_dte = studies::speed_values(sp, 0, |m| m.dte.pp);
-    let inv_i = sp.design_index("none").unwrap_or(0);
-    let k_peak = argmax(&sp_dte[inv_i]);
-    let k_paper = res
-        .speeds_rpm
-        .iter()
-        .enumerate()
-        .min_by(|a, b| (a.1 - res.speed_rpm).abs().total_cmp(&(b.1 - res.speed_rpm).abs()))
-        .map(|(i, _)| i);
-    let low = sp_dte[inv_i].first().copied().unwrap_or(f64::NAN);
+/// The investigation: the natural modes, their mesh-harmonic resonances, the speed sweep and the optimum-vs-speed map.
+fn investigation_section(pg: Page, res: &Results) -> Page {
     let iv = investigation(res);
     let mrows: Vec<Vec<String>> = res
         .modes
@@ -421,84 +449,119 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
         .collect();
     let rrows: Vec<Vec<String>> =
         res.resonances.iter().map(|r| vec![r.mode.clone(), r.harmonic.to_string(), format!("{:.0}", r.speed_rpm)]).collect();
-    pg = pg
-        .heading(2, "Investigation: where the mesh resonance sits")
+    pg.heading(2, "Investigation: where the mesh resonance sits")
         .paragraph(format!("With the stated rig assumptions {}.", resonance_text(res)))
         .table(vec!["mode".into(), "f (Hz)".into(), format!("f / f_mesh at {:.0} rpm", res.speed_rpm), "mesh strain-energy share".into()], mrows)
         .table(vec!["mode".into(), "harmonic n".into(), "speed n·f_mesh = f (rpm)".into()], rrows)
-        .figure(
-            "speed-sweep",
-            &format!(
-                "Speed sweep at 400 lb-in: the involute's p-p DTE peaks at {} ({:.0} µin); at the paper's {:.0} rpm it is {:.0} µin, {:.2}× its value at {:.0} rpm.",
-                k_peak.map_or("n/a".into(), |k| format!("{:.0} rpm", res.speeds_rpm[k])),
-                k_peak.map_or(f64::NAN, |k| uin(sp_dte[inv_i][k])),
-                res.speed_rpm,
-                k_paper.map_or(f64::NAN, |k| uin(sp_dte[inv_i][k])),
-                k_paper.map_or(f64::NAN, |k| sp_dte[inv_i][k] / low),
-                res.speeds_rpm[0]
-            ),
-        )
-        .figure("fig11-optimum-vs-speed", &format!("Dynamic optimum vs speed: medium within 300 ± {TORQUE_TOL_LBIN} lb-in at {}; long within 400 ± {TORQUE_TOL_LBIN} lb-in at {}; both at {}.", iv.medium_300, iv.long_400, iv.both));
+        .figure("speed-sweep", &speed_sweep_caption(res))
+        .figure("fig11-optimum-vs-speed", &format!("Dynamic optimum vs speed: medium within 300 ± {TORQUE_TOL_LBIN} lb-in at {}; long within 400 ± {TORQUE_TOL_LBIN} lb-in at {}; both at {}.", iv.medium_300, iv.long_400, iv.both))
+}
 
-    // Sensitivity.
-    if !res.variants.is_empty() {
-        let ids: Vec<String> = res.variants[0].0.claims.iter().map(|c| c.id.clone()).collect();
-        let mut headers = vec!["variant".into(), "mesh mode (Hz)".into(), "OLOA mode (Hz)".into()];
-        headers.extend(ids.iter().cloned());
-        let rows: Vec<Vec<String>> = res
-            .variants
-            .iter()
-            .map(|(v, _)| {
-                let mut r = vec![v.label.clone(), format!("{:.0}", v.mesh_mode_hz), format!("{:.0}", v.oloa_mode_hz)];
-                r.extend(ids.iter().map(|id| {
-                    v.claims.iter().find(|c| &c.id == id).map_or("–".into(), |c| if c.holds { "✓".to_string() } else { "✗".to_string() })
-                }));
-                r
-            })
-            .collect();
-        let long_opt: Vec<String> = res
-            .variants
-            .iter()
-            .map(|(v, s)| {
-                let o = s.design_index("long").map_or(f64::NAN, |d| {
-                    claims::optimum_lbin(
-                        &s.torques_nm,
-                        &s.torque_curve(d, 0).iter().map(|p| &p.metrics).map(|m| m.normal_load_total.pp).collect::<Vec<_>>(),
-                    )
-                });
-                format!("{} → {o:.0}", v.label)
-            })
-            .collect();
-        pg = pg
-            .heading(2, "Sensitivity to the assumptions the seed does not give")
-            .paragraph("Each variant changes one assumption (everything else as the config): inertia scale (masses and polar inertias of both gears), translational mass scale (shafts, hubs and bearing races moving with the gear), bore radius (the classical designs are re-derived from the new stiffness), mesh damping ratio and Coulomb μ. ✓ = the claim holds with that variant.")
-            .table(headers, rows)
-            .figure("sens-normal-load-long", &format!("p-p ΣN of the long relief; its dynamic optimum (lb-in): {}.", long_opt.join(", ")))
-            .figure("sens-oloa-involute", "p-p F_pby of the perfect involute under each assumption (compare with the other designs in the table: fig14-involute-smallest-oloa).")
-            .figure("sens-oloa-over-loa-long", "p-p F_pby/F_pbx of the long relief: it scales with μ and with the bearing-mode position.")
-            .figure("sens-loa-over-n-involute", &{
-                let meds: Vec<(String, f64)> = res
-                    .variants
-                    .iter()
-                    .map(|(v, s)| {
-                        let m = s.design_index("none").map_or(f64::NAN, |d| median(&s.torque_curve(d, 0).iter().map(|p| &p.metrics).map(|m| ratio(&[m.bearing_pinion_loa.pp], &[m.normal_load_total.pp])[0]).collect::<Vec<_>>()));
-                        (v.label.clone(), m)
-                    })
-                    .collect();
-                let lo = meds.iter().filter(|x| x.1.is_finite()).min_by(|a, b| a.1.total_cmp(&b.1));
-                let hi = meds.iter().filter(|x| x.1.is_finite()).max_by(|a, b| a.1.total_cmp(&b.1));
-                match (lo, hi) {
-                    (Some(lo), Some(hi)) => format!("p-p F_pbx/ΣN of the perfect involute: median over torques from {:.2} ({}) to {:.2} ({}) across the variants (paper 0.05–0.2).", lo.1, lo.0, hi.1, hi.0),
-                    _ => "p-p F_pbx/ΣN of the perfect involute.".into(),
-                }
-            });
+/// Caption of the speed sweep: where the involute's p-p DTE peaks and its value at the paper's speed.
+fn speed_sweep_caption(res: &Results) -> String {
+    let sp = &res.speed;
+    let sp_dte = studies::speed_values(sp, 0, |m| m.dte.pp);
+    let inv_i = sp.design_index("none").unwrap_or(0);
+    let k_peak = argmax(&sp_dte[inv_i]);
+    let k_paper = res
+        .speeds_rpm
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1 - res.speed_rpm).abs().total_cmp(&(b.1 - res.speed_rpm).abs()))
+        .map(|(i, _)| i);
+    let low = sp_dte[inv_i].first().copied().unwrap_or(f64::NAN);
+    format!(
+        "Speed sweep at 400 lb-in: the involute's p-p DTE peaks at {} ({:.0} µin); at the paper's {:.0} rpm it is {:.0} µin, {:.2}× its value at {:.0} rpm.",
+        k_peak.map_or("n/a".into(), |k| format!("{:.0} rpm", res.speeds_rpm[k])),
+        k_peak.map_or(f64::NAN, |k| uin(sp_dte[inv_i][k])),
+        res.speed_rpm,
+        k_paper.map_or(f64::NAN, |k| uin(sp_dte[inv_i][k])),
+        k_paper.map_or(f64::NAN, |k| sp_dte[inv_i][k] / low),
+        res.speeds_rpm[0]
+    )
+}
+
+/// The sensitivity section: which claims hold under each variant, and the variant figures.
+fn sensitivity_section(pg: Page, res: &Results) -> Page {
+    if res.variants.is_empty() {
+        return pg;
     }
+    let (headers, rows) = sensitivity_table(res);
+    let long_opt: Vec<String> = res
+        .variants
+        .iter()
+        .map(|(v, s)| {
+            let o = s.design_index("long").map_or(f64::NAN, |d| {
+                claims::optimum_lbin(
+                    &s.torques_nm,
+                    &s.torque_curve(d, 0).iter().map(|p| &p.metrics).map(|m| m.normal_load_total.pp).collect::<Vec<_>>(),
+                )
+            });
+            format!("{} → {o:.0}", v.label)
+        })
+        .collect();
+    pg.heading(2, "Sensitivity to the assumptions the seed does not give")
+        .paragraph("Each variant changes one assumption (everything else as the config): inertia scale (masses and polar inertias of both gears), translational mass scale (shafts, hubs and bearing races moving with the gear), bore radius (the classical designs are re-derived from the new stiffness), mesh damping ratio and Coulomb μ. ✓ = the claim holds with that variant.")
+        .table(headers, rows)
+        .figure("sens-normal-load-long", &format!("p-p ΣN of the long relief; its dynamic optimum (lb-in): {}.", long_opt.join(", ")))
+        .figure("sens-oloa-involute", "p-p F_pby of the perfect involute under each assumption (compare with the other designs in the table: fig14-involute-smallest-oloa).")
+        .figure("sens-oloa-over-loa-long", "p-p F_pby/F_pbx of the long relief: it scales with μ and with the bearing-mode position.")
+        .figure("sens-loa-over-n-involute", &loa_over_n_caption(res))
+}
 
-    // Notes.
+/// The sensitivity table: one row per variant, its mode frequencies and ✓/✗ per claim.
+fn sensitivity_table(res: &Results) -> (Vec<String>, Vec<Vec<String>>) {
+    let ids: Vec<String> = res.variants[0].0.claims.iter().map(|c| c.id.clone()).collect();
+    let mut headers = vec!["variant".into(), "mesh mode (Hz)".into(), "OLOA mode (Hz)".into()];
+    headers.extend(ids.iter().cloned());
+    let rows: Vec<Vec<String>> = res
+        .variants
+        .iter()
+        .map(|(v, _)| {
+            let mut r = vec![v.label.clone(), format!("{:.0}", v.mesh_mode_hz), format!("{:.0}", v.oloa_mode_hz)];
+            r.extend(ids.iter().map(|id| {
+                v.claims.iter().find(|c| &c.id == id).map_or("–".into(), |c| if c.holds { "✓".to_string() } else { "✗".to_string() })
+            }));
+            r
+        })
+        .collect();
+    (headers, rows)
+}
+
+/// Caption of the involute's p-p F_pbx/ΣN across the variants: the lowest and highest torque median.
+fn loa_over_n_caption(res: &Results) -> String {
+    let meds: Vec<(String, f64)> = res
+        .variants
+        .iter()
+        .map(|(v, s)| {
+            let m = s.design_index("none").map_or(f64::NAN, |d| {
+                median(
+                    &s.torque_curve(d, 0)
+                        .iter()
+                        .map(|p| &p.metrics)
+                        .map(|m| ratio(&[m.bearing_pinion_loa.pp], &[m.normal_load_total.pp])[0])
+                        .collect::<Vec<_>>(),
+                )
+            });
+            (v.label.clone(), m)
+        })
+        .collect();
+    let lo = meds.iter().filter(|x| x.1.is_finite()).min_by(|a, b| a.1.total_cmp(&b.1));
+    let hi = meds.iter().filter(|x| x.1.is_finite()).max_by(|a, b| a.1.total_cmp(&b.1));
+    match (lo, hi) {
+        (Some(lo), Some(hi)) => format!(
+            "p-p F_pbx/ΣN of the perfect involute: median over torques from {:.2} ({}) to {:.2} ({}) across the variants (paper 0.05–0.2).",
+            lo.1, lo.0, hi.1, hi.0
+        ),
+        _ => "p-p F_pbx/ΣN of the perfect involute.".into(),
+    }
+}
+
+/// The assumptions and limitations, and the list of files written.
+fn notes_section(mut pg: Page, sum: &PaperSummary) -> Page {
     pg = pg.heading(2, "Assumptions and limitations");
     for nt in &sum.notes {
         pg = pg.paragraph(format!("• {nt}"));
     }
-    pg = pg.heading(2, "Files").code(sum.figures.join("\n"));
-    pg
+    pg.heading(2, "Files").code(sum.figures.join("\n"))
 }
