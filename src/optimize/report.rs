@@ -286,15 +286,24 @@ fn um(x: f64) -> String {
     format!("{:.2}", x * 1e6)
 }
 
+/// The recommendation paragraph: the recommended design against the best classical relief,
+/// the perfect involute and the STE-only optimum, its robustness, constraints and the designs not eligible.
 fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec: usize) -> String {
-    let r = &evals[rec];
-    let name = &rows[rec].design.name;
     let classical_best = (1..evals.len() - 1)
         .filter(|&i| evals[i].status == Status::Ok && Classical::from_name(&evals[i].design.name).is_some())
         .min_by(|&a, &b| evals[a].cost.total_cmp(&evals[b].cost));
-    let none = &evals[0];
-    let mut s = String::new();
-    let desc = |d: &ReliefDesign| match (d.pinion, d.gear) {
+    let mut s = ranking_text(evals, rows, rec, classical_best);
+    s.push_str(&metrics_text(ev, evals, rows, rec));
+    if let Some(i) = evals.iter().position(|e| e.design.name == "ste-only").filter(|&i| i != rec) {
+        s.push_str(&ste_only_text(ev, evals, rows, rec, i));
+    }
+    s.push_str(&checks_text(ev, evals, rec, classical_best));
+    s
+}
+
+/// A relief design in words: amount and roll length, once if both gears are equal.
+fn describe(d: &ReliefDesign) -> String {
+    match (d.pinion, d.gear) {
         (Some(p), Some(g)) if (p.amount_m - g.amount_m).abs() < 1e-12 && (p.length_m - g.length_m).abs() < 1e-12 => {
             format!("{} µm over {:.3} mm of roll length on both gears", um(p.amount_m), p.length_m * 1e3)
         }
@@ -306,8 +315,19 @@ fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec:
             g.length_m * 1e3
         ),
         _ => "no relief".into(),
-    };
-    s.push_str(&format!("Recommended: the {name} design ({}), objective J = {:.4}", desc(&r.design), r.objective));
+    }
+}
+
+/// Duty-cycle mean (SI) of metric `k` of an evaluation.
+fn mean_si(e: &Evaluation, k: Metric) -> f64 {
+    e.term(k).mean_si
+}
+
+/// The recommended design and its objective, relative to the best classical relief and the perfect involute.
+fn ranking_text(evals: &[Evaluation], rows: &[DesignRow], rec: usize, classical_best: Option<usize>) -> String {
+    let r = &evals[rec];
+    let none = &evals[0];
+    let mut s = format!("Recommended: the {} design ({}), objective J = {:.4}", rows[rec].design.name, describe(&r.design), r.objective);
     if let Some(c) = classical_best {
         let e = &evals[c];
         if c != rec {
@@ -329,7 +349,13 @@ fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec:
         ));
     }
     s.push_str(". ");
-    let m = |e: &Evaluation, k: Metric| e.term(k).mean_si;
+    s
+}
+
+/// The recommended design's mean bearing forces and p-p STE against the perfect involute.
+fn metrics_text(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec: usize) -> String {
+    let (r, none, m) = (&evals[rec], &evals[0], mean_si);
+    let mut s = String::new();
     if r.points.iter().any(|p| Metric::LoaPp.at(p).is_finite()) {
         s.push_str(&format!(
             "Over the duty cycle its mean p-p LOA bearing force is {:.1} N (involute {:.1} N), mean p-p OLOA bearing force {:.1} N (involute {:.1} N), ",
@@ -343,34 +369,44 @@ fn recommendation(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec:
         ev.spec.peak_torque_nm(),
         um(rows[rec].ste_pp_at_peak_m)
     ));
-    if let Some(i) = evals.iter().position(|e| e.design.name == "ste-only").filter(|&i| i != rec) {
-        let so = &evals[i];
-        let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
-        let design_load = ev.model.config.relief_peak_torque_nm;
-        let ste_r = rows[rec].ste_pp_at_design_load_m;
-        let ste_s = rows[i].ste_pp_at_design_load_m;
+    s
+}
+
+/// The recommended design against the STE-only optimum (evaluation `i`): bearing forces, p-p STE at the design load and J.
+fn ste_only_text(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec: usize, i: usize) -> String {
+    let (r, so, m) = (&evals[rec], &evals[i], mean_si);
+    let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
+    let design_load = ev.model.config.relief_peak_torque_nm;
+    let ste_r = rows[rec].ste_pp_at_design_load_m;
+    let ste_s = rows[i].ste_pp_at_design_load_m;
+    let mut s = format!(
+        " Against the STE-only optimum ({}), the classical design for minimum p-p STE at {:.1} N·m,",
+        describe(&so.design),
+        design_load
+    );
+    if m(r, Metric::OloaPp).is_finite() {
         s.push_str(&format!(
-            " Against the STE-only optimum ({}), the classical design for minimum p-p STE at {:.1} N·m,",
-            desc(&so.design),
-            design_load
-        ));
-        if m(r, Metric::OloaPp).is_finite() {
-            s.push_str(&format!(
-                " the mean p-p OLOA bearing force is {:.1} N vs {:.1} N ({:+.1} %), the mean p-p LOA bearing force {:.1} N vs {:.1} N ({:+.1} %),",
-                m(r, Metric::OloaPp), m(so, Metric::OloaPp), pct(m(r, Metric::OloaPp), m(so, Metric::OloaPp)),
-                m(r, Metric::LoaPp), m(so, Metric::LoaPp), pct(m(r, Metric::LoaPp), m(so, Metric::LoaPp))
-            ));
-        }
-        s.push_str(&format!(
-            " and the p-p STE at {:.1} N·m is {} µm vs {} µm ({:+.1} %); objective J {:.4} vs {:.4}.",
-            design_load,
-            um(ste_r),
-            um(ste_s),
-            pct(ste_r, ste_s),
-            r.objective,
-            so.objective
+            " the mean p-p OLOA bearing force is {:.1} N vs {:.1} N ({:+.1} %), the mean p-p LOA bearing force {:.1} N vs {:.1} N ({:+.1} %),",
+            m(r, Metric::OloaPp), m(so, Metric::OloaPp), pct(m(r, Metric::OloaPp), m(so, Metric::OloaPp)),
+            m(r, Metric::LoaPp), m(so, Metric::LoaPp), pct(m(r, Metric::LoaPp), m(so, Metric::LoaPp))
         ));
     }
+    s.push_str(&format!(
+        " and the p-p STE at {:.1} N·m is {} µm vs {} µm ({:+.1} %); objective J {:.4} vs {:.4}.",
+        design_load,
+        um(ste_r),
+        um(ste_s),
+        pct(ste_r, ste_s),
+        r.objective,
+        so.objective
+    ));
+    s
+}
+
+/// The worst case over the manufacturing band, the constraint values and the designs not eligible.
+fn checks_text(ev: &Evaluator, evals: &[Evaluation], rec: usize, classical_best: Option<usize>) -> String {
+    let r = &evals[rec];
+    let mut s = String::new();
     if let Some(rb) = ev.spec.robust {
         s.push_str(&format!(
             " Over the manufacturing band (±{} µm, ±{:.2} mm) its worst case is J = {:.4}, against {:.4} for the best classical design.",
@@ -453,18 +489,30 @@ pub fn pareto_front(pts: &[(f64, f64)]) -> Vec<usize> {
     front
 }
 
+/// A figure to save: the figure, its file stem and its caption.
+type FigureOut = (Figure, &'static str, String);
+
+/// Draws and saves the report's figures; returns the stem and caption of each, in order.
 fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &Path) -> Result<Vec<(String, String)>, ReportError> {
     let mut out = Vec::new();
-    let mut save = |fig: Figure, stem: &str, caption: String| -> Result<(), ReportError> {
+    let mut save = |(fig, stem, caption): FigureOut| -> Result<(), ReportError> {
         save_figure_default(&fig, &dir.join(stem))?;
         out.push((stem.to_string(), caption));
         Ok(())
     };
-    let model = ev.model;
-    let best = result.best();
     let designs: Vec<ReliefDesign> = evals.iter().map(|e| e.design.clone()).collect();
-    let designs = &designs[..];
-    // 1. Landscape.
+    save(landscape(ev, result, &designs))?;
+    save(convergence(result))?;
+    save(vs_torque(ev, &designs))?;
+    save(harris(ev, &designs))?;
+    if let Some(f) = pareto(result, evals) {
+        save(f)?;
+    }
+    Ok(out)
+}
+
+/// 1. Landscape: objective J on the global grid, with the designs inside the box marked.
+fn landscape(ev: &Evaluator, result: &OptimizeResult, designs: &[ReliefDesign]) -> FigureOut {
     let (amounts, lengths) = &result.grid_axes;
     let z: Vec<Vec<f64>> = result
         .grid_records
@@ -511,8 +559,11 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
     if !outside.is_empty() {
         cap.push_str(&format!("; outside the box: {}", outside.join(", ")));
     }
-    save(hm.into(), "landscape", cap + ".")?;
-    // 2. Convergence.
+    (hm.into(), "landscape", cap + ".")
+}
+
+/// 2. Convergence: the objective of every feasible evaluation and the best so far.
+fn convergence(result: &OptimizeResult) -> FigureOut {
     let bsf = result.best_so_far();
     let xs: Vec<f64> = (1..=bsf.len()).map(|i| i as f64).collect();
     let (fx, fy): (Vec<f64>, Vec<f64>) =
@@ -521,16 +572,20 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
     let conv = scatter_all(LinePlot::new("Convergence", "evaluation (–)", "objective J (–)"), "evaluated designs (feasible)", fx, fy, 7)
         .with_series(Series::line("best so far", xs, bsf).with_color(0))
         .with_vline(ngrid + 0.5, "end of global grid");
-    let conv = if best.eval.cost > 0.0 { conv.with_log_y() } else { conv };
-    save(
+    let conv = if result.best().eval.cost > 0.0 { conv.with_log_y() } else { conv };
+    (
         conv.into(),
         "convergence",
         format!(
             "Objective of every feasible evaluation and the best so far; {} evaluations, Nelder–Mead after the grid.",
             result.records.len()
         ),
-    )?;
-    // 3. Metrics vs torque.
+    )
+}
+
+/// 3. Metrics vs torque: p-p bearing forces, STE and DTE of every design at the first speed.
+fn vs_torque(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
+    let model = ev.model;
     let torques = sweep_torques(model, ev.spec.peak_torque_nm());
     let (speeds, _) = ev.spec.speeds(&model.config);
     let speed = speeds[0];
@@ -556,8 +611,12 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
     if !failed.is_empty() {
         cap.push_str(&format!(" (not drawn: {})", failed.join("; ")));
     }
-    save(grid.into(), "vs_torque", cap + ".")?;
-    // 4. Harris map.
+    (grid.into(), "vs_torque", cap + ".")
+}
+
+/// 4. Harris map: p-p STE vs torque (static model) of every design.
+fn harris(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
+    let model = ev.model;
     let k = |s: f64| model.k(s);
     let ht: Vec<f64> = model.config.operating.torque_range_nm.clone();
     let mut harris = LinePlot::new("Harris map", "pinion torque (N·m)", "p-p STE (µm)");
@@ -569,12 +628,15 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
     let harris = harris
         .with_vline(model.config.relief_peak_torque_nm, "classical peak design load")
         .with_vline(ev.spec.peak_torque_nm(), "peak of load range");
-    save(
+    (
         harris.into(),
         "harris",
         "Harris map (p-p STE vs torque, static model) of the optimum (solid) and of the classical designs (dashed).".into(),
-    )?;
-    // 5. Pareto front.
+    )
+}
+
+/// 5. Pareto front of duty-cycle mean p-p STE vs p-p OLOA bearing force (none if no OLOA value is finite).
+fn pareto(result: &OptimizeResult, evals: &[Evaluation]) -> Option<FigureOut> {
     let pts: Vec<(f64, f64)> = result
         .records
         .iter()
@@ -586,28 +648,27 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
             }
         })
         .collect();
-    if pts.iter().any(|p| p.1.is_finite()) {
-        let front = pareto_front(&pts);
-        let (ax, ay): (Vec<f64>, Vec<f64>) = pts.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).cloned().unzip();
-        let (px, py): (Vec<f64>, Vec<f64>) = front.iter().map(|&i| pts[i]).unzip();
-        let pf = LinePlot::new(
-            "Pareto front: p-p STE vs p-p OLOA bearing force",
-            "duty-cycle mean p-p STE (µm)",
-            "duty-cycle mean p-p OLOA bearing force (N)",
-        );
-        let mut pf =
-            scatter_all(pf, "evaluations", ax, ay, 7).with_series(Series::line("non-dominated", px, py).with_color(0).with_markers());
-        for (i, e) in evals.iter().enumerate() {
-            if e.status == Status::Ok && e.term(Metric::OloaPp).mean_si.is_finite() {
-                pf = pf.with_series(
-                    Series::scatter(e.design.name.clone(), vec![e.term(Metric::StePp).mean_si * 1e6], vec![e.term(Metric::OloaPp).mean_si])
-                        .with_color(i + 1),
-                );
-            }
-        }
-        save(pf.into(), "pareto", "Duty-cycle mean p-p STE vs p-p OLOA bearing force of every feasible evaluation, the non-dominated front, the classical designs and the optimum.".into())?;
+    if !pts.iter().any(|p| p.1.is_finite()) {
+        return None;
     }
-    Ok(out)
+    let front = pareto_front(&pts);
+    let (ax, ay): (Vec<f64>, Vec<f64>) = pts.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).cloned().unzip();
+    let (px, py): (Vec<f64>, Vec<f64>) = front.iter().map(|&i| pts[i]).unzip();
+    let pf = LinePlot::new(
+        "Pareto front: p-p STE vs p-p OLOA bearing force",
+        "duty-cycle mean p-p STE (µm)",
+        "duty-cycle mean p-p OLOA bearing force (N)",
+    );
+    let mut pf = scatter_all(pf, "evaluations", ax, ay, 7).with_series(Series::line("non-dominated", px, py).with_color(0).with_markers());
+    for (i, e) in evals.iter().enumerate() {
+        if e.status == Status::Ok && e.term(Metric::OloaPp).mean_si.is_finite() {
+            pf = pf.with_series(
+                Series::scatter(e.design.name.clone(), vec![e.term(Metric::StePp).mean_si * 1e6], vec![e.term(Metric::OloaPp).mean_si])
+                    .with_color(i + 1),
+            );
+        }
+    }
+    Some((pf.into(), "pareto", "Duty-cycle mean p-p STE vs p-p OLOA bearing force of every feasible evaluation, the non-dominated front, the classical designs and the optimum.".into()))
 }
 
 fn mean_length(d: &ReliefDesign) -> f64 {
