@@ -259,121 +259,17 @@ impl Config {
     pub fn from_str(text: &str, path: &Path) -> Result<Config> {
         let c = Ctx { file: path };
         let raw: RawConfig = c.parse_toml(text)?;
-        let module = match (&raw.pair.module, &raw.pair.diametral_pitch) {
-            (Some(m), None) => c.pos("pair.module", m, Dimension::Length)?,
-            (None, Some(p)) => 1.0 / c.pos("pair.diametral_pitch", p, Dimension::InverseLength)?,
-            _ => return Err(c.err("pair.module", "give exactly one of `module` and `diametral_pitch`")),
-        };
-        let mat = &raw.material;
-        let e = c.pos("material.youngs_modulus", &mat.youngs_modulus, Dimension::Pressure)?;
-        let nu = c.ratio("material.poisson", mat.poisson, 0.01, 0.49)?;
-        let rho = c.pos("material.density", &mat.density, Dimension::Density)?;
-        let gear = |who: &str, g: &RawGear| -> Result<GearSpec> {
-            let f = |n: &str| format!("{who}.{n}");
-            if g.teeth < 5 || g.teeth > 10_000 {
-                return Err(c.err(&f("teeth"), format!("must be an integer within 5…10000, got {}", g.teeth)));
-            }
-            let opt = |n: &str, v: &Option<String>, d: Dimension| v.as_ref().map(|s| c.pos(&f(n), s, d)).transpose();
-            Ok(GearSpec {
-                teeth: g.teeth as u32,
-                tip_radius_m: opt("outside_diameter", &g.outside_diameter, Dimension::Length)?.map(|d| d / 2.0),
-                root_radius_m: opt("root_diameter", &g.root_diameter, Dimension::Length)?.map(|d| d / 2.0),
-                addendum_coefficient: c.ratio(&f("addendum_coefficient"), g.addendum_coefficient.unwrap_or(1.0), 0.5, 1.5)?,
-                dedendum_coefficient: c.ratio(&f("dedendum_coefficient"), g.dedendum_coefficient.unwrap_or(1.25), 0.8, 1.8)?,
-                profile_shift: c.ratio(&f("profile_shift"), g.profile_shift.unwrap_or(0.0), -1.0, 1.5)?,
-                tooth_thickness_m: opt("tooth_thickness", &g.tooth_thickness, Dimension::Length)?,
-                bore_radius_m: c.pos(&f("bore_radius"), &g.bore_radius, Dimension::Length)?,
-                youngs_modulus_pa: e,
-                poisson: nu,
-                density_kg_m3: rho,
-                mass_kg: opt("mass", &g.mass, Dimension::Mass)?,
-                inertia_kg_m2: opt("inertia", &g.inertia, Dimension::Inertia)?,
-            })
-        };
-        let rho_coef = c.ratio("pair.cutter_tip_radius_coefficient", raw.pair.cutter_tip_radius_coefficient, 0.0, 0.45)?;
-        let pair_spec = PairSpec {
-            name: raw.name.clone(),
-            module_m: module,
-            pressure_angle_rad: c.pos("pair.pressure_angle", &raw.pair.pressure_angle, Dimension::Angle)?,
-            center_distance_m: raw
-                .pair
-                .center_distance
-                .as_ref()
-                .map(|s| c.pos("pair.center_distance", s, Dimension::Length))
-                .transpose()?,
-            face_width_m: c.pos("pair.face_width", &raw.pair.face_width, Dimension::Length)?,
-            cutter_tip_radius_m: rho_coef * module,
-            pinion: gear("pinion", &raw.pinion)?,
-            gear: gear("gear", &raw.gear)?,
-        };
+        let pair_spec = pair_spec(&c, &raw)?;
         let pair = GearPair::new(&pair_spec).map_err(|e| match e {
             Error::Geometry { field, message } => c.err(&field, format!("invalid gear pair: {message}")),
             other => other,
         })?;
-        let r = &raw.rig;
-        let kpl = c.pos("rig.bearing_stiffness_loa", &r.bearing_stiffness_loa, Dimension::Stiffness)?;
-        let kpo = c.pos("rig.bearing_stiffness_oloa", &r.bearing_stiffness_oloa, Dimension::Stiffness)?;
-        let og = |n: &str, v: &Option<String>, d: f64| v.as_ref().map_or(Ok(d), |s| c.pos(n, s, Dimension::Stiffness));
-        let rig = Rig {
-            k_pinion_loa: kpl,
-            k_pinion_oloa: kpo,
-            k_gear_loa: og("rig.gear_bearing_stiffness_loa", &r.gear_bearing_stiffness_loa, kpl)?,
-            k_gear_oloa: og("rig.gear_bearing_stiffness_oloa", &r.gear_bearing_stiffness_oloa, kpo)?,
-            bearing_damping_ratio: c.ratio("rig.bearing_damping_ratio", r.bearing_damping_ratio, 0.0, 1.0)?,
-            mesh_damping_ratio: c.ratio("rig.mesh_damping_ratio", r.mesh_damping_ratio, 0.0, 1.0)?,
-        };
-        let lubricant = raw
-            .lubricant
-            .as_ref()
-            .map(|l| -> Result<Lubricant> {
-                Ok(Lubricant {
-                    viscosity_Pa_s: c.pos("lubricant.viscosity", &l.viscosity, Dimension::Viscosity)?,
-                    roughness_m: c.pos("lubricant.roughness", &l.roughness, Dimension::Length)?,
-                })
-            })
-            .transpose()?;
-        let oil_temperature_c = raw
-            .lubricant
-            .as_ref()
-            .and_then(|l| l.temperature.as_ref())
-            .map(|t| c.q("lubricant.temperature", t, Dimension::Temperature))
-            .transpose()?;
-        let friction = match &raw.friction {
-            None => FrictionDefaults { model: FrictionKind::Coulomb, mu: 0.04, phi_per_m: 5e3 },
-            Some(f) => FrictionDefaults {
-                model: f.model.parse().map_err(|_| {
-                    c.err("friction.model", format!("unknown model {:?}; allowed: {}", f.model, FRICTION_MODEL_NAMES.join(", ")))
-                })?,
-                mu: c.ratio("friction.mu", f.mu.unwrap_or(0.04), 0.0, 0.5)?,
-                phi_per_m: f.phi.as_ref().map_or(Ok(5e3), |p| c.pos("friction.phi", p, Dimension::InverseLength))?,
-            },
-        };
-        let (peak, shape) = match &raw.relief {
-            None => return Err(c.err("relief.peak_torque", "missing: the classical designs need a peak design torque")),
-            Some(rr) => (
-                c.pos("relief.peak_torque", &rr.peak_torque, Dimension::Torque)?,
-                Shape::from_name(rr.shape.as_deref().unwrap_or("linear")).map_err(|e| c.err("relief.shape", e.to_string()))?,
-            ),
-        };
-        let st = raw.statics.as_ref();
-        let statics = StaticSettings {
-            positions_per_cycle: c.count("static.positions_per_cycle", st.and_then(|s| s.positions_per_cycle), 256, 16, 65_536)?,
-            face_slices: c.count("static.face_slices", st.and_then(|s| s.face_slices), 1, 1, 200)?,
-            stiffness_table: st.and_then(|s| s.stiffness_table.as_ref()).map(|p| path.parent().unwrap_or(Path::new(".")).join(p)),
-            stiffness_points: c.count("static.stiffness_points", st.and_then(|s| s.stiffness_points), 201, 11, 10_001)?,
-            integration_points: c.count("static.integration_points", st.and_then(|s| s.integration_points), 400, 20, 100_000)?,
-        };
-        let op = raw.operating.as_ref();
-        let operating = Operating {
-            torque_nm: op.and_then(|o| o.torque.as_ref()).map_or(Ok(45.1939), |t| c.pos("operating.torque", t, Dimension::Torque))?,
-            speed_rad_s: op
-                .and_then(|o| o.speed.as_ref())
-                .map_or(Ok(4875.0 * std::f64::consts::PI / 30.0), |t| c.pos("operating.speed", t, Dimension::AngularSpeed))?,
-            torque_range_nm: match op.and_then(|o| o.torque_range.as_ref()) {
-                None => units::Range { start: 0.0, stop: 113.0, step: 2.825 }.values(),
-                Some(t) => units::Range::parse(t, Dimension::Torque).map_err(|e| c.err("operating.torque_range", e.to_string()))?.values(),
-            },
-        };
+        let rig = rig(&c, &raw.rig)?;
+        let (lubricant, oil_temperature_c) = lubricant(&c, raw.lubricant.as_ref())?;
+        let friction = friction(&c, raw.friction.as_ref())?;
+        let (peak, shape) = relief(&c, raw.relief.as_ref())?;
+        let statics = static_settings(&c, raw.statics.as_ref(), path)?;
+        let operating = operating(&c, raw.operating.as_ref())?;
         Ok(Config {
             path: path.to_path_buf(),
             name: raw.name,
@@ -390,6 +286,143 @@ impl Config {
             operating,
         })
     }
+}
+
+/// The elastic constants of `[material]` (SI), shared by both gears.
+struct Material {
+    youngs_modulus_pa: f64,
+    poisson: f64,
+    density_kg_m3: f64,
+}
+
+/// `[pair]`, `[material]`, `[pinion]` and `[gear]`: the pair's input description (SI).
+fn pair_spec(c: &Ctx<'_>, raw: &RawConfig) -> Result<PairSpec> {
+    let module = match (&raw.pair.module, &raw.pair.diametral_pitch) {
+        (Some(m), None) => c.pos("pair.module", m, Dimension::Length)?,
+        (None, Some(p)) => 1.0 / c.pos("pair.diametral_pitch", p, Dimension::InverseLength)?,
+        _ => return Err(c.err("pair.module", "give exactly one of `module` and `diametral_pitch`")),
+    };
+    let mat = &raw.material;
+    let material = Material {
+        youngs_modulus_pa: c.pos("material.youngs_modulus", &mat.youngs_modulus, Dimension::Pressure)?,
+        poisson: c.ratio("material.poisson", mat.poisson, 0.01, 0.49)?,
+        density_kg_m3: c.pos("material.density", &mat.density, Dimension::Density)?,
+    };
+    let rho_coef = c.ratio("pair.cutter_tip_radius_coefficient", raw.pair.cutter_tip_radius_coefficient, 0.0, 0.45)?;
+    Ok(PairSpec {
+        name: raw.name.clone(),
+        module_m: module,
+        pressure_angle_rad: c.pos("pair.pressure_angle", &raw.pair.pressure_angle, Dimension::Angle)?,
+        center_distance_m: raw.pair.center_distance.as_ref().map(|s| c.pos("pair.center_distance", s, Dimension::Length)).transpose()?,
+        face_width_m: c.pos("pair.face_width", &raw.pair.face_width, Dimension::Length)?,
+        cutter_tip_radius_m: rho_coef * module,
+        pinion: gear_spec(c, "pinion", &raw.pinion, &material)?,
+        gear: gear_spec(c, "gear", &raw.gear, &material)?,
+    })
+}
+
+/// `[pinion]` or `[gear]` (named `who` in errors): one gear's input description (SI).
+fn gear_spec(c: &Ctx<'_>, who: &str, g: &RawGear, mat: &Material) -> Result<GearSpec> {
+    let f = |n: &str| format!("{who}.{n}");
+    if g.teeth < 5 || g.teeth > 10_000 {
+        return Err(c.err(&f("teeth"), format!("must be an integer within 5…10000, got {}", g.teeth)));
+    }
+    let opt = |n: &str, v: &Option<String>, d: Dimension| v.as_ref().map(|s| c.pos(&f(n), s, d)).transpose();
+    Ok(GearSpec {
+        teeth: g.teeth as u32,
+        tip_radius_m: opt("outside_diameter", &g.outside_diameter, Dimension::Length)?.map(|d| d / 2.0),
+        root_radius_m: opt("root_diameter", &g.root_diameter, Dimension::Length)?.map(|d| d / 2.0),
+        addendum_coefficient: c.ratio(&f("addendum_coefficient"), g.addendum_coefficient.unwrap_or(1.0), 0.5, 1.5)?,
+        dedendum_coefficient: c.ratio(&f("dedendum_coefficient"), g.dedendum_coefficient.unwrap_or(1.25), 0.8, 1.8)?,
+        profile_shift: c.ratio(&f("profile_shift"), g.profile_shift.unwrap_or(0.0), -1.0, 1.5)?,
+        tooth_thickness_m: opt("tooth_thickness", &g.tooth_thickness, Dimension::Length)?,
+        bore_radius_m: c.pos(&f("bore_radius"), &g.bore_radius, Dimension::Length)?,
+        youngs_modulus_pa: mat.youngs_modulus_pa,
+        poisson: mat.poisson,
+        density_kg_m3: mat.density_kg_m3,
+        mass_kg: opt("mass", &g.mass, Dimension::Mass)?,
+        inertia_kg_m2: opt("inertia", &g.inertia, Dimension::Inertia)?,
+    })
+}
+
+/// `[rig]`: bearing stiffnesses (the gear's default to the pinion's) and damping ratios.
+fn rig(c: &Ctx<'_>, r: &RawRig) -> Result<Rig> {
+    let kpl = c.pos("rig.bearing_stiffness_loa", &r.bearing_stiffness_loa, Dimension::Stiffness)?;
+    let kpo = c.pos("rig.bearing_stiffness_oloa", &r.bearing_stiffness_oloa, Dimension::Stiffness)?;
+    let og = |n: &str, v: &Option<String>, d: f64| v.as_ref().map_or(Ok(d), |s| c.pos(n, s, Dimension::Stiffness));
+    Ok(Rig {
+        k_pinion_loa: kpl,
+        k_pinion_oloa: kpo,
+        k_gear_loa: og("rig.gear_bearing_stiffness_loa", &r.gear_bearing_stiffness_loa, kpl)?,
+        k_gear_oloa: og("rig.gear_bearing_stiffness_oloa", &r.gear_bearing_stiffness_oloa, kpo)?,
+        bearing_damping_ratio: c.ratio("rig.bearing_damping_ratio", r.bearing_damping_ratio, 0.0, 1.0)?,
+        mesh_damping_ratio: c.ratio("rig.mesh_damping_ratio", r.mesh_damping_ratio, 0.0, 1.0)?,
+    })
+}
+
+/// `[lubricant]`: the oil and surface data, and the (informative) oil temperature in °C.
+fn lubricant(c: &Ctx<'_>, l: Option<&RawLubricant>) -> Result<(Option<Lubricant>, Option<f64>)> {
+    let lubricant = l
+        .map(|l| -> Result<Lubricant> {
+            Ok(Lubricant {
+                viscosity_Pa_s: c.pos("lubricant.viscosity", &l.viscosity, Dimension::Viscosity)?,
+                roughness_m: c.pos("lubricant.roughness", &l.roughness, Dimension::Length)?,
+            })
+        })
+        .transpose()?;
+    let oil_temperature_c =
+        l.and_then(|l| l.temperature.as_ref()).map(|t| c.q("lubricant.temperature", t, Dimension::Temperature)).transpose()?;
+    Ok((lubricant, oil_temperature_c))
+}
+
+/// `[friction]`: the default model, μ and φ (Coulomb, μ = 0.04, φ = 5000 /m without the section).
+fn friction(c: &Ctx<'_>, f: Option<&RawFriction>) -> Result<FrictionDefaults> {
+    Ok(match f {
+        None => FrictionDefaults { model: FrictionKind::Coulomb, mu: 0.04, phi_per_m: 5e3 },
+        Some(f) => FrictionDefaults {
+            model: f.model.parse().map_err(|_| {
+                c.err("friction.model", format!("unknown model {:?}; allowed: {}", f.model, FRICTION_MODEL_NAMES.join(", ")))
+            })?,
+            mu: c.ratio("friction.mu", f.mu.unwrap_or(0.04), 0.0, 0.5)?,
+            phi_per_m: f.phi.as_ref().map_or(Ok(5e3), |p| c.pos("friction.phi", p, Dimension::InverseLength))?,
+        },
+    })
+}
+
+/// `[relief]`: the peak design torque (N·m, required) and the shape of the classical designs.
+fn relief(c: &Ctx<'_>, r: Option<&RawRelief>) -> Result<(f64, Shape)> {
+    match r {
+        None => Err(c.err("relief.peak_torque", "missing: the classical designs need a peak design torque")),
+        Some(rr) => Ok((
+            c.pos("relief.peak_torque", &rr.peak_torque, Dimension::Torque)?,
+            Shape::from_name(rr.shape.as_deref().unwrap_or("linear")).map_err(|e| c.err("relief.shape", e.to_string()))?,
+        )),
+    }
+}
+
+/// `[static]`: the static-model settings; the stiffness table resolves against the config's folder `path`.
+fn static_settings(c: &Ctx<'_>, st: Option<&RawStatic>, path: &Path) -> Result<StaticSettings> {
+    Ok(StaticSettings {
+        positions_per_cycle: c.count("static.positions_per_cycle", st.and_then(|s| s.positions_per_cycle), 256, 16, 65_536)?,
+        face_slices: c.count("static.face_slices", st.and_then(|s| s.face_slices), 1, 1, 200)?,
+        stiffness_table: st.and_then(|s| s.stiffness_table.as_ref()).map(|p| path.parent().unwrap_or(Path::new(".")).join(p)),
+        stiffness_points: c.count("static.stiffness_points", st.and_then(|s| s.stiffness_points), 201, 11, 10_001)?,
+        integration_points: c.count("static.integration_points", st.and_then(|s| s.integration_points), 400, 20, 100_000)?,
+    })
+}
+
+/// `[operating]`: the default torque, speed and torque range (45.19 N·m = 400 lb-in, 4875 rpm, 0–113 N·m in steps of 2.825 N·m without the section).
+fn operating(c: &Ctx<'_>, op: Option<&RawOperating>) -> Result<Operating> {
+    Ok(Operating {
+        torque_nm: op.and_then(|o| o.torque.as_ref()).map_or(Ok(45.1939), |t| c.pos("operating.torque", t, Dimension::Torque))?,
+        speed_rad_s: op
+            .and_then(|o| o.speed.as_ref())
+            .map_or(Ok(4875.0 * std::f64::consts::PI / 30.0), |t| c.pos("operating.speed", t, Dimension::AngularSpeed))?,
+        torque_range_nm: match op.and_then(|o| o.torque_range.as_ref()) {
+            None => units::Range { start: 0.0, stop: 113.0, step: 2.825 }.values(),
+            Some(t) => units::Range::parse(t, Dimension::Torque).map_err(|e| c.err("operating.torque_range", e.to_string()))?.values(),
+        },
+    })
 }
 
 /// 1-based line and column of a byte offset.
