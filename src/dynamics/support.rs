@@ -175,7 +175,7 @@ impl ShaftSupport {
         if (self.length_m() - end).abs() > 1e-9 * end {
             return bad("shaft.sections", format!("lengths sum to {} m; they must cover the shaft to {end} m", self.length_m()));
         }
-        if !pos(self.youngs_modulus_pa) || !pos(self.density_kg_m3) || !(self.poisson > 0.0 && self.poisson < 0.5) {
+        if !(pos(self.youngs_modulus_pa) && pos(self.density_kg_m3) && self.poisson > 0.0 && self.poisson < 0.5) {
             return bad("shaft.material", "E and density finite and > 0, Poisson's ratio within (0, 0.5)".into());
         }
         for (f, k) in [("bearings.stiffness_loa", self.bearing_loa_n_per_m), ("bearings.stiffness_oloa", self.bearing_oloa_n_per_m)] {
