@@ -370,6 +370,7 @@ impl PairModel {
             "single_pair_stiffness_max_over_iso": self.stiffness.max() / self.iso_single_n_per_m,
             "mesh_stiffness_mean_N_per_m": k_mean,
             "equivalent_mass_kg": p.equivalent_mass_kg(),
+            "rig": self.config.rig,
         })
     }
 
@@ -401,6 +402,20 @@ impl PairModel {
         if let Some(w) = speed_rad_s {
             s += &format!("  mesh period {:.4} ms\n", p.mesh_period_s(w) * 1e3);
         }
+        let r = &self.config.rig;
+        let sm = r.support_mass_kg;
+        s += &format!(
+            "  supports ({}): pinion LOA {:.3e} / OLOA {:.3e} N/m, gear LOA {:.3e} / OLOA {:.3e} N/m; added mass {:.3}/{:.3}/{:.3}/{:.3} kg\n",
+            if r.pinion_support.is_some() { "shaft and bearings" } else { "lumped springs" },
+            r.k_pinion_loa,
+            r.k_pinion_oloa,
+            r.k_gear_loa,
+            r.k_gear_oloa,
+            sm[0],
+            sm[1],
+            sm[2],
+            sm[3]
+        );
         s
     }
 

@@ -5,6 +5,7 @@
 //! errors (typos must not become silent defaults). See `configs/nasa-28t.toml`.
 
 use crate::dynamics::friction::{FrictionKind, Lubricant, FRICTION_MODEL_NAMES};
+use crate::dynamics::support::{Direction, Mounting, ShaftSection, ShaftSupport};
 use crate::error::{Error, Result};
 use crate::geometry::relief::Shape;
 use crate::geometry::{GearPair, GearSpec, PairSpec};
@@ -67,12 +68,38 @@ struct RawMaterial {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawRig {
-    bearing_stiffness_loa: String,
-    bearing_stiffness_oloa: String,
+    bearing_stiffness_loa: Option<String>,
+    bearing_stiffness_oloa: Option<String>,
     gear_bearing_stiffness_loa: Option<String>,
     gear_bearing_stiffness_oloa: Option<String>,
     bearing_damping_ratio: f64,
     mesh_damping_ratio: f64,
+    pinion_support: Option<RawSupport>,
+    gear_support: Option<RawSupport>,
+}
+
+/// `[rig.pinion_support]` / `[rig.gear_support]`: a gear on a shaft between two bearings
+/// (`dynamics::support`, docs/config-reference.md).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSupport {
+    span: String,
+    gear_position: Option<String>,
+    overhang: Option<String>,
+    youngs_modulus: String,
+    poisson: f64,
+    density: String,
+    bearing_stiffness_loa: [String; 2],
+    bearing_stiffness_oloa: [String; 2],
+    section: Vec<RawSection>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSection {
+    length: String,
+    outer_diameter: String,
+    inner_diameter: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -131,6 +158,13 @@ pub struct Rig {
     pub bearing_damping_ratio: f64,
     /// Mesh damping ratio ζ_m (Σc_i averages 2 ζ_m √(k̄ m_e)).
     pub mesh_damping_ratio: f64,
+    /// Translational mass the supports add to the gears (participating shaft mass, kg):
+    /// pinion LOA, pinion OLOA, gear LOA, gear OLOA. Zero for the seed's lumped springs.
+    pub support_mass_kg: [f64; 4],
+    /// The pinion's shaft–bearing support, when the stiffness comes from one.
+    pub pinion_support: Option<ShaftSupport>,
+    /// The gear's shaft–bearing support, when the stiffness comes from one.
+    pub gear_support: Option<ShaftSupport>,
 }
 
 /// Default friction settings of the config.
@@ -347,17 +381,107 @@ fn gear_spec(c: &Ctx<'_>, who: &str, g: &RawGear, mat: &Material) -> Result<Gear
 
 /// `[rig]`: bearing stiffnesses (the gear's default to the pinion's) and damping ratios.
 fn rig(c: &Ctx<'_>, r: &RawRig) -> Result<Rig> {
-    let kpl = c.pos("rig.bearing_stiffness_loa", &r.bearing_stiffness_loa, Dimension::Stiffness)?;
-    let kpo = c.pos("rig.bearing_stiffness_oloa", &r.bearing_stiffness_oloa, Dimension::Stiffness)?;
-    let og = |n: &str, v: &Option<String>, d: f64| v.as_ref().map_or(Ok(d), |s| c.pos(n, s, Dimension::Stiffness));
+    let ps = r.pinion_support.as_ref().map(|s| support(c, "rig.pinion_support", s)).transpose()?;
+    // the gear's support defaults to the pinion's, as its lumped springs do
+    let gs = match &r.gear_support {
+        Some(s) => Some(support(c, "rig.gear_support", s)?),
+        None if r.gear_bearing_stiffness_loa.is_none() && r.gear_bearing_stiffness_oloa.is_none() => ps.clone(),
+        None => None,
+    };
+    let lumped = |n: &str, v: &Option<String>| -> Result<Option<f64>> { v.as_ref().map(|s| c.pos(n, s, Dimension::Stiffness)).transpose() };
+    let (kpl, kpo) =
+        (lumped("rig.bearing_stiffness_loa", &r.bearing_stiffness_loa)?, lumped("rig.bearing_stiffness_oloa", &r.bearing_stiffness_oloa)?);
+    let (kgl, kgo) = (
+        lumped("rig.gear_bearing_stiffness_loa", &r.gear_bearing_stiffness_loa)?,
+        lumped("rig.gear_bearing_stiffness_oloa", &r.gear_bearing_stiffness_oloa)?,
+    );
+    let (p, g) = (
+        gear_support_stiffness(c, "pinion", ps.as_ref(), (kpl, kpo), None)?,
+        gear_support_stiffness(c, "gear", gs.as_ref(), (kgl, kgo), Some((kpl, kpo)))?,
+    );
     Ok(Rig {
-        k_pinion_loa: kpl,
-        k_pinion_oloa: kpo,
-        k_gear_loa: og("rig.gear_bearing_stiffness_loa", &r.gear_bearing_stiffness_loa, kpl)?,
-        k_gear_oloa: og("rig.gear_bearing_stiffness_oloa", &r.gear_bearing_stiffness_oloa, kpo)?,
+        k_pinion_loa: p.0,
+        k_pinion_oloa: p.1,
+        k_gear_loa: g.0,
+        k_gear_oloa: g.1,
         bearing_damping_ratio: c.ratio("rig.bearing_damping_ratio", r.bearing_damping_ratio, 0.0, 1.0)?,
         mesh_damping_ratio: c.ratio("rig.mesh_damping_ratio", r.mesh_damping_ratio, 0.0, 1.0)?,
+        support_mass_kg: [p.2, p.3, g.2, g.3],
+        pinion_support: ps,
+        gear_support: gs,
     })
+}
+
+/// (k_LOA, k_OLOA, added mass LOA, added mass OLOA) of one gear: from its support, or its
+/// lumped springs, or (gear only) the pinion's lumped springs; a support and lumped
+/// springs together are ambiguous and refused.
+fn gear_support_stiffness(
+    c: &Ctx<'_>,
+    who: &str,
+    support: Option<&ShaftSupport>,
+    lumped: (Option<f64>, Option<f64>),
+    fallback: Option<(Option<f64>, Option<f64>)>,
+) -> Result<(f64, f64, f64, f64)> {
+    let prefix = if who == "pinion" { "" } else { "gear_" };
+    if let Some(s) = support {
+        if lumped.0.is_some() || lumped.1.is_some() {
+            return Err(c.err(
+                &format!("rig.{prefix}bearing_stiffness_loa"),
+                format!("give either rig.{who}_support or the lumped springs, not both"),
+            ));
+        }
+        let (x, y) = (s.lumped(Direction::Loa), s.lumped(Direction::Oloa));
+        return Ok((x.stiffness_n_per_m, y.stiffness_n_per_m, x.participating_mass_kg, y.participating_mass_kg));
+    }
+    let missing = || {
+        c.err(
+            &format!("rig.{prefix}bearing_stiffness_loa"),
+            format!("missing: give the {who}'s lumped bearing stiffness (LOA and OLOA) or rig.{who}_support"),
+        )
+    };
+    let pick = |v: Option<f64>, f: Option<f64>| v.or(f).ok_or_else(missing);
+    let (fl, fo) = fallback.unwrap_or((None, None));
+    Ok((pick(lumped.0, fl)?, pick(lumped.1, fo)?, 0.0, 0.0))
+}
+
+/// `[rig.*_support]`: the shaft, its bearings and the gear position, validated.
+fn support(c: &Ctx<'_>, field: &str, s: &RawSupport) -> Result<ShaftSupport> {
+    let f = |n: &str| format!("{field}.{n}");
+    let len = |n: &str, v: &str| c.pos(&f(n), v, Dimension::Length);
+    let mounting = match (&s.gear_position, &s.overhang) {
+        (Some(a), None) => Mounting::Straddle { gear_position_m: len("gear_position", a)? },
+        (None, Some(o)) => Mounting::Overhung { overhang_m: len("overhang", o)? },
+        _ => {
+            return Err(
+                c.err(&f("gear_position"), "give exactly one of gear_position (between the bearings) or overhang (beyond bearing 2)")
+            )
+        }
+    };
+    let mut sections = Vec::with_capacity(s.section.len());
+    for (i, r) in s.section.iter().enumerate() {
+        let g = |n: &str| format!("section[{i}].{n}");
+        let inner = r.inner_diameter.as_ref().map_or(Ok(0.0), |d| c.q(&f(&g("inner_diameter")), d, Dimension::Length))?;
+        sections.push(ShaftSection {
+            length_m: len(&g("length"), &r.length)?,
+            outer_diameter_m: len(&g("outer_diameter"), &r.outer_diameter)?,
+            inner_diameter_m: inner,
+        });
+    }
+    let k = |n: &str, v: &[String; 2]| -> Result<[f64; 2]> {
+        Ok([c.pos(&f(&format!("{n}[0]")), &v[0], Dimension::Stiffness)?, c.pos(&f(&format!("{n}[1]")), &v[1], Dimension::Stiffness)?])
+    };
+    let sup = ShaftSupport {
+        sections,
+        span_m: len("span", &s.span)?,
+        mounting,
+        youngs_modulus_pa: c.pos(&f("youngs_modulus"), &s.youngs_modulus, Dimension::Pressure)?,
+        poisson: c.ratio(&f("poisson"), s.poisson, 0.01, 0.49)?,
+        density_kg_m3: c.pos(&f("density"), &s.density, Dimension::Density)?,
+        bearing_loa_n_per_m: k("bearing_stiffness_loa", &s.bearing_stiffness_loa)?,
+        bearing_oloa_n_per_m: k("bearing_stiffness_oloa", &s.bearing_stiffness_oloa)?,
+    };
+    sup.validate().map_err(|(name, message)| c.err(&f(&name), message))?;
+    Ok(sup)
 }
 
 /// `[lubricant]`: the oil and surface data, and the (informative) oil temperature in °C.

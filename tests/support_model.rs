@@ -130,12 +130,12 @@ fn bad_geometry_is_refused_naming_the_field() {
     let l = 0.15;
     let s = uniform(0.0254, l, l, Mounting::Straddle { gear_position_m: 0.2 }, 1e8);
     let (f, m) = s.validate().expect_err("gear beyond the span");
-    assert_eq!(f, "shaft.gear_position");
+    assert_eq!(f, "gear_position");
     assert!(m.contains("outside the bearing span"), "{m}");
     let mut s = uniform(0.0254, l, l, Mounting::Straddle { gear_position_m: 0.05 }, 1e8);
     s.bearing_oloa_n_per_m = [1e8, f64::NAN];
-    assert_eq!(s.validate().expect_err("NaN bearing").0, "bearings.stiffness_oloa");
+    assert_eq!(s.validate().expect_err("NaN bearing").0, "bearing_stiffness_oloa");
     let s = uniform(0.0254, 0.1, l, Mounting::Straddle { gear_position_m: 0.05 }, 1e8);
-    assert_eq!(s.validate().expect_err("short sections").0, "shaft.sections");
+    assert_eq!(s.validate().expect_err("short sections").0, "section");
     assert!(uniform(0.0254, l, l, Mounting::Straddle { gear_position_m: 0.05 }, 1e8).validate().is_ok());
 }

@@ -242,8 +242,8 @@ pub(crate) fn output_pass_ex(
     n_out: usize,
 ) -> Pass {
     let p = co.p;
-    let (wp, wg) = (p.kpy * p.inv_mp, p.kgy * p.inv_mg);
-    let (dp, dg) = (p.cpy * p.inv_mp, p.cgy * p.inv_mg);
+    let (wp, wg) = (p.kpy * p.inv_mpy, p.kgy * p.inv_mgy);
+    let (dp, dg) = (p.cpy * p.inv_mpy, p.cgy * p.inv_mgy);
     let f = |x: &XStage, y: &[f64; 21]| -> [f64; 21] {
         let delta = y[0] + y[1] - y[2];
         let dd = y[3] + y[4] - y[5];
@@ -252,9 +252,9 @@ pub(crate) fn output_pass_ex(
         let mut d = [0.0; 21];
         z_deriv(p, y, a0, &q, &mut d[..6]);
         d[6] = y[7];
-        d[7] = (q.sf - p.kpy * y[6] - p.cpy * y[7]) * p.inv_mp;
+        d[7] = (q.sf - p.kpy * y[6] - p.cpy * y[7]) * p.inv_mpy;
         d[8] = y[9];
-        d[9] = (-q.sf - p.kgy * y[8] - p.cgy * y[9]) * p.inv_mg;
+        d[9] = (-q.sf - p.kgy * y[8] - p.cgy * y[9]) * p.inv_mgy;
         // Φ' = A Φ with A = [[0, 1], [−k/m, −c/m]], Φ row-major [a b; c d]
         d[10] = y[12];
         d[11] = y[13];

@@ -141,30 +141,31 @@ impl ShaftSupport {
         self.sections.iter().map(|s| s.length_m).sum()
     }
 
-    /// Checks sizes and positions; the message names the field and the allowed range.
+    /// Checks sizes and positions: `Err((field, message))`, the field named as in the
+    /// config's support section (`span`, `gear_position`, `section[i]`, …).
     pub fn validate(&self) -> Result<(), (String, String)> {
         let bad = |f: &str, m: String| Err((f.to_string(), m));
         let pos = |v: f64| v.is_finite() && v > 0.0;
         if self.sections.is_empty() {
-            return bad("shaft.sections", "at least one section".into());
+            return bad("section", "at least one section".into());
         }
         for (i, s) in self.sections.iter().enumerate() {
             if !pos(s.length_m) || !pos(s.outer_diameter_m) {
-                return bad(&format!("shaft.sections[{i}]"), "length and outer diameter must be finite and > 0".into());
+                return bad(&format!("section[{i}]"), "length and outer diameter must be finite and > 0".into());
             }
             if !(s.inner_diameter_m.is_finite() && s.inner_diameter_m >= 0.0 && s.inner_diameter_m < s.outer_diameter_m) {
-                return bad(&format!("shaft.sections[{i}].inner_diameter"), "must be within [0, outer diameter)".into());
+                return bad(&format!("section[{i}].inner_diameter"), "must be within [0, outer diameter)".into());
             }
         }
         if !pos(self.span_m) {
-            return bad("shaft.span", format!("must be finite and > 0, got {} m", self.span_m));
+            return bad("span", format!("must be finite and > 0, got {} m", self.span_m));
         }
         match self.mounting {
             Mounting::Straddle { gear_position_m: a } if !(a > 0.0 && a < self.span_m) => {
-                return bad("shaft.gear_position", format!("{a} m is outside the bearing span (0, {} m)", self.span_m));
+                return bad("gear_position", format!("{a} m is outside the bearing span (0, {} m)", self.span_m));
             }
             Mounting::Overhung { overhang_m: c } if !pos(c) => {
-                return bad("shaft.overhang", format!("must be finite and > 0, got {c} m"));
+                return bad("overhang", format!("must be finite and > 0, got {c} m"));
             }
             _ => {}
         }
@@ -173,12 +174,12 @@ impl ShaftSupport {
             Mounting::Overhung { .. } => self.gear_position_m(),
         };
         if (self.length_m() - end).abs() > 1e-9 * end {
-            return bad("shaft.sections", format!("lengths sum to {} m; they must cover the shaft to {end} m", self.length_m()));
+            return bad("section", format!("lengths sum to {} m; they must cover the shaft to {end} m", self.length_m()));
         }
         if !(pos(self.youngs_modulus_pa) && pos(self.density_kg_m3) && self.poisson > 0.0 && self.poisson < 0.5) {
-            return bad("shaft.material", "E and density finite and > 0, Poisson's ratio within (0, 0.5)".into());
+            return bad("youngs_modulus", "E and density must be finite and > 0, Poisson's ratio within (0, 0.5)".into());
         }
-        for (f, k) in [("bearings.stiffness_loa", self.bearing_loa_n_per_m), ("bearings.stiffness_oloa", self.bearing_oloa_n_per_m)] {
+        for (f, k) in [("bearing_stiffness_loa", self.bearing_loa_n_per_m), ("bearing_stiffness_oloa", self.bearing_oloa_n_per_m)] {
             if !(pos(k[0]) && pos(k[1])) {
                 return bad(f, format!("both bearings must be finite and > 0 N/m, got {k:?}"));
             }

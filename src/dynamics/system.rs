@@ -15,8 +15,12 @@ pub(crate) struct Params {
     pub inv_me: f64,
     pub rbp_over_jp: f64,
     pub rbg_over_jg: f64,
+    /// 1/m of the pinion and gear along the LOA (gear mass + participating support mass).
     pub inv_mp: f64,
     pub inv_mg: f64,
+    /// 1/m of the pinion and gear off the LOA.
+    pub inv_mpy: f64,
+    pub inv_mgy: f64,
     pub kpx: f64,
     pub kgx: f64,
     pub kpy: f64,
@@ -151,6 +155,12 @@ impl Params {
         check_mesh(pair, mesh)?;
         let mp = check_pos("pinion.mass_kg", pair.pinion.mass_kg)?;
         let mg = check_pos("gear.mass_kg", pair.gear.mass_kg)?;
+        // translational masses per direction: the gear plus the support's participating mass
+        let sm = rig.support_mass_kg;
+        if let Some(v) = sm.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+            return Err(invalid("rig.support_mass_kg", format!("must be finite and ≥ 0, got {v}")));
+        }
+        let (mpx, mpy, mgx, mgy) = (mp + sm[0], mp + sm[1], mg + sm[2], mg + sm[3]);
         let jp = check_pos("pinion.inertia_kg_m2", pair.pinion.inertia_kg_m2)?;
         let jg = check_pos("gear.inertia_kg_m2", pair.gear.inertia_kg_m2)?;
         let rbp = pair.pinion.base_radius_m;
@@ -174,8 +184,8 @@ impl Params {
             }
         }
         // λ_max of M⁻¹K ≤ its trace (K ≥ 0): bearings plus the rank-one mesh term in (u, x_p, x_g).
-        let trace = kpx / mp + kgx / mg + k2 * (1.0 / me + 1.0 / mp + 1.0 / mg);
-        let omega_max = trace.max(kpy / mp).max(kgy / mg).sqrt();
+        let trace = kpx / mpx + kgx / mgx + k2 * (1.0 / me + 1.0 / mpx + 1.0 / mgx);
+        let omega_max = trace.max(kpy / mpy).max(kgy / mgy).sqrt();
         let period = pair.mesh_period_s(omega_p);
         // RK4 resolves the fastest mode (ω_max h ≤ max_omega_h), so the steps per mesh
         // period grow like 1/Ω_p; refuse speeds that would need more than MAX_STEPS.
@@ -192,16 +202,18 @@ impl Params {
             inv_me: 1.0 / me,
             rbp_over_jp: rbp / jp,
             rbg_over_jg: rbg / jg,
-            inv_mp: 1.0 / mp,
-            inv_mg: 1.0 / mg,
+            inv_mp: 1.0 / mpx,
+            inv_mg: 1.0 / mgx,
+            inv_mpy: 1.0 / mpy,
+            inv_mgy: 1.0 / mgy,
             kpx,
             kgx,
             kpy,
             kgy,
-            cpx: 2.0 * zb * (kpx * mp).sqrt(),
-            cgx: 2.0 * zb * (kgx * mg).sqrt(),
-            cpy: 2.0 * zb * (kpy * mp).sqrt(),
-            cgy: 2.0 * zb * (kgy * mg).sqrt(),
+            cpx: 2.0 * zb * (kpx * mpx).sqrt(),
+            cgx: 2.0 * zb * (kgx * mgx).sqrt(),
+            cpy: 2.0 * zb * (kpy * mpy).sqrt(),
+            cgy: 2.0 * zb * (kgy * mgy).sqrt(),
             lambda,
             z,
             l_ap: pair.l_ap_m,

@@ -111,11 +111,13 @@ fn jacobi3(mut a: [[f64; 3]; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
 }
 
 /// Natural modes of the mean-stiffness system with mesh stiffness `k_mean` (N/m):
-/// three LOA/torsional modes (ascending) and the two OLOA bearing modes.
+/// three LOA/torsional modes (ascending) and the two OLOA bearing modes; translational
+/// masses include the supports' participating masses ([`Rig::support_mass_kg`]).
 #[allow(clippy::needless_range_loop)]
 pub fn natural_modes(pair: &GearPair, rig: &Rig, k_mean: f64) -> Vec<Mode> {
     let me = pair.equivalent_mass_kg();
-    let m = [me, pair.pinion.mass_kg, pair.gear.mass_kg];
+    let sm = rig.support_mass_kg;
+    let m = [me, pair.pinion.mass_kg + sm[0], pair.gear.mass_kg + sm[2]];
     let vdir = [1.0, 1.0, -1.0];
     let mut k = [[0.0; 3]; 3];
     for i in 0..3 {
@@ -148,8 +150,12 @@ pub fn natural_modes(pair: &GearPair, rig: &Rig, k_mean: f64) -> Vec<Mode> {
         }
     }
     let osc = |kk: f64, mm: f64| (kk / mm).sqrt() / (2.0 * std::f64::consts::PI);
-    modes.push(Mode { name: "OLOA-pinion".into(), frequency_hz: osc(rig.k_pinion_oloa, pair.pinion.mass_kg), mesh_energy_fraction: 0.0 });
-    modes.push(Mode { name: "OLOA-gear".into(), frequency_hz: osc(rig.k_gear_oloa, pair.gear.mass_kg), mesh_energy_fraction: 0.0 });
+    modes.push(Mode {
+        name: "OLOA-pinion".into(),
+        frequency_hz: osc(rig.k_pinion_oloa, pair.pinion.mass_kg + sm[1]),
+        mesh_energy_fraction: 0.0,
+    });
+    modes.push(Mode { name: "OLOA-gear".into(), frequency_hz: osc(rig.k_gear_oloa, pair.gear.mass_kg + sm[3]), mesh_energy_fraction: 0.0 });
     modes
 }
 
