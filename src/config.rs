@@ -541,7 +541,7 @@ fn operating(c: &Ctx<'_>, op: Option<&RawOperating>) -> Result<Operating> {
         torque_nm: op.and_then(|o| o.torque.as_ref()).map_or(Ok(45.1939), |t| c.pos("operating.torque", t, Dimension::Torque))?,
         speed_rad_s: op
             .and_then(|o| o.speed.as_ref())
-            .map_or(Ok(4875.0 * std::f64::consts::PI / 30.0), |t| c.pos("operating.speed", t, Dimension::AngularSpeed))?,
+            .map_or(Ok(crate::units::rpm_to_rad_s(4875.0)), |t| c.pos("operating.speed", t, Dimension::AngularSpeed))?,
         torque_range_nm: match op.and_then(|o| o.torque_range.as_ref()) {
             None => units::Range { start: 0.0, stop: 113.0, step: 2.825 }.values(),
             Some(t) => units::Range::parse(t, Dimension::Torque).map_err(|e| c.err("operating.torque_range", e.to_string()))?.values(),
