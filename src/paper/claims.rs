@@ -277,15 +277,17 @@ fn fig14_claims(b: &mut Builder, s: &SweepCurves<'_>) {
             (0..s.nd()).map(|d| format!("{} {:.1} lb", s.sw.designs[d].name, lb(mean(d)))).collect::<Vec<_>>().join(", ")
         ),
     );
-    let st = "p-p OLOA bearing force grows with tip relief";
+    // The seed (§4, Fig. 14): "when the tip relief is applied, the p-p dynamic bearing force
+    // F_pby is enhanced" — every relieved design above the involute; no order among them.
+    let st = "tip relief raises the p-p OLOA bearing force above the perfect involute's";
     let order: Vec<Option<usize>> = vec![s.inv, s.short, s.med, s.long];
     let means: Vec<f64> = order.iter().map(|d| d.map_or(f64::NAN, mean)).collect();
-    let grows = means.windows(2).all(|w| w[1] > w[0]);
+    let grows = means[1..].iter().all(|&m| m > means[0]);
     b.push(
         "fig14-oloa-grows-with-relief",
         "Fig. 14",
         st,
-        "torque-mean p-p F_pby increases none < short < medium < long".into(),
+        "torque-mean p-p F_pby of short, medium and long each > the involute's".into(),
         format!("none/short/medium/long: {} lb", means.iter().map(|v| format!("{:.1}", lb(*v))).collect::<Vec<_>>().join(" / ")),
         grows,
         String::new(),
@@ -457,7 +459,7 @@ fn fig06_claims(b: &mut Builder, statics: &[StaticDesignResult]) {
             "short",
             0.0,
             "short relief is optimal at 0 lb-in",
-            "the classical short relief is the light-load design (amount W_peak/k at the tip, length 0.4 of the long one)",
+            "the classical short relief is the light-load design (amount W_peak/k at the tip, length ½ of the long one)",
         ),
         (
             "fig06-medium-400",
