@@ -371,6 +371,7 @@ impl PairModel {
             "mesh_stiffness_mean_N_per_m": k_mean,
             "equivalent_mass_kg": p.equivalent_mass_kg(),
             "rig": self.config.rig,
+            "natural_modes": self.natural_modes(),
         })
     }
 
@@ -402,6 +403,14 @@ impl PairModel {
         if let Some(w) = speed_rad_s {
             s += &format!("  mesh period {:.4} ms\n", p.mesh_period_s(w) * 1e3);
         }
+        let w = speed_rad_s.unwrap_or(self.config.operating.speed_rad_s);
+        let f_mesh = 1.0 / p.mesh_period_s(w);
+        let modes: Vec<String> = self
+            .natural_modes()
+            .iter()
+            .map(|m| format!("{} {:.0} Hz ({:.2} f_mesh)", m.name, m.frequency_hz, m.frequency_hz / f_mesh))
+            .collect();
+        s += &format!("  natural modes (mean mesh stiffness, involute at the config torque): {}\n", modes.join(", "));
         let r = &self.config.rig;
         let sm = r.support_mass_kg;
         s += &format!(
@@ -417,6 +426,14 @@ impl PairModel {
             sm[3]
         );
         s
+    }
+
+    /// Natural modes of the mean-stiffness system (perfect involute at the config's
+    /// operating torque): three LOA/torsional modes and the two OLOA support modes.
+    pub fn natural_modes(&self) -> Vec<crate::dynamics::modal::Mode> {
+        let prof = self.mesh_profile(&ReliefDesign::none(), self.config.operating.torque_nm);
+        let k = crate::dynamics::modal::mean_mesh_stiffness(&prof, self.pair().base_pitch_m);
+        crate::dynamics::modal::natural_modes(self.pair(), &self.config.rig, k)
     }
 
     /// The text table of `gearopt static` (units in the header).

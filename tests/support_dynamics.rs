@@ -103,3 +103,30 @@ fn bad_supports_are_errors_naming_file_and_field() {
         assert!(e.contains("bad-rig.toml") && e.contains(field) && e.contains(words), "{field}: {e}");
     }
 }
+
+#[test]
+fn natural_modes_match_an_eigen_solution_of_the_mean_stiffness_matrices() {
+    use gearopt::analysis::PairModel;
+    use nalgebra::{Matrix3, SymmetricEigen};
+    let m = PairModel::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/nasa-28t-rig.toml"), None).unwrap();
+    let modes = m.natural_modes();
+    let prof = m.mesh_profile(&gearopt::geometry::relief::ReliefDesign::none(), m.config.operating.torque_nm);
+    let k = gearopt::dynamics::modal::mean_mesh_stiffness(&prof, m.pair().base_pitch_m);
+    let (p, r) = (m.pair(), &m.config.rig);
+    let mass = [p.equivalent_mass_kg(), p.pinion.mass_kg + r.support_mass_kg[0], p.gear.mass_kg + r.support_mass_kg[2]];
+    let v = [1.0, 1.0, -1.0];
+    let kk = Matrix3::from_fn(|i, j| {
+        let support = [0.0, r.k_pinion_loa, r.k_gear_loa];
+        k * v[i] * v[j] + if i == j { support[i] } else { 0.0 }
+    });
+    let a = Matrix3::from_fn(|i, j| kk[(i, j)] / (mass[i] * mass[j]).sqrt());
+    let mut f: Vec<f64> = SymmetricEigen::new(a).eigenvalues.iter().map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
+    f.sort_by(f64::total_cmp);
+    for (i, fi) in f.iter().enumerate() {
+        let got = modes.iter().find(|x| x.name == format!("LOA-{}", i + 1)).unwrap().frequency_hz;
+        assert!((got - fi).abs() <= 1e-9 * fi, "LOA-{}: {got} vs {fi}", i + 1);
+    }
+    let f_oloa = (r.k_pinion_oloa / (p.pinion.mass_kg + r.support_mass_kg[1])).sqrt() / (2.0 * std::f64::consts::PI);
+    let got = modes.iter().find(|x| x.name == "OLOA-pinion").unwrap().frequency_hz;
+    assert!((got - f_oloa).abs() <= 1e-12 * f_oloa);
+}

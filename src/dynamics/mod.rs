@@ -73,6 +73,7 @@
 pub mod excitation;
 pub mod friction;
 mod solver;
+pub mod modal;
 pub mod support;
 mod system;
 

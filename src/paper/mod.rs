@@ -13,7 +13,8 @@
 //! `summary.json` (the [`PaperSummary`]).
 
 pub mod claims;
-pub mod modal;
+/// The modal analysis lives with the dynamics; re-exported where the paper used it.
+pub use crate::dynamics::modal;
 mod page;
 mod paperfigs;
 pub mod studies;
