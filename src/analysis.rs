@@ -413,18 +413,23 @@ impl PairModel {
         s += &format!("  natural modes (mean mesh stiffness, involute at the config torque): {}\n", modes.join(", "));
         let r = &self.config.rig;
         let sm = r.support_mass_kg;
+        let kind = |o: &Option<crate::dynamics::support::ShaftSupport>| if o.is_some() { "shaft and bearings" } else { "lumped springs" };
         s += &format!(
-            "  supports ({}): pinion LOA {:.3e} / OLOA {:.3e} N/m, gear LOA {:.3e} / OLOA {:.3e} N/m; added mass {:.3}/{:.3}/{:.3}/{:.3} kg\n",
-            if r.pinion_support.is_some() { "shaft and bearings" } else { "lumped springs" },
+            "  supports: pinion ({}) LOA {:.3e} / OLOA {:.3e} N/m, added mass {:.3} / {:.3} kg; gear ({}) LOA {:.3e} / OLOA {:.3e} N/m, added mass {:.3} / {:.3} kg\n",
+            kind(&r.pinion_support),
             r.k_pinion_loa,
             r.k_pinion_oloa,
-            r.k_gear_loa,
-            r.k_gear_oloa,
             sm[0],
             sm[1],
+            kind(&r.gear_support),
+            r.k_gear_loa,
+            r.k_gear_oloa,
             sm[2],
             sm[3]
         );
+        for w in &r.support_warnings {
+            s += &format!("  warning: {w}\n");
+        }
         s
     }
 

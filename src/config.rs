@@ -165,6 +165,9 @@ pub struct Rig {
     pub pinion_support: Option<ShaftSupport>,
     /// The gear's shaft–bearing support, when the stiffness comes from one.
     pub gear_support: Option<ShaftSupport>,
+    /// Validity warnings of the supports ([`ShaftSupport::warnings`], frequencies of
+    /// interest up to the 3rd mesh order at the operating speed).
+    pub support_warnings: Vec<String>,
 }
 
 /// Default friction settings of the config.
@@ -298,12 +301,13 @@ impl Config {
             Error::Geometry { field, message } => c.err(&field, format!("invalid gear pair: {message}")),
             other => other,
         })?;
-        let rig = rig(&c, &raw.rig)?;
+        let mut rig = rig(&c, &raw.rig)?;
         let (lubricant, oil_temperature_c) = lubricant(&c, raw.lubricant.as_ref())?;
         let friction = friction(&c, raw.friction.as_ref())?;
         let (peak, shape) = relief(&c, raw.relief.as_ref())?;
         let statics = static_settings(&c, raw.statics.as_ref(), path)?;
         let operating = operating(&c, raw.operating.as_ref())?;
+        rig.support_warnings = support_warnings(&rig, &pair, operating.speed_rad_s);
         Ok(Config {
             path: path.to_path_buf(),
             name: raw.name,
@@ -320,6 +324,19 @@ impl Config {
             operating,
         })
     }
+}
+
+/// Validity warnings of both supports, frequencies of interest up to the 3rd mesh order at
+/// the operating speed.
+fn support_warnings(rig: &Rig, pair: &GearPair, speed_rad_s: f64) -> Vec<String> {
+    let f_interest = 3.0 / pair.mesh_period_s(speed_rad_s);
+    let mut w = Vec::new();
+    for (who, s, m) in [("pinion", &rig.pinion_support, pair.pinion.mass_kg), ("gear", &rig.gear_support, pair.gear.mass_kg)] {
+        if let Some(s) = s {
+            w.extend(s.warnings(m, f_interest).into_iter().map(|x| format!("rig.{who}_support: {x}")));
+        }
+    }
+    w
 }
 
 /// The elastic constants of `[material]` (SI), shared by both gears.
@@ -409,6 +426,7 @@ fn rig(c: &Ctx<'_>, r: &RawRig) -> Result<Rig> {
         support_mass_kg: [p.2, p.3, g.2, g.3],
         pinion_support: ps,
         gear_support: gs,
+        support_warnings: vec![],
     })
 }
 

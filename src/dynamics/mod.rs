@@ -72,8 +72,8 @@
 
 pub mod excitation;
 pub mod friction;
-mod solver;
 pub mod modal;
+mod solver;
 pub mod support;
 mod system;
 

@@ -326,14 +326,42 @@ impl ShaftSupport {
         acc
     }
 
+    /// Validity warnings of the one-mode lumped support (support-model spec §1): the
+    /// participating mass exceeds the gear's `gear_mass_kg`, or the bare shaft's first
+    /// pinned–pinned frequency (π/2L²)√(EI/μ) (uniform shaft of the thinnest section over
+    /// the span) is below twice `f_interest_hz`; a beam finite-element shaft is then needed.
+    pub fn warnings(&self, gear_mass_kg: f64, f_interest_hz: f64) -> Vec<String> {
+        let mut w = Vec::new();
+        for d in [Direction::Loa, Direction::Oloa] {
+            let m = self.participating_mass(d);
+            if m > gear_mass_kg {
+                w.push(format!("participating shaft mass {m:.3} kg ({d:?}) exceeds the gear's {gear_mass_kg:.3} kg"));
+            }
+        }
+        let thin = self.sections.iter().min_by(|a, b| a.second_moment().total_cmp(&b.second_moment()));
+        if let Some(s) = thin {
+            let l = self.span_m;
+            let f = std::f64::consts::PI / (2.0 * l * l)
+                * (self.youngs_modulus_pa * s.second_moment() / (self.density_kg_m3 * s.area())).sqrt();
+            if f < 2.0 * f_interest_hz {
+                w.push(format!(
+                    "the bare shaft's first pinned–pinned frequency {f:.0} Hz is below twice the highest frequency of interest ({f_interest_hz:.0} Hz): a beam FE shaft is needed for accuracy"
+                ));
+            }
+        }
+        w
+    }
+
     /// Total shaft mass (kg).
     pub fn shaft_mass_kg(&self) -> f64 {
         self.sections.iter().map(|s| self.density_kg_m3 * s.area() * s.length_m).sum()
     }
 }
 
-/// Load-ratio ρ = k_⊥/k_r at `z` rolling elements: quadratic through (8, 12, 16).
+/// Load-ratio ρ = k_⊥/k_r at `z` rolling elements: quadratic through (8, 12, 16), held at
+/// the end values outside 8…16 (the source tabulates no more).
 fn perpendicular_ratio(z: f64, table: [f64; 3]) -> f64 {
+    let z = z.clamp(8.0, 16.0);
     let (x, y) = ([8.0, 12.0, 16.0], table);
     let l = |i: usize, j: usize, k: usize| (z - x[j]) * (z - x[k]) / ((x[i] - x[j]) * (x[i] - x[k]));
     y[0] * l(0, 1, 2) + y[1] * l(1, 0, 2) + y[2] * l(2, 0, 1)

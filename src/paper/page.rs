@@ -144,10 +144,10 @@ fn bearing_reason(res: &Results) -> String {
     let r16a: Vec<f64> = (0..c.nd()).flat_map(|d| ratio(&c.loa[d], &c.n[d])).collect();
     let r16b: Vec<f64> = (0..c.nd()).flat_map(|d| ratio(&c.oloa[d], &c.f[d])).collect();
     format!(
-        "The OLOA bearing mode is at {:.0} Hz = {:.1} × f_mesh (rigid-disk mass {:.3} kg on {:.2e} N/m): the bearings carry the mesh forces almost quasi-statically (p-p F_pbx/ΣN median {:.2}, not 0.05–0.2), and the Coulomb jump 2μN at the pitch point rings the lightly damped bearing mode (ζ_b = {}), so p-p F_pby/ΣF is {:.2} (median) for every design: the OLOA response is set by the jump at P, common to all designs, rather than by the phase of F_0 and F_1 in double contact.",
+        "The OLOA bearing mode is at {:.0} Hz = {:.1} × f_mesh (gear + participating support mass {:.3} kg on {:.2e} N/m): the bearings carry the mesh forces almost quasi-statically (p-p F_pbx/ΣN median {:.2}, not 0.05–0.2), and the Coulomb jump 2μN at the pitch point rings the lightly damped bearing mode (ζ_b = {}), so p-p F_pby/ΣF is {:.2} (median) for every design: the OLOA response is set by the jump at P, common to all designs, rather than by the phase of F_0 and F_1 in double contact.",
         fo,
         fo / mesh_hz(res),
-        pair.pinion.mass_kg,
+        pair.pinion.mass_kg + res.model.config.rig.support_mass_kg[1],
         res.model.config.rig.k_pinion_oloa,
         median(&r16a),
         res.model.config.rig.bearing_damping_ratio,
@@ -179,7 +179,7 @@ fn reason(res: &Results, inv: &Investigation, bearing: &str, id: &str) -> String
         "fig12-friction-design-independent" => "At light load the reliefs carry less load in double contact, so the dynamic ΣN fluctuation (which F = μN inherits) differs between designs; the Coulomb jump 2μW is common to all.".into(),
         "fig14-involute-smallest-oloa" => bearing.to_string(),
         "fig14-oloa-grows-with-relief" | "fig16-oloa-ratio-peaks-long" => "The OLOA response is dominated by the ringing of the bearing mode after the Coulomb jump at P, common to all designs (see fig14-involute-smallest-oloa).".into(),
-        "fig15-ratio-away" | "fig15-ratio-peak" | "fig15-ratio-grows-near-optimum" => format!("p-p F_pby ∝ μ while p-p F_pbx is set by the mesh stiffness excitation, so the ratio scales with μ (= {}) and with how the bearings transmit each force; with the rigid-disk masses the bearing modes ({:.0} Hz) sit far above f_mesh (see fig14-involute-smallest-oloa).", res.mu, fo),
+        "fig15-ratio-away" | "fig15-ratio-peak" | "fig15-ratio-grows-near-optimum" => format!("p-p F_pby ∝ μ while p-p F_pbx is set by the mesh stiffness excitation, so the ratio scales with μ (= {}) and with how the bearings transmit each force; the OLOA bearing mode is at {:.0} Hz = {:.2} × f_mesh (see fig14-involute-smallest-oloa).", res.mu, fo, fo / fm),
         "fig16-loa-ratio" => format!("The LOA bearing modes ({:.0} and {:.0} Hz) are far above f_mesh = {:.0} Hz, so the bearings transmit ΣN quasi-statically (ratio ≈ 1 or above with the mesh-mode amplification); a ratio of 0.05–0.2 needs bearing modes near or below the mesh frequency, i.e. much heavier bearing-supported masses than the rigid disks.", mode(res, "LOA-2"), mode(res, "LOA-3"), fm),
         "fig03-normal-load-insensitive" => "Model II's spike at P and Model III's load-dependent μ change the torsional friction moment enough to shift the normal load.".into(),
         _ => String::new(),

@@ -94,6 +94,10 @@ macro_rules! harmonic {
     };
 }
 
+/// Number of rows of [`METRICS`] that `sweep.csv` has carried since its first version:
+/// they keep their column positions (before `status`), newer rows follow the status columns.
+pub const LEGACY_CSV_METRICS: usize = 9;
+
 /// The table, in CSV column order.
 pub const METRICS: [MetricInfo; 25] = [
     row(Metric::StePp, "ste_pp_m", "p-p STE (m)", Quantity::Length, false, |p| p.ste_pp_m),
@@ -107,11 +111,11 @@ pub const METRICS: [MetricInfo; 25] = [
     row(Metric::BearingLoaMean, "bearing_loa_mean_N", "mean LOA bearing force (N)", Quantity::Force, true, |p| {
         p.metrics.bearing_pinion_loa.mean
     }),
+    row(Metric::FrictionPower, "friction_power_W", "friction power loss (W)", Quantity::Power, true, |p| p.metrics.friction_power_w),
+    row(Metric::MeshEfficiency, "mesh_efficiency", "mesh efficiency (–)", Quantity::Ratio, true, |p| p.metrics.mesh_efficiency),
     row(Metric::BearingGearOloaPp, "bearing_gear_oloa_pp_N", "p-p gear OLOA bearing force (N)", Quantity::Force, true, |p| {
         p.metrics.bearing_gear_oloa.pp
     }),
-    row(Metric::FrictionPower, "friction_power_W", "friction power loss (W)", Quantity::Power, true, |p| p.metrics.friction_power_w),
-    row(Metric::MeshEfficiency, "mesh_efficiency", "mesh efficiency (–)", Quantity::Ratio, true, |p| p.metrics.mesh_efficiency),
     harmonic!(Dte, 1, "dte_h1_m", "DTE, mesh order 1 (m)", Length, dte),
     harmonic!(Dte, 2, "dte_h2_m", "DTE, mesh order 2 (m)", Length, dte),
     harmonic!(Dte, 3, "dte_h3_m", "DTE, mesh order 3 (m)", Length, dte),

@@ -1,6 +1,7 @@
 //! The result of a study: one [`PointResult`] per grid point, and the outputs it owns
 //! (CSV, JSON, figures).
 
+use super::metric::LEGACY_CSV_METRICS;
 use super::{Analysis, OperatingGrid, Problem, METRICS};
 use crate::dynamics::friction::FrictionModel;
 use crate::dynamics::{DynamicSolution, DynamicsError, Formulation, OperatingPoint, SteadyStatus};
@@ -162,20 +163,33 @@ impl Study {
         self.designs.iter().position(|d| d.name == name)
     }
 
-    /// The CSV table: one row per point, the columns of the metric table.
+    /// The CSV table: one row per point, the columns of the metric table. The first
+    /// [`LEGACY_CSV_METRICS`] metrics keep the column positions of the first `sweep.csv`
+    /// (before `status`, `contact_lost`, `periodic_residual`); every later metric and
+    /// `speed_rad_s` follow them.
     pub fn to_csv(&self) -> String {
+        let (old, new) = METRICS.split_at(LEGACY_CSV_METRICS);
         let mut out = String::from("design,torque_Nm,speed_rpm");
-        for m in &METRICS {
+        for m in old {
             out.push(',');
             out.push_str(m.key);
         }
-        out.push_str(",status,contact_lost,periodic_residual,speed_rad_s\n");
+        out.push_str(",status,contact_lost,periodic_residual");
+        for m in new {
+            out.push(',');
+            out.push_str(m.key);
+        }
+        out.push_str(",speed_rad_s\n");
         for p in &self.points {
             out.push_str(&format!("{},{:.9e},{:.9e}", p.design, p.torque_nm, p.speed_rpm));
-            for m in &METRICS {
+            for m in old {
                 out.push_str(&format!(",{:.9e}", (m.value)(p)));
             }
-            out.push_str(&format!(",{},{},{:.3e},{:.9e}\n", p.status_word(), p.contact_lost, p.periodic_residual, p.speed_rad_s));
+            out.push_str(&format!(",{},{},{:.3e}", p.status_word(), p.contact_lost, p.periodic_residual));
+            for m in new {
+                out.push_str(&format!(",{:.9e}", (m.value)(p)));
+            }
+            out.push_str(&format!(",{:.9e}\n", p.speed_rad_s));
         }
         out
     }
