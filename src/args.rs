@@ -38,9 +38,10 @@ pub struct DynamicArgs {
     /// Normal-load formulation: linear (seed eq. 3 with eq. 14) or separation (contact loss).
     #[arg(long, value_enum, default_value = "linear")]
     pub formulation: Formulation,
-    /// Samples (and minimum RK4 steps) per mesh period.
-    #[arg(long, default_value_t = 256)]
-    pub steps_per_cycle: usize,
+    /// Samples (and minimum RK4 steps) per mesh period, exactly (default: 256, raised to
+    /// resolve the fastest natural mode with 32 samples a period).
+    #[arg(long)]
+    pub steps_per_cycle: Option<usize>,
     /// Mesh periods in the output series.
     #[arg(long, default_value_t = 2)]
     pub cycles: usize,
@@ -50,11 +51,14 @@ impl DynamicArgs {
     pub fn problem(&self, model: PairModel) -> Result<Problem> {
         let phi_per_m = self.phi.as_ref().map(|p| super::quantity("phi", p, Dimension::InverseLength)).transpose()?;
         let choice = FrictionChoice { kind: self.friction, mu: self.mu, phi_per_m };
+        let d = DynamicSettings::default();
         let settings = DynamicSettings {
-            steps_per_cycle: self.steps_per_cycle,
+            steps_per_cycle: self.steps_per_cycle.unwrap_or(d.steps_per_cycle),
+            // an explicit --steps-per-cycle is used as given
+            samples_per_mode_period: if self.steps_per_cycle.is_some() { 0 } else { d.samples_per_mode_period },
             output_cycles: self.cycles,
             formulation: self.formulation,
-            ..Default::default()
+            ..d
         };
         Problem::with_choice(model, &choice, settings).context("--friction/--mu/--phi")
     }

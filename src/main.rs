@@ -158,7 +158,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
             noise_rel: a.noise,
             seed: a.seed,
             cycles: a.export_cycles,
-            steps_per_cycle: a.dynamic.steps_per_cycle,
+            steps_per_cycle: problem.plant.settings.steps_per_cycle,
             ..Default::default()
         };
         gearopt::diagnose::export_measurement(&problem.model, &[(torque, speed)], &effects, &opts, dir, a.force)?;

@@ -130,3 +130,41 @@ fn natural_modes_match_an_eigen_solution_of_the_mean_stiffness_matrices() {
     let got = modes.iter().find(|x| x.name == "OLOA-pinion").unwrap().frequency_hz;
     assert!((got - f_oloa).abs() <= 1e-12 * f_oloa);
 }
+
+/// Default settings resolve the fastest mode at every speed: against a 4× refined
+/// solution (explicit resolution) the p-p DTE and bearing forces agree within 0.5 % from
+/// 300 to 20000 rpm on both NASA configs. ΣN carries the stiffness jumps of the linear
+/// formulation (N_i = k_i δ jumps at a meshing event); its p-p is read off uniform samples,
+/// which miss the one-sided value at the event by up to ≈ 1 % at 300 rpm on the rig
+/// (measured 0.87 %), so it is held to 1 %.
+#[test]
+fn default_resolution_is_converged_at_every_speed() {
+    use gearopt::analysis::PairModel;
+    use gearopt::dynamics::DynamicSettings;
+    use gearopt::geometry::relief::Classical;
+    use gearopt::study::Problem;
+    for cfg in ["configs/nasa-28t.toml", "configs/nasa-28t-rig.toml"] {
+        let m = PairModel::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join(cfg),
+            Some(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/stiffness/nasa-28t-single-pair.csv")),
+        )
+        .unwrap();
+        let design = m.classical(Classical::Long);
+        for rpm in [300.0, 800.0, 4875.0, 20000.0] {
+            let o = op(700.0, rpm);
+            let coarse = Problem::new(m.clone(), coulomb(0.04), DynamicSettings::default());
+            let a = coarse.simulate(&design, &o).unwrap();
+            let fine = DynamicSettings { steps_per_cycle: 4 * a.samples_per_cycle, samples_per_mode_period: 0, ..Default::default() };
+            let b = Problem::new(m.clone(), coulomb(0.04), fine).simulate(&design, &o).unwrap();
+            let (x, y) = (&a.metrics, &b.metrics);
+            for (what, u, v, tol) in [
+                ("DTE", x.dte.pp, y.dte.pp, 5e-3),
+                ("F_LOA", x.bearing_pinion_loa.pp, y.bearing_pinion_loa.pp, 5e-3),
+                ("F_OLOA", x.bearing_pinion_oloa.pp, y.bearing_pinion_oloa.pp, 5e-3),
+                ("ΣN", x.normal_load_total.pp, y.normal_load_total.pp, 1e-2),
+            ] {
+                assert!((u / v - 1.0).abs() < tol, "{cfg} {rpm} rpm {what}: {u} vs refined {v} ({} samples)", a.samples_per_cycle);
+            }
+        }
+    }
+}

@@ -342,7 +342,8 @@ impl ModelVariant {
     /// and the plant with the variant's rig, friction law, formulation and kinematic
     /// excitation; plus the relief design it implies (each effect modifies one part).
     pub fn problem(&self, model: &PairModel, steps_per_cycle: usize) -> Result<(Problem, ReliefDesign), DiagnoseError> {
-        let settings = DynamicSettings { steps_per_cycle, output_cycles: 2, ..Default::default() };
+        // the diagnosis compares at the resolution it was given (exactly steps_per_cycle)
+        let settings = DynamicSettings { steps_per_cycle, output_cycles: 2, samples_per_mode_period: 0, ..Default::default() };
         let mut plant = dynamics::Plant::new(model.pair(), &model.config.rig, &FrictionModel::None, &settings);
         let mut relief = ReliefDesign::none();
         let mut exc_parts: Vec<&Effect> = Vec::new();

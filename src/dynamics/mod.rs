@@ -147,6 +147,17 @@ pub struct DynamicSettings {
     /// Tolerances and iteration limits of the steady-state solvers.
     #[serde(default)]
     pub tolerances: SolverTolerances,
+    /// Minimum output samples per period of the system's highest natural frequency (the
+    /// system frozen at the largest Σk of the period, [`modal::natural_modes`]): the samples per mesh period
+    /// become the smallest multiple of `steps_per_cycle` that gives at least this many, so
+    /// a p-p value read off the samples misses a peak of that mode by at most
+    /// 1 − cos(π/N) (0.5 % at N = 32). 0 = exactly `steps_per_cycle` (an explicit override).
+    #[serde(default = "default_samples_per_mode_period")]
+    pub samples_per_mode_period: usize,
+}
+
+fn default_samples_per_mode_period() -> usize {
+    32
 }
 
 impl Default for DynamicSettings {
@@ -157,6 +168,7 @@ impl Default for DynamicSettings {
             formulation: Formulation::Linear,
             max_omega_h: 0.5,
             tolerances: SolverTolerances::default(),
+            samples_per_mode_period: default_samples_per_mode_period(),
         }
     }
 }
@@ -380,7 +392,7 @@ pub fn simulate(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint)
     }
     let (friction, settings) = (&plant.friction, &plant.settings);
     let p = Params::new(plant, mesh, op)?;
-    let n_out = settings.steps_per_cycle;
+    let n_out = p.samples_per_cycle;
     let steps = build_steps(&p, n_out, settings.max_omega_h);
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
     let lin = Coefs { p: &p, mesh, friction, formulation: Formulation::Linear, load_dependent };
@@ -442,7 +454,7 @@ pub fn simulate_excited(
     let mut ke = KinematicError::new(pair, p.lambda, p.period, excitation)?;
     let cycles = ke.cycles;
     let out_cycles = settings.output_cycles.div_ceil(cycles).max(1) * cycles;
-    let n_out = settings.steps_per_cycle;
+    let n_out = p.samples_per_cycle;
     let steps = build_steps(&p, n_out, settings.max_omega_h);
     ke.bind(&steps);
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
@@ -546,7 +558,7 @@ impl Base<'_> {
             operating: self.op,
             gear_torque_nm: f64::NAN,
             mesh_period_s: p.period,
-            samples_per_cycle: self.settings.steps_per_cycle,
+            samples_per_cycle: p.samples_per_cycle,
             integration_steps_per_cycle: self.n_steps,
             time_s: vec![],
             dte_m: vec![],
@@ -588,7 +600,7 @@ impl Base<'_> {
         formulation: Formulation,
     ) -> DynamicSolution {
         let p = self.p;
-        let n = self.settings.steps_per_cycle;
+        let n = p.samples_per_cycle;
         let cycles = self.out_cycles / self.pass_cycles;
         let n_pass = n * self.pass_cycles;
         let t_pass = p.period * self.pass_cycles as f64;

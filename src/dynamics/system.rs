@@ -52,6 +52,8 @@ pub(crate) struct Params {
     pub omega_max: f64,
     /// Solver tolerances of the run.
     pub tol: SolverTolerances,
+    /// Output samples per mesh period ([`super::DynamicSettings::samples_per_mode_period`]).
+    pub samples_per_cycle: usize,
 }
 
 fn invalid(field: &str, message: impl Into<String>) -> DynamicsError {
@@ -118,6 +120,25 @@ fn integral(mesh: &MeshStiffnessProfile, values: &[f64]) -> f64 {
     }
     let last = s.len() - 1;
     acc + values[last] * (mesh.path_length_m - s[last]).max(0.0)
+}
+
+/// Output samples per mesh period: the smallest multiple of `steps_per_cycle` that gives
+/// `samples_per_mode_period` samples per period of the highest natural frequency of the
+/// system frozen at mesh stiffness `k_mesh` (all of `steps_per_cycle` when that is 0 or the
+/// modes are not computable).
+fn samples_per_cycle(pair: &GearPair, rig: &crate::config::Rig, k_mesh: f64, period: f64, settings: &super::DynamicSettings) -> usize {
+    let base = settings.steps_per_cycle;
+    if settings.samples_per_mode_period == 0 {
+        return base;
+    }
+    let f_max = super::modal::natural_modes(pair, rig, k_mesh).iter().map(|m| m.frequency_hz).fold(0.0, f64::max);
+    let needed = settings.samples_per_mode_period as f64 * f_max * period;
+    if !(needed.is_finite() && needed > base as f64) {
+        return base;
+    }
+    // bounded: the caller refuses more than MAX_STEPS_PER_PERIOD steps
+    let mult = (needed / base as f64).ceil().min(MAX_STEPS_PER_PERIOD);
+    base * mult as usize
 }
 
 impl Params {
@@ -189,7 +210,9 @@ impl Params {
         let period = pair.mesh_period_s(omega_p);
         // RK4 resolves the fastest mode (ω_max h ≤ max_omega_h), so the steps per mesh
         // period grow like 1/Ω_p; refuse speeds that would need more than MAX_STEPS.
-        let steps_needed = period * omega_max / settings.max_omega_h + settings.steps_per_cycle as f64;
+        // the highest natural frequency at the stiffest instant of the period (Σk = k2)
+        let samples_per_cycle = samples_per_cycle(pair, rig, k2, period, settings);
+        let steps_needed = period * omega_max / settings.max_omega_h + samples_per_cycle as f64;
         if steps_needed.is_nan() || steps_needed > MAX_STEPS_PER_PERIOD {
             let min_rpm = rad_s_to_rpm(omega_p) * steps_needed / MAX_STEPS_PER_PERIOD;
             return Err(invalid("operating.speed_rad_s", format!(
@@ -230,6 +253,7 @@ impl Params {
             k_mean,
             omega_max,
             tol: settings.tolerances,
+            samples_per_cycle,
         })
     }
 

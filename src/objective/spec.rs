@@ -745,6 +745,9 @@ fn parse_dynamics(c: &Ctx, d: Option<&RawDynamics>) -> Result<DynamicSettings> {
     let mut s = DynamicSettings::default();
     if let Some(d) = d {
         s.steps_per_cycle = c.count("dynamics.steps_per_cycle", d.steps_per_cycle, s.steps_per_cycle, 16, 1 << 20)?;
+        if d.steps_per_cycle.is_some() {
+            s.samples_per_mode_period = 0; // as given: an explicit resolution overrides the mode rule
+        }
         if let Some(f) = &d.formulation {
             s.formulation = f.parse::<Formulation>().map_err(|e| c.err("dynamics.formulation", e.to_string()))?;
         }

@@ -156,8 +156,10 @@ pub fn smooth(mu: f64, phi: f64) -> FrictionModel {
 }
 
 /// Default settings with a given number of steps.
+/// Exactly `n` samples (and minimum RK4 steps) per mesh period: an explicit resolution, so
+/// the automatic mode rule (`samples_per_mode_period`) is off.
 pub fn settings(n: usize) -> DynamicSettings {
-    DynamicSettings { steps_per_cycle: n, ..DynamicSettings::default() }
+    DynamicSettings { steps_per_cycle: n, samples_per_mode_period: 0, ..DynamicSettings::default() }
 }
 
 /// Relative difference |a − b|/|b|.
