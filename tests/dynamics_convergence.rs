@@ -9,7 +9,14 @@ fn solve(n: usize, max_omega_h: f64, friction: &gearopt::dynamics::friction::Fri
     let cfg = nasa();
     let o = op(400.0, 4875.0);
     let mesh = table_profile(&cfg.pair, o.torque_nm, profile_n);
-    let s = DynamicSettings { steps_per_cycle: n, output_cycles: 2, formulation: Formulation::Linear, max_omega_h, samples_per_mode_period: 0, ..Default::default() };
+    let s = DynamicSettings {
+        steps_per_cycle: n,
+        output_cycles: 2,
+        formulation: Formulation::Linear,
+        max_omega_h,
+        samples_per_mode_period: 0,
+        ..Default::default()
+    };
     simulate(&Plant::new(&cfg.pair, &cfg.rig, friction, &s), &mesh, &o).unwrap()
 }
 
