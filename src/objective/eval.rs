@@ -172,7 +172,7 @@ impl<'a> Evaluator<'a> {
         let w = p.torque_nm / self.model.pair().pinion.base_radius_m;
         let input = p.torque_nm * p.speed_rad_s;
         let floor = match metric {
-            Metric::LoaPp | Metric::OloaPp => 1e-6 * w,
+            Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 => 1e-6 * w,
             Metric::StePp | Metric::DtePp | Metric::ReliefAmount => 1e-9,
             Metric::PowerLoss => 1e-6 * input,
         };
@@ -327,7 +327,9 @@ impl<'a> Evaluator<'a> {
         for c in &self.spec.constraints {
             let v = self.constraint_value(c, design, points);
             let scale = match c.metric {
-                ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::PowerLoss) => c.max.max(1e-3),
+                ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 | Metric::PowerLoss) => {
+                    c.max.max(1e-3)
+                }
                 _ => c.max.max(1e-9),
             };
             let viol = if v.is_finite() { ((v - c.max) / scale).max(0.0) } else { 1.0 };

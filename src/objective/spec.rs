@@ -35,6 +35,8 @@ struct RawTerms {
     dte_pp: Option<RawTerm>,
     power_loss: Option<RawTerm>,
     relief_amount: Option<RawTerm>,
+    loa_h1: Option<RawTerm>,
+    oloa_h1: Option<RawTerm>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -123,14 +125,28 @@ pub enum Metric {
     PowerLoss,
     /// Mean relief amount of pinion and gear (m).
     ReliefAmount,
+    /// Mesh-order-1 amplitude of the pinion LOA bearing force (N): the periodic excitation
+    /// without the ringing after the Coulomb jump that dominates a p-p value.
+    LoaH1,
+    /// Mesh-order-1 amplitude of the pinion OLOA bearing force (N).
+    OloaH1,
 }
 
 /// Term names in file and report order.
-pub const TERM_NAMES: [&str; 6] = ["loa_pp", "oloa_pp", "ste_pp", "dte_pp", "power_loss", "relief_amount"];
+pub const TERM_NAMES: [&str; 8] = ["loa_pp", "oloa_pp", "ste_pp", "dte_pp", "power_loss", "relief_amount", "loa_h1", "oloa_h1"];
 
 impl Metric {
     /// All metrics, in [`TERM_NAMES`] order.
-    pub const ALL: [Metric; 6] = [Metric::LoaPp, Metric::OloaPp, Metric::StePp, Metric::DtePp, Metric::PowerLoss, Metric::ReliefAmount];
+    pub const ALL: [Metric; 8] = [
+        Metric::LoaPp,
+        Metric::OloaPp,
+        Metric::StePp,
+        Metric::DtePp,
+        Metric::PowerLoss,
+        Metric::ReliefAmount,
+        Metric::LoaH1,
+        Metric::OloaH1,
+    ];
 
     /// The key used in files, logs and JSON.
     pub fn name(self) -> &'static str {
@@ -146,6 +162,8 @@ impl Metric {
             Metric::DtePp => 3,
             Metric::PowerLoss => 4,
             Metric::ReliefAmount => 5,
+            Metric::LoaH1 => 6,
+            Metric::OloaH1 => 7,
         }
     }
 
@@ -165,6 +183,8 @@ impl Metric {
             Metric::DtePp => Some(P::DtePp),
             Metric::PowerLoss => Some(P::FrictionPower),
             Metric::ReliefAmount => None,
+            Metric::LoaH1 => Some(P::Harmonic(crate::study::Signal::BearingLoa, 1)),
+            Metric::OloaH1 => Some(P::Harmonic(crate::study::Signal::BearingOloa, 1)),
         }
     }
 
@@ -187,6 +207,8 @@ impl Metric {
             Metric::DtePp => "p-p DTE (µm)",
             Metric::PowerLoss => "friction power loss (W)",
             Metric::ReliefAmount => "relief amount (µm)",
+            Metric::LoaH1 => "LOA bearing force, mesh order 1 (N)",
+            Metric::OloaH1 => "OLOA bearing force, mesh order 1 (N)",
         }
     }
 
@@ -200,7 +222,7 @@ impl Metric {
 
     fn dimension(self) -> Option<Dimension> {
         match self {
-            Metric::LoaPp | Metric::OloaPp => Some(Dimension::Force),
+            Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 => Some(Dimension::Force),
             Metric::StePp | Metric::DtePp | Metric::ReliefAmount => Some(Dimension::Length),
             Metric::PowerLoss => None,
         }
@@ -591,7 +613,7 @@ impl ObjectiveSpec {
 }
 
 fn parse_terms(c: &Ctx, t: &RawTerms) -> Result<Vec<Term>> {
-    let raw = [&t.loa_pp, &t.oloa_pp, &t.ste_pp, &t.dte_pp, &t.power_loss, &t.relief_amount];
+    let raw = [&t.loa_pp, &t.oloa_pp, &t.ste_pp, &t.dte_pp, &t.power_loss, &t.relief_amount, &t.loa_h1, &t.oloa_h1];
     let mut terms = Vec::new();
     for (metric, r) in Metric::ALL.into_iter().zip(raw) {
         let Some(r) = r else { continue };
@@ -600,7 +622,7 @@ fn parse_terms(c: &Ctx, t: &RawTerms) -> Result<Vec<Term>> {
             return Err(c.err(&format!("{key}.weight"), format!("must be finite and ≥ 0, got {}", r.weight)));
         }
         let allowed: &[Reference] = match metric {
-            Metric::LoaPp | Metric::OloaPp => &[Reference::Involute, Reference::MeanLoad],
+            Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 => &[Reference::Involute, Reference::MeanLoad],
             Metric::StePp | Metric::DtePp => &[Reference::Involute],
             Metric::PowerLoss => &[Reference::Involute, Reference::InputPower],
             Metric::ReliefAmount => &[Reference::Bound],

@@ -343,7 +343,7 @@ pub fn write_log_csv(result: &OptimizeResult) -> Result<Vec<u8>, csv::Error> {
 
 fn si_unit(m: Metric) -> &'static str {
     match m {
-        Metric::LoaPp | Metric::OloaPp => "N",
+        Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 => "N",
         Metric::PowerLoss => "W",
         _ => "m",
     }
