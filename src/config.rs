@@ -238,20 +238,37 @@ pub struct Config {
     pub operating: Operating,
 }
 
+/// The dotted field a TOML schema error is about: the path serde reached, plus the key
+/// a "missing field `x`" message names (that key is absent, so it is not in the path).
+fn toml_field(path: &str, message: &str) -> String {
+    let path = if path == "." || path.is_empty() { "" } else { path };
+    let missing = message.strip_prefix("missing field `").and_then(|m| m.split('`').next());
+    match (path, missing) {
+        ("", None) => "(document)".to_string(),
+        ("", Some(k)) => k.to_string(),
+        (p, Some(k)) => format!("{p}.{k}"),
+        (p, None) => p.to_string(),
+    }
+}
+
 /// Reads the fields of one input file: errors name the file and the dotted field.
 pub(crate) struct Ctx<'a> {
     pub(crate) file: &'a Path,
 }
 
 impl Ctx<'_> {
-    /// Parse a whole TOML document; a syntax or schema error names the key and gives
-    /// the line and column.
+    /// Parse a whole TOML document. A syntax or schema error names the key by its path
+    /// in the document (`pinion.bore_radius`, from serde_path_to_error, never from the
+    /// message text) and gives the line and column of the parser's span.
     pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(&self, text: &str) -> Result<T> {
-        toml::from_str(text).map_err(|e| {
-            let msg = e.message().to_string();
-            let field = msg.split('`').nth(1).unwrap_or("(document)").to_string();
-            let loc = e.span().map(|s| line_col(text, s.start)).map(|(l, col)| format!(" (line {l}, column {col})")).unwrap_or_default();
-            self.err(&field, format!("{msg}{loc}"))
+        let located = |e: &toml::de::Error| {
+            let loc = e.span().map(|s| line_col(text, s.start));
+            loc.map(|(l, col)| format!(" (line {l}, column {col})")).unwrap_or_default()
+        };
+        let de = toml::Deserializer::parse(text).map_err(|e| self.err("(document)", format!("{}{}", e.message(), located(&e))))?;
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let field = toml_field(&e.path().to_string(), e.inner().message());
+            self.err(&field, format!("{}{}", e.inner().message(), located(e.inner())))
         })
     }
     pub(crate) fn err(&self, field: &str, message: impl Into<String>) -> Error {
