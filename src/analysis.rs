@@ -237,6 +237,7 @@ struct RawToothRelief {
 /// ```
 pub fn load_relief_file(path: &Path, pair: &GearPair) -> Result<ReliefDesign> {
     let err = |field: &str, message: String| Error::Config { file: path.to_path_buf(), field: field.to_string(), message };
+    crate::report::register_input(path);
     let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.to_path_buf(), source: e })?;
     let raw: RawReliefFile = crate::config::Ctx { file: path }.parse_toml(&text)?;
     let tooth = |who: &str, r: &Option<RawToothRelief>| -> Result<Option<ToothRelief>> {

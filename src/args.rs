@@ -80,9 +80,12 @@ pub struct StaticArgs {
     /// Pinion speed (for the mesh period), e.g. 4875rpm.
     #[arg(long)]
     pub speed: Option<String>,
-    /// Folder for the figures (SVG + PNG).
+    /// Folder for the figures (SVG + PNG) and summary.json.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace an existing --out folder (only an earlier gearopt report).
+    #[arg(long)]
+    pub force: bool,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -122,7 +125,7 @@ pub struct SimulateArgs {
     /// Mesh cycles in the exported record.
     #[arg(long, default_value_t = 32)]
     pub export_cycles: usize,
-    /// Replace an existing --export-measurement folder.
+    /// Replace an existing --out or --export-measurement folder (only an earlier gearopt output).
     #[arg(long)]
     pub force: bool,
     /// Print one JSON object.

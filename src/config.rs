@@ -304,6 +304,7 @@ impl Ctx<'_> {
 impl Config {
     /// Read and validate a config file.
     pub fn load(path: &Path) -> Result<Config> {
+        crate::report::register_input(path);
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.to_path_buf(), source: e })?;
         Config::from_str(&text, path)
     }

@@ -117,23 +117,27 @@ fn statics(a: StaticArgs) -> Result<()> {
     anyhow::ensure!(torques.iter().all(|&t| t >= 0.0), "--torque-range: torques must be ≥ 0 N·m");
     let speed = a.speed.map(|s| quantity("speed", &s, Dimension::AngularSpeed)).transpose()?;
     let designs = m.designs(&a.relief)?;
+    // Every input is read: refuse a bad --out before computing, creating nothing.
+    a.out.iter().try_for_each(|d| gearopt::report::check_output_dir(d, a.force))?;
     let reference = if a.torque.is_some() { torques[0] } else { m.config.operating.torque_nm };
     let results: Vec<_> = designs.iter().map(|d| analysis::static_design(&m, d, &torques, reference)).collect();
-    let files = match &a.out {
-        Some(dir) => analysis::write_static_figures(&m, &designs, &results, dir, reference)?,
-        None => vec![],
-    };
     let mut v = m.geometry_json(speed);
     v["designs"] = serde_json::to_value(&results)?;
-    v["figures"] = serde_json::to_value(&files)?;
     if let Some(dir) = &a.out {
-        gearopt::report::write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&v)?.as_bytes())?;
+        let staged = gearopt::report::StagedDir::create(dir, a.force)?;
+        let written = analysis::write_static_figures(&m, &designs, &results, staged.path(), reference)?;
+        let files: Vec<_> = written.iter().map(|f| dir.join(f.strip_prefix(staged.path()).unwrap_or(f))).collect();
+        v["figures"] = serde_json::to_value(&files)?;
+        gearopt::report::write_atomic(&staged.path().join("summary.json"), serde_json::to_string_pretty(&v)?.as_bytes())?;
+        staged.commit()?;
+    } else {
+        v["figures"] = serde_json::json!([]);
     }
     if a.json {
         return emit_json(&v);
     }
     emit(&m.static_text(&results))?;
-    files.iter().try_for_each(|f| emit(&format!("wrote {}\n", f.display())))
+    a.out.iter().try_for_each(|f| emit(&format!("wrote {}\n", f.display())))
 }
 
 fn simulate(a: SimulateArgs) -> Result<()> {
@@ -144,9 +148,17 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     let designs = m.designs(&a.relief)?;
     anyhow::ensure!(designs.len() == 1, "--relief: simulate takes one design (none|short|medium|long|FILE)");
     let problem = a.dynamic.problem(m)?;
+    // Every input is read: refuse a bad --out before computing, creating nothing.
+    a.out.iter().try_for_each(|d| gearopt::report::check_output_dir(d, a.force))?;
     let sim = Simulation::run(&problem, &designs[0], &OperatingPoint { torque_nm: torque, speed_rad_s: speed })?;
     let mut files = match &a.out {
-        Some(dir) => sim.write(dir).with_context(|| format!("--out {}", dir.display()))?,
+        Some(dir) => {
+            let staged = gearopt::report::StagedDir::create(dir, a.force)?;
+            let tmp = staged.path().to_path_buf();
+            let written = sim.write(&tmp).with_context(|| format!("--out {}", dir.display()))?;
+            staged.commit()?;
+            written.iter().map(|f| dir.join(f.strip_prefix(&tmp).unwrap_or(f))).collect()
+        }
         None => vec![],
     };
     if let Some(dir) = &a.export_measurement {
@@ -172,8 +184,6 @@ fn simulate(a: SimulateArgs) -> Result<()> {
 }
 
 fn sweep(a: SweepArgs) -> Result<()> {
-    // Refuse an existing output folder before computing anything.
-    let staged = gearopt::report::StagedDir::create(&a.out, a.force)?;
     let m = a.model.load()?;
     let torques = range_or("torque-range", &a.torque_range, Dimension::Torque, m.config.operating.torque_range_nm.clone())?;
     let torques: Vec<f64> = torques.into_iter().filter(|&t| t > 0.0).collect();
@@ -185,9 +195,12 @@ fn sweep(a: SweepArgs) -> Result<()> {
     let designs = m.designs(&a.relief)?;
     let problem = a.dynamic.problem(m)?;
     let grid = OperatingGrid::new(designs, torques, speeds).context("--torque-range/--speed-range")?;
+    // Every input is read: refuse a bad --out before computing, creating nothing.
+    gearopt::report::check_output_dir(&a.out, a.force)?;
     let bar = Bar::new(!a.json, "{bar:40} {pos}/{len} {elapsed_precise}");
     let study = study::run(&problem, &grid, Analysis::Dynamic, &bar)?;
     study.check()?;
+    let staged = gearopt::report::StagedDir::create(&a.out, a.force)?;
     let json = study.write(staged.path())?;
     let dir = staged.commit()?;
     if a.json {
@@ -255,6 +268,14 @@ fn run() -> Result<()> {
 }
 
 fn main() {
+    // No output of this process may be, contain or lie inside one of its inputs.
+    gearopt::report::protect_inputs();
+    // SIGINT/SIGTERM: remove the report folders being staged, so that a killed run
+    // leaves no `.name.tmp-*` behind (128 + signal number, the shell convention).
+    let _ = ctrlc::set_handler(|| {
+        gearopt::report::remove_staged();
+        std::process::exit(130);
+    });
     if let Err(e) = run() {
         eprintln!("error: {e:#}");
         if format!("{e:#}").contains("(set force to replace it)") {

@@ -152,6 +152,12 @@ fn force_replaces_the_directory() {
     std::fs::create_dir(&dir).unwrap();
     std::fs::write(dir.join("stale.csv"), "old").unwrap();
     let ds = synthetic();
+    // A folder that is not a measurement set is not replaced, even with force.
+    let err = write_dataset(&dir, &ds, true).unwrap_err().to_string();
+    assert!(err.contains("not a measurement set"), "{err}");
+    assert_eq!(std::fs::read_to_string(dir.join("stale.csv")).unwrap(), "old");
+    // An earlier measurement set is.
+    std::fs::write(dir.join("dataset.toml"), "stale").unwrap();
     write_dataset(&dir, &ds, true).unwrap();
     assert!(!dir.join("stale.csv").exists(), "old content must be gone");
     assert_same(&ds, &read_dataset(&dir, &mesh_period).unwrap());

@@ -92,6 +92,14 @@ fn existing_report_is_not_overwritten_without_force() {
         other => panic!("expected AlreadyExists, got {other:?}"),
     }
     assert_eq!(std::fs::read_to_string(out.join("keep.txt")).ok().as_deref(), Some("old"));
+    // A folder gearopt did not write is not replaced even with --force.
+    match run_job(&args(tmp.path(), "r", true), &()) {
+        Err(OptimizeError::Report(ReportError::OutputRefused { path, .. })) => assert_eq!(path, out),
+        other => panic!("expected OutputRefused, got {other:?}"),
+    }
+    assert_eq!(std::fs::read_to_string(out.join("keep.txt")).ok().as_deref(), Some("old"));
+    // An earlier report (it holds a summary.json) is.
+    std::fs::write(out.join("summary.json"), "{}").expect("write");
     run_job(&args(tmp.path(), "r", true), &()).expect("--force replaces");
     assert!(!out.join("keep.txt").exists() && out.join("summary.json").is_file());
     let leftovers: Vec<_> = std::fs::read_dir(tmp.path().join("reports"))

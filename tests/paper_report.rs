@@ -176,7 +176,12 @@ fn existing_folder_is_refused_without_force() {
     let err = run_paper_with(Path::new(CONFIG), &out, false, &st).expect_err("must refuse");
     assert!(err.to_string().contains("already exists"), "{err}");
     assert!(out.join("keep.txt").is_file(), "existing folder must be untouched");
-    // with force it is replaced
+    // with force, a folder gearopt did not write is still refused, untouched
+    let err = run_paper_with(Path::new(CONFIG), &out, true, &st).expect_err("not a report folder");
+    assert!(err.to_string().contains("not a gearopt report folder"), "{err}");
+    assert!(out.join("keep.txt").is_file(), "existing folder must be untouched");
+    // an earlier report (it holds an index.html) is replaced
+    std::fs::write(out.join("index.html"), b"old").expect("write");
     run_paper_with(Path::new(CONFIG), &out, true, &st).expect("forced run");
     assert!(!out.join("keep.txt").exists());
     assert!(out.join("index.html").is_file());

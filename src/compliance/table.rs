@@ -23,6 +23,7 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
         return Err(ComplianceError::invalid("stiffness table", "path_length_m", path_length_m, "must be finite and positive"));
     }
     let err = |line: u64, message: String| ComplianceError::Table { path: path.to_path_buf(), line, message };
+    crate::report::register_input(path);
     let file = std::fs::File::open(path).map_err(|e| ComplianceError::Io { path: path.to_path_buf(), source: e })?;
     let mut rdr = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(file);
     let mut records = rdr.records();

@@ -143,6 +143,14 @@ impl<'a> TomlDoc<'a> {
 /// and the line and column (or key) where applicable; no partial data is returned.
 pub fn read_dataset(dir: &Path, mesh_period_s: &dyn Fn(&str, f64) -> Result<f64, String>) -> Result<Dataset, MeasureError> {
     let toml_path = dir.join(DATASET_FILE);
+    crate::report::register_input(dir);
+    // A named pipe, device or folder here would block or fail mid-read: regular files only.
+    if let Ok(m) = std::fs::symlink_metadata(&toml_path) {
+        if !m.is_file() {
+            let source = std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a named pipe, device, folder or link)");
+            return Err(MeasureError::Io { file: toml_path, action: "read the dataset description".to_string(), source });
+        }
+    }
     let bytes = std::fs::read(&toml_path).map_err(|e| MeasureError::Io {
         file: toml_path.clone(),
         action: format!("read the dataset description (a measurement folder must contain {DATASET_FILE})"),

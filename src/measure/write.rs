@@ -182,6 +182,7 @@ fn create_temp_dir(parent: &Path, name: &str) -> Result<PathBuf, MeasureError> {
 /// written.
 pub fn write_dataset(dir: &Path, ds: &Dataset, force: bool) -> Result<(), MeasureError> {
     validate(dir, ds)?;
+    crate::report::check_not_input(dir).map_err(|e| invalid(dir, "dir".into(), e.to_string()))?;
     let name = match dir.file_name().and_then(|n| n.to_str()) {
         Some(n) => n.to_string(),
         None => {
@@ -200,6 +201,14 @@ pub fn write_dataset(dir: &Path, ds: &Dataset, force: bool) -> Result<(), Measur
                 dir,
                 "replace it",
                 std::io::Error::new(std::io::ErrorKind::AlreadyExists, "it exists and is not a directory"),
+            ));
+        }
+        // Force replaces only an empty folder or an earlier measurement set, never a project.
+        Some(_) if !(dir.join(DATASET_FILE).is_file() || fs::read_dir(dir).map(|mut d| d.next().is_none()).unwrap_or(false)) => {
+            return Err(io_err(
+                dir,
+                "replace it",
+                std::io::Error::new(std::io::ErrorKind::AlreadyExists, "it is not a measurement set (no dataset.toml); remove it yourself"),
             ));
         }
         _ => {}

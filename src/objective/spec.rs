@@ -475,6 +475,7 @@ fn parse_power(v: &str) -> Option<f64> {
 impl ObjectiveSpec {
     /// Read and validate an objective file.
     pub fn load(path: &Path) -> Result<ObjectiveSpec> {
+        crate::report::register_input(path);
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.to_path_buf(), source: e })?;
         ObjectiveSpec::from_str(&text, path)
     }

@@ -57,6 +57,7 @@ pub(crate) fn finish_atomic(tmp: &Path, path: &Path) -> Result<(), ReportError> 
 /// disk, and renamed over `path`, so readers see either the old file or the
 /// complete new one. The parent directory must exist.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
+    super::guard::check_not_input(path)?;
     let tmp = temp_sibling(path, "")?;
     let result = (|| {
         let mut f = fs::File::create(&tmp)?;
@@ -90,12 +91,12 @@ impl StagedDir {
     /// Start staging `final_dir`.
     ///
     /// Fails with [`ReportError::AlreadyExists`] if `final_dir` exists and
-    /// `force` is false. Missing parent directories are created.
+    /// `force` is false, and before creating anything if it overlaps an input or is
+    /// not an earlier report ([`super::guard::check_output_dir`]). Missing parent
+    /// directories are then created, and the folder gets the report marker.
     pub fn create(final_dir: &Path, force: bool) -> Result<StagedDir, ReportError> {
         let name = file_name_of(final_dir)?;
-        if final_dir.exists() && !force {
-            return Err(ReportError::AlreadyExists { path: final_dir.to_path_buf() });
-        }
+        super::guard::check_output_dir(final_dir, force)?;
         let parent = parent_dir(final_dir);
         fs::create_dir_all(&parent).map_err(|source| ReportError::Io { path: parent.clone(), source })?;
         let tmp_dir = parent.join(format!(".{name}.tmp-{}", unique_suffix()));
@@ -103,9 +104,13 @@ impl StagedDir {
             let _ = fs::remove_dir_all(&tmp_dir);
         }
         fs::create_dir(&tmp_dir).map_err(|source| ReportError::Io { path: tmp_dir.clone(), source })?;
-        Ok(StagedDir { final_dir: final_dir.to_path_buf(), tmp_dir, force, committed: false })
+        super::guard::add_staged(&tmp_dir);
+        let staged = StagedDir { final_dir: final_dir.to_path_buf(), tmp_dir, force, committed: false };
+        let marker = staged.tmp_dir.join(super::guard::MARKER);
+        fs::write(&marker, b"written by gearopt; `--force` may replace this folder\n")
+            .map_err(|source| ReportError::Io { path: marker, source })?;
+        Ok(staged)
     }
-
     /// The temporary directory to write the report files into.
     pub fn path(&self) -> &Path {
         &self.tmp_dir
@@ -123,10 +128,8 @@ impl StagedDir {
     /// fails the old one is restored.
     pub fn commit(mut self) -> Result<PathBuf, ReportError> {
         let final_dir = self.final_dir.clone();
+        super::guard::check_output_dir(&final_dir, self.force)?;
         let exists = fs::symlink_metadata(&final_dir).is_ok();
-        if exists && !self.force {
-            return Err(ReportError::AlreadyExists { path: final_dir });
-        }
         if exists {
             let name = file_name_of(&final_dir)?;
             let old = parent_dir(&final_dir).join(format!(".{name}.old-{}", unique_suffix()));
@@ -151,5 +154,6 @@ impl Drop for StagedDir {
         if !self.committed {
             let _ = fs::remove_dir_all(&self.tmp_dir);
         }
+        super::guard::drop_staged(&self.tmp_dir);
     }
 }

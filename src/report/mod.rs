@@ -18,6 +18,7 @@ mod atomic;
 mod draw;
 pub mod dynamic;
 mod figure;
+mod guard;
 mod heatmap;
 mod page;
 mod style;
@@ -30,6 +31,7 @@ use plotters::prelude::*;
 
 pub use atomic::{write_atomic, StagedDir};
 pub use figure::{Grid, LinePlot, Series};
+pub use guard::{check_not_input, check_output_dir, protect_inputs, register_input, remove_staged, MARKER};
 pub use heatmap::HeatMap;
 pub use page::{Block, Page};
 pub use style::{palette_color, LineStyle, PALETTE};
@@ -51,6 +53,14 @@ pub enum ReportError {
     AlreadyExists {
         /// The existing path.
         path: PathBuf,
+    },
+    /// The output would overwrite an input or something gearopt did not write.
+    #[error("refusing to write {}: {message}", path.display())]
+    OutputRefused {
+        /// The output path asked for.
+        path: PathBuf,
+        /// Why it is refused.
+        message: String,
     },
     /// Drawing a figure failed.
     #[error("failed to render {}: {message}", path.display())]
