@@ -307,3 +307,41 @@ fn fzg_geometry() {
     assert!(breakdown_at(&p, &g, &path, 0.0, 10).is_ok());
     assert!(breakdown_at(&p, &g, &path, path.path_length_m, 10).is_ok());
 }
+
+/// Each tooth's bending, shear and axial compliances from the per-tooth tabulated
+/// integrals ([`ToothIntegrals`], what `analytical` uses) at positions A, P, D and
+/// between, against (a) the direct quadrature refined 50× (the converged integral:
+/// < 1e-4 required) and (b) the direct quadrature at the same panel count (the same
+/// integral on a different panel layout: the involute panels span form to tip circle,
+/// not form circle to contact; both converged, so they agree below the 6 significant
+/// figures the reports print, < 1e-6).
+#[test]
+fn tabulated_integrals_match_direct_and_refined_quadrature() {
+    let (n, n_ref) = (400, 20_000);
+    for (name, (p, g, path)) in [("NASA", nasa()), ("FZG C", fzg())] {
+        let b = path.face_width_m;
+        let (pp, gp) = (ToothProfile::new(&p, "pinion").unwrap(), ToothProfile::new(&g, "gear").unwrap());
+        let (ip, ig) = (ToothIntegrals::new(&pp, n), ToothIntegrals::new(&gp, n));
+        let z = path.path_length_m;
+        let (mut same, mut refined) = (0.0f64, 0.0f64);
+        for s in [0.0, 0.13 * z, path.pitch_point_m(), 0.71 * z, z] {
+            for (prof, integ, roll) in [(&pp, &ip, path.pinion_roll_m(s)), (&gp, &ig, path.gear_roll_m(s))] {
+                let load = LoadPoint::new(prof, roll).unwrap();
+                let (kb, ks, ka) = integ.compliances(prof, &load, b);
+                for (fast, k) in [(kb, 0), (ks, 1), (ka, 2)] {
+                    let direct = |m: usize| match k {
+                        0 => bending_compliance(prof, &load, b, m),
+                        1 => shear_compliance(prof, &load, b, m),
+                        _ => axial_compliance(prof, &load, b, m),
+                    };
+                    assert!(fast.is_finite() && fast > 0.0, "{name} s = {s}: term {k} = {fast}");
+                    same = same.max((fast / direct(n) - 1.0).abs());
+                    refined = refined.max((fast / direct(n_ref) - 1.0).abs());
+                }
+            }
+        }
+        println!("{name}: tabulated vs direct ({n} panels) {same:.2e}, vs refined ({n_ref} panels) {refined:.2e}");
+        assert!(same < 1e-6, "{name}: tabulated vs direct quadrature {same}");
+        assert!(refined < 1e-4, "{name}: tabulated vs refined quadrature {refined}");
+    }
+}

@@ -19,6 +19,21 @@
 //! involute: radius r), with dy = y'(·) d(·), each section with `n` composite 3-point
 //! Gauss–Legendre panels; the kink at the form circle is a panel boundary.
 //!
+//! Per tooth, once ([`ToothIntegrals`]): the load enters the integrands only through
+//! the constants cos α₁, sin α₁, d and h_c. With v = y − y₀ and A = cos α₁ (d − y₀) − h_c sin α₁
+//! the bending moment arm is A − v cos α₁, so
+//!
+//! * 1/k_b = 12/(E' b) [A² J₀ − 2 A cos α₁ J₁ + cos² α₁ J₂],  J_k = ∫_{y₀}^{d} v^k/(2h)³ dy;
+//! * 1/k_s = 1.2 cos² α₁/(G b) H,  1/k_a = sin² α₁/(E' b) H,  H = ∫_{y₀}^{d} 1/(2h) dy.
+//!
+//! J_k and H depend on the load only through the upper limit d. They are integrated
+//! once per tooth over the whole fillet and, cumulatively panel by panel, over the
+//! involute from the form circle to the tip circle; for a contact at radius r_c the
+//! involute part is the sum over the panels below r_c plus one panel [r_j, r_c] with the
+//! same rule. This is the same integral as the direct quadrature ([`bending_compliance`]
+//! etc., kept as the reference); the two agree to ≈ 1e-12 relative at the default panel
+//! count (tests/compliance_stiffness.rs).
+//!
 //! Modulus E': plane stress E for a narrow face, plane strain E/(1 − ν²) for a wide one;
 //! this crate uses plane strain when b > 5 m (see [`beam_modulus`]). Both test pairs
 //! (b/m = 2.0 and 3.1) are therefore plane stress, as in Yang & Lin and Chen & Shao.
@@ -75,16 +90,21 @@ pub fn beam_modulus(blank: &ToothBlank, face_width_m: f64) -> f64 {
 
 const GL3: [(f64, f64); 3] = [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
 
-/// Add to `sum` the GL3 quadrature of a parameter interval [a, b] split into `n`
-/// panels: `term(p, scale)` returns `scale · integrand(p)`, with `scale` the
-/// panel half-width times the Gauss weight.
-fn add_gl3_panels(sum: &mut f64, a: f64, b: f64, n: usize, term: impl Fn(f64, f64) -> f64) {
+/// Nodes of the GL3 quadrature of [a, b] split into `n` panels: (p, scale) with
+/// `scale` the panel half-width times the Gauss weight, panel by panel from a.
+fn gl3_nodes(a: f64, b: f64, n: usize) -> impl Iterator<Item = (f64, f64)> {
     let w = (b - a) / n as f64;
-    for i in 0..n {
+    (0..n).flat_map(move |i| {
         let c = a + (i as f64 + 0.5) * w;
-        for (t, wt) in GL3 {
-            *sum += term(c + 0.5 * w * t, 0.5 * w * wt);
-        }
+        GL3.iter().map(move |&(t, wt)| (c + 0.5 * w * t, 0.5 * w * wt))
+    })
+}
+
+/// Add to `sum` the GL3 quadrature of a parameter interval [a, b] split into `n`
+/// panels: `term(p, scale)` returns `scale · integrand(p)`.
+fn add_gl3_panels(sum: &mut f64, a: f64, b: f64, n: usize, term: impl Fn(f64, f64) -> f64) {
+    for (p, scale) in gl3_nodes(a, b, n) {
+        *sum += term(p, scale);
     }
 }
 
@@ -110,6 +130,106 @@ fn integrate_along_tooth<F: Fn(f64, f64) -> f64>(profile: &ToothProfile, load: &
         });
     }
     sum
+}
+
+/// The geometric integrals J₀, J₁, J₂, H of one tooth section (module docs), m⁻², m⁻¹, 1, 1.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Moments {
+    j0: f64,
+    j1: f64,
+    j2: f64,
+    h: f64,
+}
+
+impl Moments {
+    /// Adds `scale` · (v^k/(2h)³, 1/(2h)) at half-thickness `h`, height above the root chord `v`.
+    fn add(&mut self, h: f64, v: f64, scale: f64) {
+        let t = 2.0 * h;
+        let w3 = scale / (t * t * t);
+        self.j0 += w3;
+        self.j1 += w3 * v;
+        self.j2 += w3 * v * v;
+        self.h += scale / t;
+    }
+    fn plus(self, o: Moments) -> Moments {
+        Moments { j0: self.j0 + o.j0, j1: self.j1 + o.j1, j2: self.j2 + o.j2, h: self.h + o.h }
+    }
+}
+
+/// The load-independent integrals of one tooth's potential-energy terms (module docs),
+/// computed once per tooth and reused for every contact position: the fillet (φ from
+/// π/2 down to α) and the involute from the form to the tip circle, cumulative over
+/// `n` Gauss–Legendre panels each (3 points per panel).
+#[derive(Debug, Clone)]
+pub struct ToothIntegrals {
+    y0: f64,
+    fillet: Moments,
+    /// Involute panel edges r_0 = form radius … r_n = tip radius (m).
+    r_edges: Vec<f64>,
+    /// Cumulative moments of the involute from the form radius to `r_edges[j]`.
+    cumulative: Vec<Moments>,
+}
+
+impl ToothIntegrals {
+    /// Integrates the tooth of `profile` with `n` (≥ 1) GL3 panels per section.
+    pub fn new(profile: &ToothProfile, n: usize) -> Self {
+        let n = n.max(1);
+        let y0 = profile.root_chord_y_m();
+        let mut fillet = Moments::default();
+        let (a, b) = profile.fillet_parameter_range();
+        for (phi, scale) in gl3_nodes(a, b, n) {
+            let (x, y) = profile.trochoid_point(phi);
+            fillet.add(x, y - y0, scale * -profile.trochoid_derivative(phi).1);
+        }
+        let (r0, r1) = (profile.form_radius_m(), profile.tip_radius_m());
+        let w = (r1 - r0) / n as f64;
+        let r_edges: Vec<f64> = (0..=n).map(|j| if j == n { r1 } else { r0 + j as f64 * w }).collect();
+        let mut cumulative = Vec::with_capacity(n + 1);
+        let mut acc = Moments::default();
+        cumulative.push(acc);
+        for e in r_edges.windows(2) {
+            acc = acc.plus(Self::involute_panel(profile, y0, e[0], e[1]));
+            cumulative.push(acc);
+        }
+        ToothIntegrals { y0, fillet, r_edges, cumulative }
+    }
+
+    fn involute_panel(profile: &ToothProfile, y0: f64, r_lo: f64, r_hi: f64) -> Moments {
+        let mut m = Moments::default();
+        for (r, scale) in gl3_nodes(r_lo, r_hi, 1) {
+            let (x, y) = profile.involute_point(r);
+            m.add(x, y - y0, scale * profile.involute_derivative(r).1);
+        }
+        m
+    }
+
+    /// J₀, J₁, J₂, H from the root chord to the contact of `load`.
+    fn moments(&self, profile: &ToothProfile, load: &LoadPoint) -> Moments {
+        let rc = load.radius_m;
+        let n = self.r_edges.len() - 1;
+        // Last panel edge at or below the contact radius.
+        let j = self.r_edges.partition_point(|&r| r <= rc).saturating_sub(1).min(n);
+        let mut m = self.fillet.plus(self.cumulative[j]);
+        if rc > self.r_edges[j] {
+            m = m.plus(Self::involute_panel(profile, self.y0, self.r_edges[j], rc));
+        }
+        m
+    }
+
+    /// Bending, shear and axial compliances (m/N) of the tooth at `load`, face width
+    /// `face_width_m`: the closed forms of the module docs over the tabulated integrals.
+    /// `profile` must be the one these integrals were built from.
+    pub fn compliances(&self, profile: &ToothProfile, load: &LoadPoint, face_width_m: f64) -> (f64, f64, f64) {
+        let m = self.moments(profile, load);
+        let e = beam_modulus(profile.blank(), face_width_m);
+        let g = profile.blank().shear_modulus_pa();
+        let (s1, c1) = load.load_angle_rad.sin_cos();
+        let a = c1 * (load.height_m - self.y0) - load.half_thickness_m * s1;
+        let bending = 12.0 / (e * face_width_m) * (a * a * m.j0 - 2.0 * a * c1 * m.j1 + c1 * c1 * m.j2);
+        let shear = 1.2 * c1 * c1 / (g * face_width_m) * m.h;
+        let axial = s1 * s1 / (e * face_width_m) * m.h;
+        (bending, shear, axial)
+    }
 }
 
 /// Bending compliance 1/k_b (m/N) of one tooth, Yang & Lin (1987) / Chen & Shao (2011): ∫ [cos α₁ (d − y) − h_c sin α₁]² / (E' I_y) dy with I_y = (2h)³ b/12.

@@ -25,7 +25,7 @@ pub mod table;
 
 pub use energy::{
     axial_compliance, beam_modulus, bending_compliance, foundation_compliance, hertz_compliance, sainsot_coefficients, shear_compliance,
-    LoadPoint, SainsotCoefficients,
+    LoadPoint, SainsotCoefficients, ToothIntegrals,
 };
 pub use iso::{iso6336_mesh_stiffness, iso6336_single_stiffness, iso6336_single_stiffness_per_width};
 pub use profile::{inverse_involute, involute, ToothProfile};

@@ -4,7 +4,7 @@
 //! combination of the potential-energy method (Yang & Lin 1987; Tian 2004; Chen & Shao
 //! 2011) with the fillet-foundation term of Sainsot et al. (2004).
 
-use super::energy::{axial_compliance, bending_compliance, foundation_compliance, hertz_compliance, shear_compliance, LoadPoint};
+use super::energy::{foundation_compliance, hertz_compliance, LoadPoint, ToothIntegrals};
 use super::profile::ToothProfile;
 use super::{ComplianceError, ContactPath, ToothBlank};
 
@@ -121,34 +121,33 @@ fn check_base_radius(path_rb: f64, prof: &ToothProfile, field: &str) -> Result<(
     Ok(())
 }
 
+/// One pair, ready to evaluate at any position: both profiles and their
+/// load-independent integrals ([`ToothIntegrals`]), built once.
 struct Pair {
-    p: ToothProfile,
-    g: ToothProfile,
+    p: (ToothProfile, ToothIntegrals),
+    g: (ToothProfile, ToothIntegrals),
     path: ContactPath,
     hertz: f64,
 }
 
 impl Pair {
-    fn new(p: &ToothBlank, g: &ToothBlank, path: &ContactPath) -> Result<Self, ComplianceError> {
+    fn new(p: &ToothBlank, g: &ToothBlank, path: &ContactPath, n: usize) -> Result<Self, ComplianceError> {
         path.validate()?;
         let pp = ToothProfile::new(p, "pinion")?;
         let gp = ToothProfile::new(g, "gear")?;
         check_base_radius(path.base_radius_p_m, &pp, "base_radius_p_m")?;
         check_base_radius(path.base_radius_g_m, &gp, "base_radius_g_m")?;
-        Ok(Pair { hertz: hertz_compliance(p, g, path.face_width_m), p: pp, g: gp, path: *path })
+        let (ip, ig) = (ToothIntegrals::new(&pp, n), ToothIntegrals::new(&gp, n));
+        Ok(Pair { hertz: hertz_compliance(p, g, path.face_width_m), p: (pp, ip), g: (gp, ig), path: *path })
     }
 
-    fn tooth(prof: &ToothProfile, roll: f64, b: f64, n: usize) -> Result<ToothCompliances, ComplianceError> {
+    fn tooth((prof, integrals): &(ToothProfile, ToothIntegrals), roll: f64, b: f64) -> Result<ToothCompliances, ComplianceError> {
         let load = LoadPoint::new(prof, roll)?;
-        Ok(ToothCompliances {
-            bending: bending_compliance(prof, &load, b, n),
-            shear: shear_compliance(prof, &load, b, n),
-            axial: axial_compliance(prof, &load, b, n),
-            foundation: foundation_compliance(prof, &load, b),
-        })
+        let (bending, shear, axial) = integrals.compliances(prof, &load, b);
+        Ok(ToothCompliances { bending, shear, axial, foundation: foundation_compliance(prof, &load, b) })
     }
 
-    fn breakdown(&self, s: f64, n: usize) -> Result<CompliancesBreakdown, ComplianceError> {
+    fn breakdown(&self, s: f64) -> Result<CompliancesBreakdown, ComplianceError> {
         let z = self.path.path_length_m;
         let tol = 1e-9_f64.max(1e-6 * z);
         if !(s.is_finite() && s >= -tol && s <= z + tol) {
@@ -159,8 +158,8 @@ impl Pair {
         Ok(CompliancesBreakdown {
             s_m: s,
             hertz: self.hertz,
-            pinion: Self::tooth(&self.p, self.path.pinion_roll_m(s), b, n)?,
-            gear: Self::tooth(&self.g, self.path.gear_roll_m(s), b, n)?,
+            pinion: Self::tooth(&self.p, self.path.pinion_roll_m(s), b)?,
+            gear: Self::tooth(&self.g, self.path.gear_roll_m(s), b)?,
         })
     }
 }
@@ -176,8 +175,9 @@ fn check_counts(n_points: usize, n_integration: usize) -> Result<(), ComplianceE
 }
 
 /// Compliance breakdown at position `s_m` from A (m), each term in m/N.
-/// `n_integration`: Gauss–Legendre panels (3 points each) per tooth section (fillet,
-/// involute). Errors: invalid inputs, `s_m` off the path, contact off a tooth's
+/// `n_integration`: Gauss–Legendre panels (3 points each) per tooth section (fillet;
+/// involute from the form to the tip circle, the panel holding the contact cut there,
+/// see [`ToothIntegrals`]). Errors: invalid inputs, `s_m` off the path, contact off a tooth's
 /// active profile.
 pub fn breakdown_at(
     p: &ToothBlank,
@@ -187,7 +187,7 @@ pub fn breakdown_at(
     n_integration: usize,
 ) -> Result<CompliancesBreakdown, ComplianceError> {
     check_counts(2, n_integration)?;
-    Pair::new(p, g, path)?.breakdown(s_m, n_integration)
+    Pair::new(p, g, path, n_integration)?.breakdown(s_m)
 }
 
 /// Analytical single-pair stiffness at `n_points` equally spaced positions from A
@@ -196,7 +196,9 @@ pub fn breakdown_at(
 /// 1/k = 1/k_h + Σ_{pinion, gear} (1/k_b + 1/k_s + 1/k_a + 1/k_f): bending, shear and
 /// axial compression of the tooth as a non-uniform cantilever (Yang & Lin 1987; Tian
 /// 2004; Chen & Shao 2011), fillet foundation (Sainsot et al. 2004), Hertz (Yang & Sun
-/// 1985). See [`super::energy`] for each term. `n_integration` panels per section.
+/// 1985). See [`super::energy`] for each term. `n_integration` panels per section; the
+/// load-independent integrals of each tooth ([`ToothIntegrals`]) are computed once and
+/// reused at every position.
 pub fn analytical(
     p: &ToothBlank,
     g: &ToothBlank,
@@ -205,13 +207,13 @@ pub fn analytical(
     n_integration: usize,
 ) -> Result<SinglePairStiffness, ComplianceError> {
     check_counts(n_points, n_integration)?;
-    let pair = Pair::new(p, g, path)?;
+    let pair = Pair::new(p, g, path, n_integration)?;
     let z = path.path_length_m;
     let mut s_m = Vec::with_capacity(n_points);
     let mut k = Vec::with_capacity(n_points);
     for i in 0..n_points {
         let s = z * i as f64 / (n_points - 1) as f64;
-        let bd = pair.breakdown(s, n_integration)?;
+        let bd = pair.breakdown(s)?;
         let kk = bd.stiffness();
         if !(kk.is_finite() && kk > 0.0) {
             return Err(ComplianceError::geometry(
