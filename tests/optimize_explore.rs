@@ -1,4 +1,5 @@
-//! Exploration (ignored): prints the NASA optima and timings.
+//! Exploration (ignored): prints the NASA optima and writes the optimizer reports to
+//! /tmp/opt-reports. Optimizer throughput is measured by `cargo bench --bench optimize`.
 use gearopt::analysis::PairModel;
 use gearopt::objective::{Evaluator, ObjectiveSpec};
 use gearopt::optimize::{optimize, summarize};
@@ -59,19 +60,5 @@ fn explore_write_reports() {
         )
         .unwrap();
         println!("{name}: {} evaluations, {:.2} s total incl. report; J = {:.4}", s.evaluations, t0.elapsed().as_secs_f64(), s.objective);
-    }
-}
-
-#[test]
-#[ignore]
-fn explore_timing_balanced() {
-    let model = PairModel::load(Path::new("configs/nasa-28t.toml"), None).unwrap();
-    let spec = ObjectiveSpec::load(Path::new("objectives/balanced.toml")).unwrap();
-    let ev = Evaluator::new(&model, &spec, false).unwrap();
-    for _ in 0..3 {
-        let t0 = std::time::Instant::now();
-        let r = optimize(&ev, &());
-        let dt = t0.elapsed().as_secs_f64();
-        println!("balanced: {} evaluations x 9 loads in {dt:.3} s = {:.0} evaluations/s", r.records.len(), r.records.len() as f64 / dt);
     }
 }
