@@ -8,6 +8,10 @@
 //! profile (the static model, eq. 14) is built once outside the timed loop: it does not
 //! depend on speed and the study runner builds it once per design and torque.
 //!
+//! The default resolution gives 256 samples (258 RK4 steps) per mesh cycle at 4875 rpm on
+//! both configs, and 4096 (4098) on the seed config and 1792 (1794) on the rig config at
+//! 300 rpm, where the mesh period is 16 × longer and the fastest mode is unchanged.
+//!
 //! Run with `cargo bench --bench steady_state` from the crate root.
 
 use gearopt::analysis::PairModel;
