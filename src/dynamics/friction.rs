@@ -12,6 +12,27 @@
 //! | [`FrictionModel::BenedictKelley`] (Model II) | (11) | Benedict & Kelley, ASLE Trans. 4 (1961) 59–70 |
 //! | [`FrictionModel::XuKahraman`] (Model III) | (12a,b) | Xu, Kahraman, Anderson, Maddock, J. Mech. Des. 129 (2007) 58–68 |
 //! | [`FrictionModel::Smooth`] (Model IV) | (13) | Duan & Singh smoothed Coulomb (arctan type) |
+//! | [`FrictionModel::CoulombBkAverage`] | (10) with μ_avg = time average of (11) | the seed's rule for its dynamic studies (§4) |
+//!
+//! # The seed's rule: Coulomb with the Benedict & Kelley time average
+//!
+//! For its dynamic studies the seed uses Model I: "a simplified Coulomb friction model of
+//! Eq. (10) is utilized with its magnitude adjusted by a time-average of Benedict and
+//! Kelley model" (seed §4, "Interactions between tooth modification and sliding friction"), where μ_avg of eq. (10) is "the time-averaged
+//! magnitude" (§3). [`FrictionModel::CoulombBkAverage`] is that rule: at each operating
+//! point (mean torque T, pinion speed Ω_p) the dynamics uses Coulomb (eq. 10) with
+//!
+//! `μ_avg(T, Ω_p) = (1/|S₊|) ∫_{S₊} |μ_BK(s)| ds`,  `S₊ = {s ∈ [0, Z] : N^static(s) > 0}`,
+//!
+//! the plain time average of |eq. (11)| over the time a tooth pair carries load. A pair
+//! moves along the path of contact at the constant base speed, s = r_bp Ω_p t, so the
+//! average over s is the average over time; averaging over one mesh cycle across both
+//! pairs gives the same number (the pairs' segments tile the path). μ_BK(s) is eq. (11)
+//! ([`benedict_kelley_mu`], with its cap near P) evaluated with the rigid-body rolling
+//! and sliding speeds at Ω_p and the pair's quasi-static load N^static(s) at T (the mesh
+//! profile, seed eq. 14). The seed does not weight by load; the load-weighted mean
+//! `∫|μ_BK| N ds / ∫N ds` (mean friction force over mean normal load) is the alternative
+//! reading and is not used. See [`benedict_kelley_time_average`].
 //!
 //! # Sign convention
 //!
@@ -35,7 +56,10 @@
 //! evaluated in the units of their sources (N/mm, cP, µm, GPa), converted
 //! internally; each formula's doc comment says which.
 
+use crate::contact::MeshStiffnessProfile;
+use crate::geometry::GearPair;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use thiserror::Error;
 
 /// The friction laws, without their parameters: the choice a config, an objective file or
@@ -55,12 +79,20 @@ pub enum FrictionKind {
     XuKahraman,
     /// Model IV, smoothed Coulomb (seed eq. 13).
     Smooth,
+    /// The seed's rule (§4): Model I with μ_avg the time average of Model II over the loaded contact at each operating point.
+    CoulombBkAverage,
 }
 
 impl FrictionKind {
     /// Every kind, in the order of the seed's models (none first).
-    pub const ALL: [FrictionKind; 5] =
-        [FrictionKind::None, FrictionKind::Coulomb, FrictionKind::BenedictKelley, FrictionKind::XuKahraman, FrictionKind::Smooth];
+    pub const ALL: [FrictionKind; 6] = [
+        FrictionKind::None,
+        FrictionKind::Coulomb,
+        FrictionKind::BenedictKelley,
+        FrictionKind::XuKahraman,
+        FrictionKind::Smooth,
+        FrictionKind::CoulombBkAverage,
+    ];
 
     /// The name used in files and on the command line.
     pub const fn name(self) -> &'static str {
@@ -70,12 +102,13 @@ impl FrictionKind {
             FrictionKind::BenedictKelley => "benedict-kelley",
             FrictionKind::XuKahraman => "xu-kahraman",
             FrictionKind::Smooth => "smooth",
+            FrictionKind::CoulombBkAverage => "coulomb-bk-average",
         }
     }
 
-    /// Needs oil viscosity and roughness (models II and III).
+    /// Needs oil viscosity and roughness (models II and III, and the seed's rule).
     pub fn needs_lubricant(self) -> bool {
-        matches!(self, FrictionKind::BenedictKelley | FrictionKind::XuKahraman)
+        matches!(self, FrictionKind::BenedictKelley | FrictionKind::XuKahraman | FrictionKind::CoulombBkAverage)
     }
 
     /// Uses μ_avg (models I and IV).
@@ -98,12 +131,13 @@ impl std::str::FromStr for FrictionKind {
 }
 
 /// Allowed names of the friction models, in [`FrictionKind::ALL`] order.
-pub const FRICTION_MODEL_NAMES: [&str; 5] = [
+pub const FRICTION_MODEL_NAMES: [&str; 6] = [
     FrictionKind::ALL[0].name(),
     FrictionKind::ALL[1].name(),
     FrictionKind::ALL[2].name(),
     FrictionKind::ALL[3].name(),
     FrictionKind::ALL[4].name(),
+    FrictionKind::ALL[5].name(),
 ];
 
 /// Roughness constant `C` of the Benedict & Kelley roughness factor `C/(C − S)` in µm,
@@ -389,7 +423,8 @@ impl ContactKinematics {
 }
 
 /// Friction-coefficient model (seed §3). Serialized with a `model` tag using the
-/// CLI names (`none`, `coulomb`, `benedict-kelley`, `xu-kahraman`, `smooth`).
+/// CLI names (`none`, `coulomb`, `benedict-kelley`, `xu-kahraman`, `smooth`,
+/// `coulomb-bk-average`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case")]
 pub enum FrictionModel {
@@ -425,6 +460,18 @@ pub enum FrictionModel {
         /// Regularizing factor φ (1/m), > 0; larger is steeper at P.
         phi_per_m: f64,
     },
+    /// The seed's rule (§4): Model I (eq. 10) with μ_avg the time average of Model II
+    /// (eq. 11) at each operating point (module docs). The dynamics resolves it with
+    /// [`FrictionModel::at_operating_point`]; its parameters are Model II's.
+    #[serde(rename = "coulomb-bk-average")]
+    CoulombBkAverage {
+        /// Oil viscosity and composite roughness.
+        lubricant: Lubricant,
+        /// Roughness constant C (µm) of eq. (11): 1.13 as the seed.
+        roughness_constant_um: f64,
+        /// Cap on |μ_BK| near the pitch point (default [`BENEDICT_KELLEY_DEFAULT_MAX_MU`]).
+        max_mu: f64,
+    },
 }
 
 fn check_mu(mu: f64) -> Result<(), FrictionError> {
@@ -455,10 +502,10 @@ impl FrictionModel {
     /// * `mu`: μ_avg for `coulomb` and `smooth`; always validated (finite, ≥ 0),
     ///   ignored by the other models.
     /// * `phi`: φ (1/m) for `smooth`; validated (finite, > 0) only for `smooth`.
-    /// * `lubricant`: required (and validated) for `benedict-kelley` and
-    ///   `xu-kahraman`, ignored otherwise.
+    /// * `lubricant`: required (and validated) for `benedict-kelley`, `xu-kahraman` and
+    ///   `coulomb-bk-average`, ignored otherwise.
     ///
-    /// `benedict-kelley` gets the seed's C = 1.13 µm and
+    /// `benedict-kelley` and `coulomb-bk-average` get the seed's C = 1.13 µm and
     /// `max_mu` = [`BENEDICT_KELLEY_DEFAULT_MAX_MU`]; `xu-kahraman` gets
     /// [`XU_KAHRAMAN_B`].
     pub fn from_kind(kind: FrictionKind, mu: f64, phi: f64, lubricant: Option<Lubricant>) -> Result<Self, FrictionError> {
@@ -474,6 +521,11 @@ impl FrictionModel {
                 FrictionModel::XuKahraman { lubricant: lubricant.ok_or(FrictionError::MissingLubricant(kind.name()))?, b: XU_KAHRAMAN_B }
             }
             FrictionKind::Smooth => FrictionModel::Smooth { mu_avg: mu, phi_per_m: phi },
+            FrictionKind::CoulombBkAverage => FrictionModel::CoulombBkAverage {
+                lubricant: lubricant.ok_or(FrictionError::MissingLubricant(kind.name()))?,
+                roughness_constant_um: BENEDICT_KELLEY_SEED_ROUGHNESS_CONSTANT_UM,
+                max_mu: BENEDICT_KELLEY_DEFAULT_MAX_MU,
+            },
         };
         check_mu(mu)?;
         model.validate()?;
@@ -488,6 +540,7 @@ impl FrictionModel {
             FrictionModel::BenedictKelley { .. } => FrictionKind::BenedictKelley,
             FrictionModel::XuKahraman { .. } => FrictionKind::XuKahraman,
             FrictionModel::Smooth { .. } => FrictionKind::Smooth,
+            FrictionModel::CoulombBkAverage { .. } => FrictionKind::CoulombBkAverage,
         }
     }
 
@@ -501,7 +554,8 @@ impl FrictionModel {
         match self {
             FrictionModel::None => Ok(()),
             FrictionModel::Coulomb { mu_avg } => check_mu(*mu_avg),
-            FrictionModel::BenedictKelley { lubricant, roughness_constant_um, max_mu } => {
+            FrictionModel::BenedictKelley { lubricant, roughness_constant_um, max_mu }
+            | FrictionModel::CoulombBkAverage { lubricant, roughness_constant_um, max_mu } => {
                 lubricant.validate()?;
                 let s = lubricant.roughness_um();
                 if !(roughness_constant_um.is_finite() && *roughness_constant_um > s) {
@@ -531,11 +585,16 @@ impl FrictionModel {
     ///
     /// Never NaN: degenerate inputs (zero load, zero speed, R ≤ 0, NaN) give 0
     /// for the lubrication models; see each `*_mu` function.
+    ///
+    /// [`FrictionModel::CoulombBkAverage`] needs the operating point, not one contact:
+    /// here it returns the integrand of its average, eq. (11); the dynamics uses
+    /// [`FrictionModel::at_operating_point`] instead.
     pub fn mu(&self, k: &ContactKinematics) -> f64 {
         let m = match self {
             FrictionModel::None => 0.0,
             FrictionModel::Coulomb { mu_avg } => coulomb_mu(*mu_avg, k.x_from_pitch_m),
-            FrictionModel::BenedictKelley { lubricant, roughness_constant_um, max_mu } => {
+            FrictionModel::BenedictKelley { lubricant, roughness_constant_um, max_mu }
+            | FrictionModel::CoulombBkAverage { lubricant, roughness_constant_um, max_mu } => {
                 benedict_kelley_mu(lubricant, *roughness_constant_um, *max_mu, k)
             }
             FrictionModel::XuKahraman { lubricant, b } => xu_kahraman_mu(lubricant, b, k),
@@ -546,6 +605,86 @@ impl FrictionModel {
         } else {
             0.0
         }
+    }
+}
+
+impl FrictionModel {
+    /// The model the dynamics uses at one operating point: [`FrictionModel::CoulombBkAverage`]
+    /// becomes Model I (eq. 10) with μ_avg = [`benedict_kelley_time_average`] over `mesh`
+    /// (the static solution at the operating torque) at pinion speed `omega_p_rad_s`;
+    /// every other model is returned unchanged.
+    pub fn at_operating_point(&self, pair: &GearPair, mesh: &MeshStiffnessProfile, omega_p_rad_s: f64) -> Cow<'_, FrictionModel> {
+        match self {
+            FrictionModel::CoulombBkAverage { lubricant, roughness_constant_um, max_mu } => {
+                let mu_avg = benedict_kelley_time_average(lubricant, *roughness_constant_um, *max_mu, pair, mesh, omega_p_rad_s);
+                Cow::Owned(FrictionModel::Coulomb { mu_avg })
+            }
+            _ => Cow::Borrowed(self),
+        }
+    }
+}
+
+/// Midpoint-rule points per cell of the mesh-profile grid in [`benedict_kelley_time_average`].
+pub const BK_AVERAGE_POINTS_PER_CELL: usize = 16;
+
+/// The seed's μ_avg at one operating point (§4; module docs): the plain time average of
+/// |μ_BK| (eq. 11, [`benedict_kelley_mu`]) over the loaded part S₊ of the path of contact,
+///
+/// `μ_avg = (1/|S₊|) ∫_{S₊} |μ_BK(s)| ds`, s ∈ [0, Z] from A, `S₊ = {s : N^static(s) > 0}`,
+///
+/// with the kinematics of the rigid pair at pinion speed Ω_p (Ω_g = Ω_p z_p/z_g,
+/// ρ_p = L_XA + s, ρ_g = L_YA − s, x = s − L_AP) and the quasi-static load
+/// N^static(s) of `mesh` (linear between its grid points, as the dynamics reads it).
+///
+/// Quadrature: the profile's grid cells (plus the last partial cell up to Z), the cell
+/// holding P split at P (where eq. 11 is singular and capped at `max_mu`), each cell
+/// loaded where the interpolated load is positive (a cell with a load > 0 at either end)
+/// and integrated by the midpoint rule with [`BK_AVERAGE_POINTS_PER_CELL`] points.
+/// Returns 0 if no cell is loaded. Dimensionless.
+pub fn benedict_kelley_time_average(
+    lubricant: &Lubricant,
+    roughness_constant_um: f64,
+    max_mu: f64,
+    pair: &GearPair,
+    mesh: &MeshStiffnessProfile,
+    omega_p_rad_s: f64,
+) -> f64 {
+    let z = pair.path_length_m;
+    let kinematics = |s: f64| ContactKinematics {
+        x_from_pitch_m: s - pair.l_ap_m,
+        rho_p_m: pair.l_xa_m + s,
+        rho_g_m: pair.l_ya_m - s,
+        omega_p_rad_s,
+        omega_g_rad_s: omega_p_rad_s / pair.ratio(),
+        normal_load_N: mesh.static_load(s),
+        face_width_m: pair.face_width_m,
+        e_star_Pa: pair.e_star_pa(),
+    };
+    let mut edges: Vec<f64> = mesh.s_m.iter().copied().filter(|&s| s < z).collect();
+    edges.push(z);
+    if let Some(i) = edges.iter().position(|&s| s > pair.l_ap_m) {
+        if i > 0 && edges[i - 1] < pair.l_ap_m {
+            edges.insert(i, pair.l_ap_m);
+        }
+    }
+    let (mut integral, mut loaded_length) = (0.0, 0.0);
+    for cell in edges.windows(2) {
+        let (a, b) = (cell[0], cell[1]);
+        let loaded = mesh.static_load(a) > 0.0 || mesh.static_load(b) > 0.0;
+        if !(b > a && loaded) {
+            continue;
+        }
+        let h = (b - a) / BK_AVERAGE_POINTS_PER_CELL as f64;
+        let sum: f64 = (0..BK_AVERAGE_POINTS_PER_CELL)
+            .map(|k| benedict_kelley_mu(lubricant, roughness_constant_um, max_mu, &kinematics(a + (k as f64 + 0.5) * h)).abs())
+            .sum();
+        integral += sum * h;
+        loaded_length += b - a;
+    }
+    if loaded_length > 0.0 && integral.is_finite() {
+        integral / loaded_length
+    } else {
+        0.0
     }
 }
 

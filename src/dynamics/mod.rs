@@ -19,6 +19,8 @@
 //!   damping acts only through its own contact spring; identical for an unmodified profile.)
 //! - Friction, eq. (4): F_i = μ_i N_i, μ_i = [`FrictionModel::mu`] (signed, > 0 in recess) at
 //!   the kinematics of s_i (x = s_i − L_AP, ρ_p = X_pi, ρ_g = X_gi, Ω_p, Ω_g = Ω_p/ratio).
+//!   The seed's rule (`coulomb-bk-average`) is first made Coulomb at the operating point
+//!   ([`FrictionModel::at_operating_point`]).
 //!   In the linear formulation μ_i is evaluated at the *static* load at the operating torque,
 //!   N_i^static = k_eff,i W/Σk_eff (W = T_p/r_bp; equals the profile's static load when the
 //!   profile was built at T_p), so μ_i = μ_i(t) and the system stays linear time-periodic;
@@ -390,8 +392,10 @@ pub fn simulate(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint)
     if !plant.excitation.is_empty() {
         return simulate_excited(plant, mesh, op, &plant.excitation);
     }
-    let (friction, settings) = (&plant.friction, &plant.settings);
+    let settings = &plant.settings;
     let p = Params::new(plant, mesh, op)?;
+    let at_op = plant.friction.at_operating_point(&plant.pair, mesh, op.speed_rad_s);
+    let friction: &FrictionModel = &at_op;
     let n_out = p.samples_per_cycle;
     let steps = build_steps(&p, n_out, settings.max_omega_h);
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
@@ -449,8 +453,10 @@ pub fn simulate_excited(
     op: &OperatingPoint,
     excitation: &[Excitation],
 ) -> Result<DynamicSolution, DynamicsError> {
-    let (pair, friction, settings) = (&plant.pair, &plant.friction, &plant.settings);
+    let (pair, settings) = (&plant.pair, &plant.settings);
     let p = Params::new(plant, mesh, op)?;
+    let at_op = plant.friction.at_operating_point(pair, mesh, op.speed_rad_s);
+    let friction: &FrictionModel = &at_op;
     let mut ke = KinematicError::new(pair, p.lambda, p.period, excitation)?;
     let cycles = ke.cycles;
     let out_cycles = settings.output_cycles.div_ceil(cycles).max(1) * cycles;

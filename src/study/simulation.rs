@@ -150,7 +150,9 @@ impl Simulation {
                 }
                 Some(*mu_avg)
             }
-            FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. } => Some(config.mu),
+            FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. } | FrictionModel::CoulombBkAverage { .. } => {
+                Some(config.mu)
+            }
         };
         if let Some(mu) = mu {
             out.push(Effect::SlidingFriction { model: self.friction.name().to_string(), mu });
