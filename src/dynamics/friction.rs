@@ -235,7 +235,7 @@ pub enum FrictionError {
     InvalidPhi(f64),
     /// Lubricant data missing for a lubricant-dependent model.
     #[error(
-        "friction model `{0}` needs the oil viscosity and composite surface roughness (friction.lubricant: viscosity_Pa_s, roughness_m)"
+        "friction model `{0}` needs the oil viscosity and composite surface roughness: the config's [lubricant] viscosity (> 0) and roughness (≥ 0)"
     )]
     MissingLubricant(&'static str),
     /// Viscosity non-positive or non-finite.
