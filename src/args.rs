@@ -212,3 +212,27 @@ pub struct PaperArgs {
     #[arg(long)]
     pub json: bool,
 }
+
+#[derive(clap::Args)]
+pub struct FrictionSensitivityArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Objective file (TOML), e.g. objectives/balanced.toml.
+    #[arg(long, default_value = "objectives/balanced.toml")]
+    pub objective: PathBuf,
+    /// μ_avg values, comma-separated, each 0…0.5, no repeats, at most 50.
+    #[arg(long, value_delimiter = ',', num_args = 1.., default_value = "0,0.02,0.04,0.06,0.08")]
+    pub mu: Vec<f64>,
+    /// Friction law whose μ_avg is varied: coulomb or smooth (default: the objective's, else the config's).
+    #[arg(long, value_enum)]
+    pub friction: Option<FrictionKind>,
+    /// Report folder (sensitivity.csv/json, optimum_vs_mu.svg/png, index.md/html).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace an existing report folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Print the study as JSON.
+    #[arg(long)]
+    pub json: bool,
+}

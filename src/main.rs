@@ -45,10 +45,12 @@ enum Command {
     Optimize(OptimizeArgs),
     /// Reproduce the seed paper: Figs. 2–16, claims table, sensitivity, report.
     Paper(PaperArgs),
+    /// Re-optimize an objective for each μ_avg of a list: the optimum relief against friction.
+    FrictionSensitivity(FrictionSensitivityArgs),
 }
 
 mod args;
-use args::{DiagnoseArgs, ModelArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs, SweepArgs};
+use args::{DiagnoseArgs, FrictionSensitivityArgs, ModelArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs, SweepArgs};
 
 /// The binary's progress bar (stderr), hidden with `--json`.
 struct Bar(indicatif::ProgressBar);
@@ -219,6 +221,25 @@ fn optimize(a: OptimizeArgs) -> Result<()> {
     a.out.iter().try_for_each(|dir| emit(&format!("report: {}\n", dir.join("index.html").display())))
 }
 
+fn friction_sensitivity(a: FrictionSensitivityArgs) -> Result<()> {
+    let job = gearopt::optimize::SensitivityJob {
+        config: a.model.config,
+        stiffness_table: a.model.stiffness_table,
+        objective: a.objective,
+        mu: a.mu,
+        friction: a.friction,
+        out: a.out.clone(),
+        force: a.force,
+    };
+    let bar = Bar::new(!a.json, "{spinner} {bar:40} {pos} evaluations ({per_sec}) {elapsed_precise}");
+    let study = gearopt::optimize::run_sensitivity(&job, &bar)?;
+    if a.json {
+        return emit_json(&study);
+    }
+    emit(&study.text())?;
+    a.out.iter().try_for_each(|dir| emit(&format!("report: {}\n", dir.join("index.html").display())))
+}
+
 fn diagnose(a: DiagnoseArgs) -> Result<()> {
     let opts = gearopt::diagnose::DiagnoseOptions { stiffness_table: a.stiffness_table, ..Default::default() };
     let summary = gearopt::diagnose::diagnose_with(&a.dataset, a.config.as_deref(), a.out.as_deref(), a.force, &opts)?;
@@ -251,6 +272,7 @@ fn run() -> Result<()> {
         Command::Optimize(a) => optimize(a),
         Command::Diagnose(a) => diagnose(a),
         Command::Paper(a) => paper(a),
+        Command::FrictionSensitivity(a) => friction_sensitivity(a),
     }
 }
 

@@ -32,6 +32,14 @@ pub enum OptimizeError {
     /// Writing the report failed (nothing half-written is left behind).
     #[error(transparent)]
     Report(#[from] ReportError),
+    /// A bad command-line value (`flag` names it, the message gives the allowed range).
+    #[error("{flag}: {message}")]
+    Argument {
+        /// The flag, e.g. `--mu`.
+        flag: &'static str,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
 }
 
 /// Run an optimize job: load the config and objective, optimize, and (with `out`) write

@@ -10,13 +10,16 @@
 //! file, parallel results are collected in order and the best design is the first
 //! evaluation with the lowest cost. Same inputs ⇒ the same log, byte for byte.
 //!
-//! Entry point of the `optimize` command: [`run_cli_like`].
+//! Entry point of the `optimize` command: [`run_job`]; of `friction-sensitivity` (the
+//! optimum re-optimized over a list of μ_avg): [`run_sensitivity`].
 
 mod cli;
 mod report;
+mod sensitivity;
 
 pub use cli::{run_job, OptimizeError, OptimizeJob};
 pub use report::{comparison_designs, pareto_front, summarize, write_report, DesignOut, DesignRow, Summary, TermOut, ToothOut};
+pub use sensitivity::{run_sensitivity, validate_mu_list, Sensitivity, SensitivityJob, SensitivityRow, MAX_MU_VALUES, MU_RANGE};
 
 use crate::objective::{Coupling, Evaluation, Evaluator, Metric};
 use crate::study::Progress;
@@ -88,6 +91,10 @@ pub struct OptimizeResult {
     pub grid_axes: (Vec<f64>, Vec<f64>),
     /// Record index of each grid cell, `[i_length][i_amount]`.
     pub grid_records: Vec<Vec<usize>>,
+    /// Every local start ended on the tolerance: a Nelder–Mead restart gained at most
+    /// `optimizer.tolerance` (true without local stage). False if a start used up its
+    /// restarts while still improving, or its Nelder–Mead run could not be set up.
+    pub converged: bool,
 }
 
 impl OptimizeResult {
@@ -241,15 +248,18 @@ pub fn optimize(ev: &Evaluator, progress: &dyn Progress) -> OptimizeResult {
     let starts = pick_starts(&driver, o.starts, 1.5 / (g - 1) as f64);
     let mut run = 0;
     let h = 1.0 / (g - 1) as f64;
+    let mut converged = true;
     for u0 in starts {
         // Nelder–Mead, then restarts from the best vertex with a fresh simplex (progress
         // along narrow valleys), until a restart gains less than the tolerance.
         let mut u = u0;
         let mut best = driver.cost_at(driver.x_of(&u));
+        let mut settled = false;
         for r in 0..=o.restarts {
             let (step, iters) =
                 if r == 0 { (h, o.local_iterations) } else { (h * 0.5f64.powi(r.min(3) as i32), o.local_iterations.div_ceil(2)) };
             if iters == 0 {
+                settled = true;
                 break;
             }
             let found = nelder_mead(&driver, &u, step, iters, o.tolerance, History { run, out: history.clone() });
@@ -262,14 +272,16 @@ pub fn optimize(ev: &Evaluator, progress: &dyn Progress) -> OptimizeResult {
                 u = v;
             }
             if gain <= o.tolerance {
+                settled = true;
                 break;
             }
         }
+        converged &= settled;
     }
     let records = driver.records.into_inner().unwrap_or_default();
     let best = records.iter().fold(0, |b, r| if r.eval.cost < records[b].eval.cost { r.index } else { b });
     let local_iterations = history.lock().map(|h| h.clone()).unwrap_or_default();
-    OptimizeResult { records, best, local_iterations, grid_axes: (amounts, lengths), grid_records }
+    OptimizeResult { records, best, local_iterations, grid_axes: (amounts, lengths), grid_records, converged }
 }
 
 /// The best `k` global records, at least `min_dist` apart in the unit cube.

@@ -1,0 +1,491 @@
+//! Friction sensitivity of the optimum (`gearopt friction-sensitivity`, issue 10 item 5):
+//! the objective re-optimized from scratch for each μ_avg of a list.
+//!
+//! For each μ_k the objective file's friction law (or `--friction`: Model I, Coulomb,
+//! seed eq. 10, or Model IV, smoothed Coulomb, eq. 13, the laws with a μ_avg) gets
+//! μ_avg = μ_k, everything else unchanged, and [`optimize`] runs with the file's
+//! optimizer settings: the same driver, grid, starts and tolerances as `gearopt optimize`,
+//! so the row of a μ equals `gearopt optimize` with that μ in the objective file. The
+//! result x*(μ) = (amount, length) of the optimum relief is reported against μ, with J at
+//! the optimum and the duty-cycle means of the p-p pinion bearing forces along and off
+//! the LOA.
+//!
+//! The μ runs go in parallel (rayon); every run is deterministic (module docs of
+//! [`crate::optimize`]) and the rows are collected in the order of the list. A μ whose
+//! optimum is infeasible, failed or whose local stage did not reach its tolerance
+//! ([`OptimizeResult::converged`]) is a row with that status, never `ok`.
+
+use super::{global_evaluations, optimize, OptimizeError, OptimizeResult};
+use crate::analysis::PairModel;
+use crate::config::FrictionDefaults;
+use crate::dynamics::friction::FrictionKind;
+use crate::geometry::relief::{ReliefDesign, ToothRelief};
+use crate::objective::{Evaluation, Evaluator, Metric, ObjectiveSpec, Status};
+use crate::report::{save_figure_default, write_atomic, Figure, Grid, LinePlot, Page, ReportError, Series, StagedDir};
+use crate::study::Progress;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Most μ values of one study.
+pub const MAX_MU_VALUES: usize = 50;
+
+/// Allowed μ_avg (inclusive), as for the config's `friction.mu`.
+pub const MU_RANGE: (f64, f64) = (0.0, 0.5);
+
+/// A friction-sensitivity job: the inputs, the μ list and where the report goes.
+#[derive(Debug, Clone)]
+pub struct SensitivityJob {
+    /// Gear-pair config file.
+    pub config: PathBuf,
+    /// Optional single-pair stiffness table overriding the config's.
+    pub stiffness_table: Option<PathBuf>,
+    /// Objective file.
+    pub objective: PathBuf,
+    /// μ_avg values, in report order ([`validate_mu_list`]).
+    pub mu: Vec<f64>,
+    /// Friction law whose μ_avg is varied (`coulomb` or `smooth`); none = the objective's
+    /// `[friction]` model, else the config's.
+    pub friction: Option<FrictionKind>,
+    /// Report folder; none = no report.
+    pub out: Option<PathBuf>,
+    /// Replace an existing report folder.
+    pub force: bool,
+}
+
+/// The optimum at one μ_avg. Lengths and amounts in m, forces in N (serialized keys carry
+/// the unit suffix).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SensitivityRow {
+    /// μ_avg of the run (dimensionless).
+    pub mu: f64,
+    /// Pinion relief amount at the tip (m); with `coupling = "together"` also the gear's.
+    pub relief_amount_m: f64,
+    /// Pinion relief roll length along the LOA from the tip (m).
+    pub relief_length_m: f64,
+    /// Gear relief amount (m).
+    pub gear_relief_amount_m: f64,
+    /// Gear relief roll length (m).
+    pub gear_relief_length_m: f64,
+    /// Objective J at the optimum (NaN if not evaluable).
+    pub objective: f64,
+    /// Worst J over the tolerance band (= J without a `[robust]` band).
+    pub worst_objective: f64,
+    /// Duty-cycle mean of the p-p pinion bearing force along the LOA at the optimum (N).
+    #[serde(rename = "bearing_loa_pp_mean_N")]
+    pub bearing_loa_pp_mean_n: f64,
+    /// Duty-cycle mean of the p-p pinion bearing force off the LOA at the optimum (N).
+    #[serde(rename = "bearing_oloa_pp_mean_N")]
+    pub bearing_oloa_pp_mean_n: f64,
+    /// The same for the perfect involute at this μ (N).
+    #[serde(rename = "involute_bearing_loa_pp_mean_N")]
+    pub involute_bearing_loa_pp_mean_n: f64,
+    /// The same for the perfect involute at this μ (N).
+    #[serde(rename = "involute_bearing_oloa_pp_mean_N")]
+    pub involute_bearing_oloa_pp_mean_n: f64,
+    /// Design bounds the optimum sits on (`amount-upper`, `length-lower`, … joined by `+`),
+    /// `none` for an interior optimum.
+    pub at_bound: String,
+    /// Designs evaluated by the optimizer.
+    pub evaluations: usize,
+    /// The optimum satisfies every constraint.
+    pub feasible: bool,
+    /// The local stage reached its tolerance ([`OptimizeResult::converged`]).
+    pub converged: bool,
+    /// `ok`, `not-converged`, `infeasible: …` or `failed: …`.
+    pub status: String,
+}
+
+/// Results object of `gearopt friction-sensitivity`: `sensitivity.json` and `--json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sensitivity {
+    /// Objective name.
+    pub objective_name: String,
+    /// Objective file.
+    pub objective_file: PathBuf,
+    /// Pair (config) name.
+    pub config_name: String,
+    /// Config file.
+    pub config_file: PathBuf,
+    /// Friction law whose μ_avg was varied.
+    pub friction_model: String,
+    /// φ of model IV (1/m), used only by `smooth`.
+    pub phi_per_m: f64,
+    /// Duty-cycle torques (N·m).
+    #[serde(rename = "load_torques_Nm")]
+    pub load_torques_nm: Vec<f64>,
+    /// Duty-cycle speeds (rad/s).
+    pub speeds_rad_s: Vec<f64>,
+    /// Design bounds: amount (m), lower and upper.
+    pub amount_bounds_m: (f64, f64),
+    /// Design bounds: roll length (m), lower and upper.
+    pub length_bounds_m: (f64, f64),
+    /// One row per μ, in the order of the list.
+    pub rows: Vec<SensitivityRow>,
+}
+
+fn arg_error(message: String) -> OptimizeError {
+    OptimizeError::Argument { flag: "--mu", message }
+}
+
+/// Checks a μ list: 1…[`MAX_MU_VALUES`] values, each finite within [`MU_RANGE`], no
+/// duplicates. The error names `--mu` and the allowed range.
+pub fn validate_mu_list(mu: &[f64]) -> Result<(), OptimizeError> {
+    let (lo, hi) = MU_RANGE;
+    if mu.is_empty() || mu.len() > MAX_MU_VALUES {
+        return Err(arg_error(format!("give 1…{MAX_MU_VALUES} comma-separated values of μ_avg, got {}", mu.len())));
+    }
+    for (i, &m) in mu.iter().enumerate() {
+        if !(m.is_finite() && (lo..=hi).contains(&m)) {
+            return Err(arg_error(format!("value {} ({m}) must be finite and within {lo}…{hi}", i + 1)));
+        }
+        if let Some(j) = mu[..i].iter().position(|&p| p == m) {
+            return Err(arg_error(format!("value {} ({m}) repeats value {}; give each μ_avg once", i + 1, j + 1)));
+        }
+    }
+    Ok(())
+}
+
+/// The friction law of the study and its φ: `--friction`, else the objective's, else the
+/// config's; it must have a μ_avg (Model I or IV).
+fn friction_of(job: &SensitivityJob, spec: &ObjectiveSpec, model: &PairModel) -> Result<FrictionDefaults, OptimizeError> {
+    let base = spec.friction.clone().unwrap_or_else(|| model.config.friction.clone());
+    let kind = job.friction.unwrap_or(base.model);
+    if !kind.uses_mu() {
+        let flag = if job.friction.is_some() { "--friction" } else { "--friction (from the objective or config)" };
+        return Err(OptimizeError::Argument {
+            flag,
+            message: format!("the study varies μ_avg, which `{kind}` does not have; allowed: coulomb, smooth"),
+        });
+    }
+    Ok(FrictionDefaults { model: kind, ..base })
+}
+
+/// Run the study (module docs) and, with `out`, write its folder atomically. Inputs are
+/// checked before any optimization; an existing `out` without `force` is an error first.
+/// `progress` counts evaluations over all runs.
+pub fn run_sensitivity(job: &SensitivityJob, progress: &dyn Progress) -> Result<Sensitivity, OptimizeError> {
+    validate_mu_list(&job.mu)?;
+    let model = PairModel::load(&job.config, job.stiffness_table.as_deref())?;
+    let spec = ObjectiveSpec::load(&job.objective)?;
+    let friction = friction_of(job, &spec, &model)?;
+    let staged = job.out.as_deref().map(|o| StagedDir::create(o, job.force)).transpose()?;
+    let specs: Vec<ObjectiveSpec> =
+        job.mu.iter().map(|&mu| ObjectiveSpec { friction: Some(FrictionDefaults { mu, ..friction.clone() }), ..spec.clone() }).collect();
+    let evs = specs.par_iter().map(|s| Evaluator::new(&model, s, true)).collect::<Result<Vec<_>, _>>()?;
+    progress.start(evs.iter().map(global_evaluations).sum::<usize>() as u64);
+    let rows: Vec<SensitivityRow> = evs.par_iter().zip(&job.mu).map(|(ev, &mu)| row(ev, mu, &optimize(ev, progress))).collect();
+    progress.finish();
+    let (speeds, _) = spec.speeds(&model.config);
+    let study = Sensitivity {
+        objective_name: spec.name.clone(),
+        objective_file: job.objective.clone(),
+        config_name: model.config.name.clone(),
+        config_file: job.config.clone(),
+        friction_model: friction.model.name().to_string(),
+        phi_per_m: friction.phi_per_m,
+        load_torques_nm: spec.torques_nm.clone(),
+        speeds_rad_s: speeds,
+        amount_bounds_m: spec.bounds.amount_m,
+        length_bounds_m: spec.bounds.length_m,
+        rows,
+    };
+    if let Some(st) = staged {
+        study.write(st.path())?;
+        st.commit()?;
+    }
+    Ok(study)
+}
+
+fn tooth(t: Option<ToothRelief>) -> (f64, f64) {
+    t.map_or((0.0, 0.0), |t| (t.amount_m, t.length_m))
+}
+
+/// The bounds design `d` sits on (relative tolerance 10⁻⁹ of each range).
+fn bounds_hit(ev: &Evaluator, d: &ReliefDesign) -> String {
+    let b = ev.spec.bounds;
+    let mut hit: Vec<&str> = Vec::new();
+    let mut check = |v: f64, (lo, hi): (f64, f64), names: [&'static str; 2]| {
+        let tol = 1e-9 * (hi - lo);
+        for (edge, name) in [lo, hi].into_iter().zip(names) {
+            if (v - edge).abs() <= tol && !hit.contains(&name) {
+                hit.push(name);
+            }
+        }
+    };
+    for t in [d.pinion, d.gear].into_iter().flatten() {
+        check(t.amount_m, b.amount_m, ["amount-lower", "amount-upper"]);
+        check(t.length_m, b.length_m, ["length-lower", "length-upper"]);
+    }
+    if hit.is_empty() {
+        "none".into()
+    } else {
+        hit.join("+")
+    }
+}
+
+fn row(ev: &Evaluator, mu: f64, result: &OptimizeResult) -> SensitivityRow {
+    let opt: &Evaluation = &result.best().eval;
+    let involute = ev.evaluate(&ReliefDesign::none());
+    let (a, l) = tooth(opt.design.pinion);
+    let (ag, lg) = tooth(opt.design.gear);
+    let status = match &opt.status {
+        Status::Ok if !result.converged => "not-converged".to_string(),
+        s => s.text(),
+    };
+    SensitivityRow {
+        mu,
+        relief_amount_m: a,
+        relief_length_m: l,
+        gear_relief_amount_m: ag,
+        gear_relief_length_m: lg,
+        objective: opt.objective,
+        worst_objective: opt.worst_objective,
+        bearing_loa_pp_mean_n: opt.term(Metric::LoaPp).mean_si,
+        bearing_oloa_pp_mean_n: opt.term(Metric::OloaPp).mean_si,
+        involute_bearing_loa_pp_mean_n: involute.term(Metric::LoaPp).mean_si,
+        involute_bearing_oloa_pp_mean_n: involute.term(Metric::OloaPp).mean_si,
+        at_bound: bounds_hit(ev, &opt.design),
+        evaluations: result.records.len(),
+        feasible: opt.status == Status::Ok,
+        converged: result.converged,
+        status,
+    }
+}
+
+fn num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.9e}")
+    } else {
+        String::new()
+    }
+}
+
+impl SensitivityRow {
+    /// The row is a usable optimum (feasible and converged).
+    pub fn ok(&self) -> bool {
+        self.status == "ok"
+    }
+}
+
+impl Sensitivity {
+    /// Column names of `sensitivity.csv` (SI, unit suffixes; non-finite values are empty).
+    pub const CSV_HEADER: [&'static str; 17] = [
+        "mu",
+        "relief_amount_m",
+        "relief_length_m",
+        "gear_relief_amount_m",
+        "gear_relief_length_m",
+        "objective",
+        "worst_objective",
+        "bearing_loa_pp_mean_N",
+        "bearing_oloa_pp_mean_N",
+        "involute_bearing_loa_pp_mean_N",
+        "involute_bearing_oloa_pp_mean_N",
+        "at_bound",
+        "evaluations",
+        "feasible",
+        "converged",
+        "status",
+        "friction_model",
+    ];
+
+    /// `sensitivity.csv`: one row per μ, in list order.
+    pub fn to_csv(&self) -> Result<Vec<u8>, csv::Error> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(Self::CSV_HEADER)?;
+        for r in &self.rows {
+            let mut rec: Vec<String> = [
+                r.mu,
+                r.relief_amount_m,
+                r.relief_length_m,
+                r.gear_relief_amount_m,
+                r.gear_relief_length_m,
+                r.objective,
+                r.worst_objective,
+                r.bearing_loa_pp_mean_n,
+                r.bearing_oloa_pp_mean_n,
+                r.involute_bearing_loa_pp_mean_n,
+                r.involute_bearing_oloa_pp_mean_n,
+            ]
+            .into_iter()
+            .map(num)
+            .collect();
+            rec.extend([r.at_bound.clone(), r.evaluations.to_string(), r.feasible.to_string(), r.converged.to_string()]);
+            rec.extend([r.status.clone(), self.friction_model.clone()]);
+            w.write_record(&rec)?;
+        }
+        w.into_inner().map_err(|e| csv::Error::from(std::io::Error::other(e.to_string())))
+    }
+
+    /// `sensitivity.json` (pretty, non-finite numbers as `null`).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+
+    /// The figure `optimum_vs_mu`: relief amount (µm) and roll length (mm) of the optimum
+    /// against μ, the design bounds dashed; rows that are not `ok` drawn apart.
+    pub fn figure(&self) -> Figure {
+        let split = |f: &dyn Fn(&SensitivityRow) -> f64| {
+            let (good, bad): (Vec<&SensitivityRow>, Vec<&SensitivityRow>) = self.rows.iter().partition(|r| r.ok());
+            let xy = |rs: &[&SensitivityRow]| (rs.iter().map(|r| r.mu).collect::<Vec<_>>(), rs.iter().map(|r| f(r)).collect::<Vec<_>>());
+            (xy(&good), xy(&bad))
+        };
+        let panel = |title: &str, y_label: &str, f: &dyn Fn(&SensitivityRow) -> f64, (lo, hi): (f64, f64)| {
+            let ((gx, gy), (bx, by)) = split(f);
+            let mut p =
+                LinePlot::new(title, "μ_avg (–)", y_label).with_series(Series::line("optimum", gx, gy).with_markers().with_color(0));
+            if !bx.is_empty() {
+                p = p.with_series(Series::scatter("not ok (see status)", bx, by).with_color(3));
+            }
+            let (x0, x1) = self.rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r.mu), b.max(r.mu)));
+            for (edge, label) in [(hi, "design bounds"), (lo, "")] {
+                p = p.with_series(Series::line(label, vec![x0, x1], vec![edge, edge]).dashed().with_color(7));
+            }
+            let pad = 0.05 * (hi - lo);
+            p.with_y_range(lo - pad, hi + pad)
+        };
+        let (a, l) = (self.amount_bounds_m, self.length_bounds_m);
+        Figure::Grid(
+            Grid::new(format!("Optimum relief against friction: {} on {}", self.objective_name, self.config_name), 2)
+                .with_panel(panel("relief amount", "amount at the tip (µm)", &|r| r.relief_amount_m * 1e6, (a.0 * 1e6, a.1 * 1e6)))
+                .with_panel(panel("relief length", "roll length from the tip (mm)", &|r| r.relief_length_m * 1e3, (l.0 * 1e3, l.1 * 1e3))),
+        )
+    }
+
+    /// Write `sensitivity.csv`, `sensitivity.json`, `optimum_vs_mu.svg/png` and
+    /// `index.md`/`index.html` into `dir` (a staged folder).
+    pub fn write(&self, dir: &Path) -> Result<(), ReportError> {
+        let csv = self.to_csv().map_err(|e| ReportError::Render { path: dir.join("sensitivity.csv"), message: e.to_string() })?;
+        write_atomic(&dir.join("sensitivity.csv"), &csv)?;
+        write_atomic(&dir.join("sensitivity.json"), self.to_json().as_bytes())?;
+        save_figure_default(&self.figure(), &dir.join("optimum_vs_mu"))?;
+        self.page().save(dir)?;
+        Ok(())
+    }
+}
+
+fn f2(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "–".into()
+    }
+}
+
+impl Sensitivity {
+    /// One line per μ (the CLI's output): μ, amount (µm), length (mm), J, status.
+    pub fn text(&self) -> String {
+        let mut s =
+            format!("{} on {} ({} friction), optimum relief against μ_avg:\n", self.objective_name, self.config_name, self.friction_model);
+        for r in &self.rows {
+            s.push_str(&format!(
+                "  μ = {:.3}: {} µm over {} mm, J = {:.4}, bound {}, {}\n",
+                r.mu,
+                f2(r.relief_amount_m * 1e6),
+                format!("{:.3}", r.relief_length_m * 1e3),
+                r.objective,
+                r.at_bound,
+                r.status
+            ));
+        }
+        s
+    }
+
+    /// What the study shows, in plain words, from the numbers.
+    fn findings(&self) -> Vec<String> {
+        let ok: Vec<&SensitivityRow> = self.rows.iter().filter(|r| r.ok()).collect();
+        let mut out = vec![format!(
+            "For each friction coefficient μ_avg of the list, the objective `{}` ({}) is optimized from scratch on the pair `{}` ({}), with the {} friction law and the objective file's optimizer settings (the same run as `gearopt optimize` with that μ in the objective file). The table and figure give the optimum relief, the objective J and the duty-cycle mean p-p pinion bearing forces at the optimum against μ_avg.",
+            self.objective_name,
+            self.objective_file.display(),
+            self.config_name,
+            self.config_file.display(),
+            self.friction_model
+        )];
+        let range = |f: &dyn Fn(&SensitivityRow) -> f64| {
+            ok.iter().map(|r| f(r)).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)))
+        };
+        if let (Some(first), Some(last)) = (ok.first(), ok.last()) {
+            let (amin, amax) = range(&|r| r.relief_amount_m * 1e6);
+            let (lmin, lmax) = range(&|r| r.relief_length_m * 1e3);
+            out.push(format!(
+                "From μ_avg = {} to {} the optimum goes from {:.2} µm over {:.3} mm to {:.2} µm over {:.3} mm (amount {:.2}–{:.2} µm, length {:.3}–{:.3} mm over the {} usable rows).",
+                first.mu, last.mu, first.relief_amount_m * 1e6, first.relief_length_m * 1e3, last.relief_amount_m * 1e6, last.relief_length_m * 1e3, amin, amax, lmin, lmax, ok.len()
+            ));
+        }
+        let at_bound: Vec<String> =
+            self.rows.iter().filter(|r| r.at_bound != "none").map(|r| format!("μ_avg = {} ({})", r.mu, r.at_bound)).collect();
+        if !at_bound.is_empty() {
+            out.push(format!(
+                "At {} the optimum sits on a design bound: the objective still falls towards the bound, so that number is the bound, not an interior optimum.",
+                at_bound.join(", ")
+            ));
+        }
+        let frictionless: Vec<String> = self
+            .rows
+            .iter()
+            .filter(|r| r.involute_bearing_oloa_pp_mean_n.abs() <= 1e-6 * r.involute_bearing_loa_pp_mean_n.abs())
+            .map(|r| format!("{}", r.mu))
+            .collect();
+        if !frictionless.is_empty() {
+            out.push(format!(
+                "At μ_avg = {} there is no friction force, so nothing drives the OLOA direction: the perfect involute's p-p OLOA force is zero, a term normalised by it is floored (objective module docs), and the optimum is set by the other terms. J is therefore not comparable between those rows and the others.",
+                frictionless.join(", ")
+            ));
+        }
+        let bad: Vec<String> = self.rows.iter().filter(|r| !r.ok()).map(|r| format!("μ_avg = {}: {}", r.mu, r.status)).collect();
+        if !bad.is_empty() {
+            out.push(format!("Not usable as an optimum: {}.", bad.join("; ")));
+        }
+        out
+    }
+
+    fn page(&self) -> Page {
+        let headers = [
+            "μ_avg",
+            "amount (µm)",
+            "length (mm)",
+            "gear amount (µm)",
+            "gear length (mm)",
+            "J",
+            "mean p-p LOA (N)",
+            "mean p-p OLOA (N)",
+            "involute mean p-p LOA (N)",
+            "involute mean p-p OLOA (N)",
+            "at bound",
+            "evaluations",
+            "status",
+        ];
+        let rows = self
+            .rows
+            .iter()
+            .map(|r| {
+                vec![
+                    format!("{}", r.mu),
+                    f2(r.relief_amount_m * 1e6),
+                    format!("{:.3}", r.relief_length_m * 1e3),
+                    f2(r.gear_relief_amount_m * 1e6),
+                    format!("{:.3}", r.gear_relief_length_m * 1e3),
+                    format!("{:.4}", r.objective),
+                    format!("{:.1}", r.bearing_loa_pp_mean_n),
+                    format!("{:.1}", r.bearing_oloa_pp_mean_n),
+                    format!("{:.1}", r.involute_bearing_loa_pp_mean_n),
+                    format!("{:.1}", r.involute_bearing_oloa_pp_mean_n),
+                    r.at_bound.clone(),
+                    r.evaluations.to_string(),
+                    r.status.clone(),
+                ]
+            })
+            .collect();
+        let mut page = Page::new(format!("Friction sensitivity of the optimum: {} on {}", self.objective_name, self.config_name))
+            .heading(2, "What it shows");
+        for p in self.findings() {
+            page = page.paragraph(p);
+        }
+        page.heading(2, "Optimum against μ_avg")
+            .table(headers.iter().map(|h| h.to_string()).collect(), rows)
+            .paragraph("Amounts at the tip and roll lengths along the line of action from the tip; means are duty-cycle weighted over the objective's torques and speeds; forces are the pinion bearing's. `at bound` names the design bounds the optimum sits on; `status` is `ok`, `not-converged` (a Nelder–Mead start used up its restarts while still improving), `infeasible: …` or `failed: …`. Data: `sensitivity.csv`, `sensitivity.json` (SI).")
+            .figure("optimum_vs_mu", "Optimum relief amount (left) and roll length (right) against μ_avg; dashed: the design bounds of the objective file.")
+    }
+}
