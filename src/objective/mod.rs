@@ -56,7 +56,7 @@
 //! speed_weights = [1]             # optional
 //!
 //! [friction]                      # optional (default: the config's [friction])
-//! model = "coulomb"               # none | coulomb | benedict-kelley | xu-kahraman | smooth
+//! model = "coulomb"               # none | coulomb | benedict-kelley | xu-kahraman | smooth | coulomb-bk-average
 //! mu = 0.04
 //! phi = "5000 1/m"
 //!

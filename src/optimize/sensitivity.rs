@@ -380,10 +380,10 @@ impl Sensitivity {
             format!("{} on {} ({} friction), optimum relief against μ_avg:\n", self.objective_name, self.config_name, self.friction_model);
         for r in &self.rows {
             s.push_str(&format!(
-                "  μ = {:.3}: {} µm over {} mm, J = {:.4}, bound {}, {}\n",
+                "  μ = {:.3}: {} µm over {:.3} mm, J = {:.4}, bound {}, {}\n",
                 r.mu,
                 f2(r.relief_amount_m * 1e6),
-                format!("{:.3}", r.relief_length_m * 1e3),
+                r.relief_length_m * 1e3,
                 r.objective,
                 r.at_bound,
                 r.status
