@@ -161,3 +161,13 @@ fn bad_lubricant_is_an_error_naming_the_field() {
     let e = FrictionModel::from_kind(FrictionKind::CoulombBkAverage, 0.0, 1.0, Some(rough)).expect_err("C ≤ S").to_string();
     assert!(e.contains("roughness"), "{e}");
 }
+
+#[test]
+fn objective_files_accept_the_rule() {
+    let m = model();
+    let text = "name = \"t\"\n[terms.loa_pp]\nweight = 1.0\n[load]\ntorques = [\"400 lbin\"]\n[friction]\nmodel = \"coulomb-bk-average\"\n[design]\namount = [\"0 um\", \"40 um\"]\nlength = [\"0.5 mm\", \"7 mm\"]\n";
+    let spec = gearopt::objective::ObjectiveSpec::from_str(text, Path::new("t.toml")).expect("objective");
+    let f = spec.friction_model(&m.config).expect("the config has a [lubricant]");
+    assert_eq!(f, rule());
+    assert_eq!("coulomb-bk-average".parse::<FrictionKind>(), Ok(FrictionKind::CoulombBkAverage));
+}
