@@ -202,6 +202,11 @@ pub struct OptimizeArgs {
 pub struct PaperArgs {
     #[command(flatten)]
     pub model: ModelArgs,
+    /// Another config to run beside `--config` (repeatable): each config's whole report goes
+    /// into `<out>/<config file stem>/`, the claims side by side into `<out>` (index.html,
+    /// report.md, claims-comparison.csv, claims-comparison.json).
+    #[arg(long, value_name = "CONFIG")]
+    pub compare: Vec<PathBuf>,
     /// Output folder.
     #[arg(long, default_value = "reports/paper")]
     pub out: PathBuf,

@@ -235,6 +235,11 @@ fn diagnose(a: DiagnoseArgs) -> Result<()> {
 
 fn paper(a: PaperArgs) -> Result<()> {
     let settings = gearopt::paper::PaperSettings { stiffness_table: a.model.stiffness_table, ..gearopt::paper::PaperSettings::full() };
+    if !a.compare.is_empty() {
+        let configs: Vec<_> = std::iter::once(a.model.config).chain(a.compare).collect();
+        let cmp = gearopt::paper::run_paper_compare(&configs, &a.out, a.force, &settings)?;
+        return if a.json { emit_json(&cmp) } else { emit(&cmp.text(&a.out)) };
+    }
     let summary = gearopt::paper::run_paper_with(&a.model.config, &a.out, a.force, &settings)?;
     if a.json {
         return emit_json(&summary);

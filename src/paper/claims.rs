@@ -75,6 +75,8 @@ pub struct Evidence<'a> {
     pub mesh_period_s: f64,
     /// p-p ΣN of the four friction models at 500 lb-in (N), `(model, value)`.
     pub friction_model_normal_pp: &'a [(String, f64)],
+    /// μ and the pitch-point load of the sweep (Fig. 12).
+    pub pitch: PitchLoad,
 }
 
 struct Builder {
@@ -157,12 +159,13 @@ impl<'a> SweepCurves<'a> {
 }
 
 /// The dynamic claims (Figs. 11–16): the part that depends only on a torque sweep and
-/// the static optima (used for every sensitivity variant).
-pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study) -> Vec<Claim> {
+/// the static optima (used for every sensitivity variant); `pitch` is the friction
+/// coefficient and pitch-point load of the sweep (Fig. 12).
+pub fn dynamic_claims(statics: &[StaticDesignResult], sw: &Study, pitch: &PitchLoad) -> Vec<Claim> {
     let mut b = Builder { claims: vec![] };
     let s = SweepCurves::new(statics, sw);
     fig11_claims(&mut b, &s);
-    fig12_claims(&mut b, &s);
+    fig12_claims(&mut b, &s, pitch);
     fig14_claims(&mut b, &s);
     fig15_claims(&mut b, &s);
     fig16_claims(&mut b, &s);
@@ -205,27 +208,87 @@ fn fig11_claims(b: &mut Builder, s: &SweepCurves<'_>) {
     );
 }
 
-/// Fig. 12: p-p ΣF flat in load, and nearly the same for all designs.
-fn fig12_claims(b: &mut Builder, s: &SweepCurves<'_>) {
+/// The friction coefficient and the pitch-point loads the Fig. 12 claim compares p-p ΣF
+/// with.
+///
+/// With Coulomb friction the friction force of a pair reverses at the pitch point P
+/// (μ_i = μ sign(v_si), seed eq. 5), so ΣF jumps by 2μN_P there, N_P being the pair's
+/// normal load as it crosses P. The seed's "p-p ΣF is dictated by ΣN around the pitch
+/// point" reads p-p ΣF ≈ 2μN_P. When P lies in the single-pair zone B–C
+/// ((σ − 1)p_b ≤ l_AP ≤ p_b) the static load at P is the whole transmitted load
+/// W = T_p/r_bp, the same for every relief design (reliefs act in double contact only),
+/// so p-p ΣF grows ∝ load; the dynamic N_P departs from W by the mesh response.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PitchLoad {
+    /// μ_avg of the friction law of the sweep.
+    pub mu: f64,
+    /// Pinion base radius r_bp (m): W = T_p/r_bp.
+    pub base_radius_m: f64,
+    /// P lies in the single-pair zone, so the static N_P is W.
+    pub pitch_in_single_zone: bool,
+    /// `[design][torque]` simulated N_P at the pitch-point crossing (N), in the order of
+    /// the sweep ([`super::studies::pitch_loads`]); NaN where there is none.
+    pub loads_n: Vec<Vec<f64>>,
+}
+
+impl PitchLoad {
+    /// The pitch-point loads `loads_n` of a sweep on `pair` with friction coefficient `mu`.
+    pub fn new(pair: &crate::geometry::GearPair, mu: f64, loads_n: Vec<Vec<f64>>) -> Self {
+        let (pb, ap) = (pair.base_pitch_m, pair.l_ap_m);
+        let single = ap >= (pair.contact_ratio - 1.0) * pb && ap <= pb;
+        PitchLoad { mu, base_radius_m: pair.pinion.base_radius_m, pitch_in_single_zone: single, loads_n }
+    }
+}
+
+fn range_of(v: &[f64]) -> (f64, f64) {
+    let lo = v.iter().copied().filter(|x| x.is_finite()).fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().filter(|x| x.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+    (lo, hi)
+}
+
+/// Fig. 12: p-p ΣF ≈ 2μN_P at every load (N_P ≈ W grows with load), and nearly the
+/// same for all designs.
+fn fig12_claims(b: &mut Builder, s: &SweepCurves<'_>, pl: &PitchLoad) {
     let (t, nt, f) = (s.t, s.nt, &s.f);
-    let st = "p-p ΣF nearly independent of load for all designs";
-    let spans: Vec<(String, f64, f64)> = (0..s.nd())
+    let st = "p-p ΣF is dictated by the normal load around the pitch point: p-p ΣF ≈ 2μN_P, with N_P ≈ W in single-pair contact at P, so it grows with the load (not flat in load)";
+    let np = |d: usize, j: usize| pl.loads_n.get(d).and_then(|v| v.get(j)).copied().unwrap_or(f64::NAN);
+    // r = p-p ΣF/(2μN_P): 1 if the Coulomb jump at P is the whole p-p; above 1 where the
+    // single-pair load peaks away from P.
+    let r: Vec<Vec<f64>> = (0..s.nd()).map(|d| (0..nt).map(|j| f[d][j] / (2.0 * pl.mu * np(d, j))).collect()).collect();
+    let all: Vec<f64> = r.iter().flatten().copied().filter(|v| v.is_finite()).collect();
+    let (lo, hi) = range_of(&all);
+    let band = |v: f64| in_range(v, 1.0, 1.0);
+    // per design: its range of r and the lightest torque from which r stays in the band
+    let per: Vec<String> = (0..s.nd())
         .map(|d| {
-            let fin: Vec<f64> = f[d].iter().copied().filter(|v| v.is_finite()).collect();
-            let lo = fin.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = fin.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            (s.sw.designs[d].name.clone(), lo, hi)
+            let (a, z) = range_of(&r[d]);
+            let from = (0..nt).rev().take_while(|&j| band(r[d][j]) || !r[d][j].is_finite()).last().map(|j| lbin(t[j]));
+            let from = from.map_or("at no torque".to_string(), |v| format!("from {v:.0} lb-in"));
+            format!("{} {a:.2}–{z:.2}, in band {from}", s.sw.designs[d].name)
         })
         .collect();
-    let worst = spans.iter().map(|(_, lo, hi)| hi / lo).fold(0.0f64, f64::max);
+    let npw: Vec<f64> = (0..s.nd()).flat_map(|d| (0..nt).map(move |j| (d, j))).map(|(d, j)| np(d, j) * pl.base_radius_m / t[j]).collect();
+    let (wlo, whi) = range_of(&npw);
+    let holds = pl.mu > 0.0 && !all.is_empty() && band(lo) && band(hi);
+    let (t0, t1) = (t[0], t[nt.saturating_sub(1)]);
     b.push(
-        "fig12-friction-flat",
+        "fig12-friction-pitch-load",
         "Fig. 12",
         st,
-        format!("max/min of p-p ΣF over {:.0}–{:.0} lb-in ≤ {RANGE_FACTOR} for every design", lbin(t[0]), lbin(t[nt.saturating_sub(1)])),
-        spans.iter().map(|(d, lo, hi)| format!("{d} {:.1}–{:.1} lb", lb(*lo), lb(*hi))).collect::<Vec<_>>().join("; "),
-        worst.is_finite() && worst <= RANGE_FACTOR,
-        format!("largest max/min ratio {worst:.1}"),
+        format!(
+            "p-p ΣF/(2μN_P) in [1/{RANGE_FACTOR}, {RANGE_FACTOR}] at every converged torque of every design; μ = {} (the sweep's μ_avg), N_P = the simulated normal load of the pair crossing P (interpolated at v_s = 0)",
+            pl.mu
+        ),
+        format!("p-p ΣF/(2μN_P) {lo:.2}–{hi:.2} (median {:.2}; {}); N_P/W {wlo:.2}–{whi:.2}", median(&all), per.join("; ")),
+        holds,
+        format!(
+            "N_P grows with the load: 2μW = {:.1} lb at {:.0} lb-in and {:.1} lb at {:.0} lb-in (W = T_p/r_bp{}).",
+            lb(2.0 * pl.mu * t0 / pl.base_radius_m),
+            lbin(t0),
+            lb(2.0 * pl.mu * t1 / pl.base_radius_m),
+            lbin(t1),
+            if pl.pitch_in_single_zone { ", the static N_P: P lies in the single-pair zone" } else { "; P lies in a double-contact zone of this pair, so the static N_P is a share of W" }
+        ),
     );
     let st = "p-p ΣF almost the same for all designs at a given load (second reading of Fig. 12)";
     let spreads: Vec<f64> = (0..nt)
@@ -407,7 +470,7 @@ pub fn evaluate(e: &Evidence<'_>) -> Vec<Claim> {
     fig03_claim(&mut b, e);
     fig06_claims(&mut b, e.statics);
     fig09_claims(&mut b, e);
-    b.claims.extend(dynamic_claims(e.statics, e.sweep));
+    b.claims.extend(dynamic_claims(e.statics, e.sweep, &e.pitch));
     b.claims
 }
 

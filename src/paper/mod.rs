@@ -4,8 +4,9 @@
 //! vs speed, bearing modes), and a sensitivity study over the assumptions the seed does
 //! not give.
 //!
-//! Entry points: [`run_paper`] (`gearopt paper`) and [`run_paper_with`] (custom
-//! [`PaperSettings`], e.g. [`PaperSettings::quick`] for tests). Everything is written
+//! Entry points: [`run_paper`] (`gearopt paper`), [`run_paper_with`] (custom
+//! [`PaperSettings`], e.g. [`PaperSettings::quick`] for tests) and [`run_paper_compare`]
+//! (several configs, their claims side by side: `gearopt paper --compare`). Everything is written
 //! into a [`StagedDir`], so the report folder appears complete or not at all.
 //!
 //! Output folder: `fig02-…` to `fig16-…`, `speed-sweep`, `fig11-optimum-vs-speed`,
@@ -13,6 +14,7 @@
 //! `summary.json` (the [`PaperSummary`]).
 
 pub mod claims;
+pub mod compare;
 /// The modal analysis lives with the dynamics; re-exported where the paper used it.
 pub use crate::dynamics::modal;
 mod page;
@@ -52,6 +54,9 @@ pub enum PaperError {
     /// Serialising the summary.
     #[error("summary.json: {0}")]
     Json(#[from] serde_json::Error),
+    /// Writing the claims comparison table.
+    #[error("claims-comparison.csv: {0}")]
+    Csv(#[from] csv::Error),
     /// Bad settings.
     #[error("paper settings: `{field}`: {message}")]
     Settings {
@@ -265,6 +270,8 @@ pub(crate) struct Results {
     pub rebbechi: Vec<(f64, crate::dynamics::DynamicSolution)>,
     pub at400: Vec<(String, crate::dynamics::DynamicSolution)>,
     pub sweep: Study,
+    /// `[design][torque]` simulated N_P at the pitch-point crossing of the sweep (N).
+    pub pitch_loads: Vec<Vec<f64>>,
     pub speed: Study,
     pub speeds_rpm: Vec<f64>,
     pub map: Vec<Vec<Vec<f64>>>,
@@ -353,6 +360,7 @@ fn compute(config: &Path, s: &PaperSettings) -> Result<Results, PaperError> {
     let (friction_runs, rebbechi, at400) = single_runs(&problem, &designs)?;
     // Figs. 11–16.
     let sweep = studies::torque_sweep(&problem, &designs, &torques, speed_rad_s)?;
+    let pitch_loads = studies::pitch_loads(&problem, &designs, &torques, speed_rad_s)?;
     // Speed sweep at 400 lb-in and the optimum-vs-speed map (medium, long).
     let speed = studies::speed_sweep(&problem, &designs, &s.speeds_rpm, lbin(400.0))?;
     let map_designs: Vec<ReliefDesign> = designs.iter().filter(|d| d.name == "medium" || d.name == "long").cloned().collect();
@@ -376,6 +384,7 @@ fn compute(config: &Path, s: &PaperSettings) -> Result<Results, PaperError> {
         rebbechi,
         at400,
         sweep,
+        pitch_loads,
         speed,
         speeds_rpm: s.speeds_rpm.clone(),
         map,
@@ -385,6 +394,14 @@ fn compute(config: &Path, s: &PaperSettings) -> Result<Results, PaperError> {
         resonances,
         variants,
     })
+}
+
+/// μ_avg of the friction law of `problem` (the config's μ for a law without one).
+fn sweep_mu(problem: &Problem) -> f64 {
+    match problem.plant.friction {
+        FrictionModel::Coulomb { mu_avg } | FrictionModel::Smooth { mu_avg, .. } => mu_avg,
+        _ => problem.model.config.friction.mu,
+    }
 }
 
 /// One sensitivity variant: the torque sweep of `designs` on `problem`, its dynamic
@@ -398,7 +415,9 @@ fn variant(
 ) -> Result<(SensitivityVariant, Study), PaperError> {
     let speed_rad_s = problem.model.config.operating.speed_rad_s;
     let sw = studies::torque_sweep(problem, designs, torques, speed_rad_s)?;
-    let cl = claims::dynamic_claims(statics, &sw);
+    let loads = studies::pitch_loads(problem, designs, torques, speed_rad_s)?;
+    let pitch = claims::PitchLoad::new(&problem.plant.pair, sweep_mu(problem), loads);
+    let cl = claims::dynamic_claims(statics, &sw, &pitch);
     let (_, md) = modes_of(&problem.model, &problem.plant.pair, &problem.plant.rig, &designs[0], 400.0 * NM_PER_LBIN);
     let v = SensitivityVariant {
         assumption: assumption.into(),
@@ -458,9 +477,17 @@ fn sensitivity(
 pub fn run_paper_with(config: &Path, out: &Path, force: bool, settings: &PaperSettings) -> Result<PaperSummary, PaperError> {
     // Refuse an existing folder before computing anything.
     let staged = StagedDir::create(out, force)?;
+    let (summary, _) = write_report(config, staged.path(), settings)?;
+    staged.commit()?;
+    Ok(summary)
+}
+
+/// Runs every study of `config` and writes its whole report into the existing folder
+/// `dir`; returns the summary and the mesh frequency at the paper's speed (Hz).
+fn write_report(config: &Path, dir: &Path, settings: &PaperSettings) -> Result<(PaperSummary, f64), PaperError> {
     let res = compute(config, settings)?;
     let claims = page::claims_with_reasons(&res);
-    let dir = staged.path().to_path_buf();
+    let dir = dir.to_path_buf();
     let figs = paperfigs::write_all(&dir, &res)?;
     let notes = page::notes(&res);
     let mut summary = PaperSummary {
@@ -484,6 +511,32 @@ pub fn run_paper_with(config: &Path, out: &Path, force: bool, settings: &PaperSe
     crate::report::write_atomic(&dir.join("index.html"), html.as_bytes())?;
     let json = serde_json::to_string_pretty(&summary)?;
     crate::report::write_atomic(&dir.join("summary.json"), json.as_bytes())?;
+    let mesh_hz = res.model.pair().pinion.teeth as f64 * res.speed_rpm / 60.0;
+    Ok((summary, mesh_hz))
+}
+
+/// `gearopt paper --config A --compare B …`: the whole report of every config in a
+/// subfolder named after its config file (`<out>/<stem>/`, as [`run_paper_with`] writes
+/// it), and the claims side by side in `<out>` ([`compare::PaperComparison`]:
+/// `index.html`, `report.md`, `claims-comparison.csv`, `claims-comparison.json`). The
+/// folder appears complete or not at all.
+pub fn run_paper_compare(
+    configs: &[PathBuf],
+    out: &Path,
+    force: bool,
+    settings: &PaperSettings,
+) -> Result<compare::PaperComparison, PaperError> {
+    let folders = compare::folder_names(configs)?;
+    let staged = StagedDir::create(out, force)?;
+    let mut runs = Vec::new();
+    for (config, folder) in configs.iter().zip(&folders) {
+        let dir = staged.path().join(folder);
+        std::fs::create_dir(&dir).map_err(|source| ReportError::Io { path: dir.clone(), source })?;
+        let (summary, mesh_hz) = write_report(config, &dir, settings)?;
+        runs.push(compare::ConfigRun { config: config.display().to_string(), folder: folder.clone(), summary, mesh_frequency_hz: mesh_hz });
+    }
+    let cmp = compare::PaperComparison::new(&runs);
+    cmp.write(staged.path())?;
     staged.commit()?;
-    Ok(summary)
+    Ok(cmp)
 }

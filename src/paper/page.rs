@@ -123,17 +123,43 @@ pub(crate) fn claims_with_reasons(res: &Results) -> Vec<Claim> {
         sweep: &res.sweep,
         mesh_period_s: pair.mesh_period_s(rpm_to_rad_s(res.speed_rpm)),
         friction_model_normal_pp: &fpp,
+        pitch: claims::PitchLoad::new(pair, res.mu, res.pitch_loads.clone()),
     };
     let mut cl = claims::evaluate(&e);
     let inv = investigation(res);
     let bearing = bearing_reason(res);
     for c in cl.iter_mut() {
-        let reason = if c.holds { String::new() } else { reason(res, &inv, &bearing, &c.id) };
+        let mut reason = if c.holds { String::new() } else { reason(res, &inv, &bearing, &c.id) };
+        if c.id == "fig12-friction-pitch-load" {
+            reason = [pitch_evidence(res), reason].into_iter().filter(|s| !s.is_empty()).collect::<Vec<_>>().join(" ");
+        }
         let sens = if c.figure.starts_with("Fig. 1") && c.id.starts_with("fig1") { sensitivity_text(res, &c.id) } else { String::new() };
         let parts: Vec<&str> = [c.note.as_str(), reason.as_str(), sens.as_str()].into_iter().filter(|s| !s.is_empty()).collect();
         c.note = parts.join(" ");
     }
     cl
+}
+
+/// Evidence of the Fig. 12 claim from the 400 lb-in runs (Figs. 9, 10): the simulated load
+/// at P against W, and the share of p-p ΣF that is the jump at P.
+fn pitch_evidence(res: &Results) -> String {
+    let w = 400.0 * NM_PER_LBIN / res.model.pair().pinion.base_radius_m;
+    let parts: Vec<String> = res
+        .at400
+        .iter()
+        .filter_map(|(name, sol)| {
+            studies::pitch_crossing(sol)
+                .map(|(np, jump)| format!("{name} N_P/W {:.2}, jump/p-p ΣF {:.2}", np / w, jump / sol.metrics.friction_force_total.pp))
+        })
+        .collect();
+    if parts.is_empty() {
+        return String::new();
+    }
+    format!(
+        "At 400 lb-in (W = {:.1} lb) the simulation gives, at the pitch-point crossing: {} (N_P interpolated at v_s = 0; the jump is ΣF across the two samples around P, ≈ 2μN_P).",
+        lb(w),
+        parts.join("; ")
+    )
 }
 
 /// Why the OLOA claims (Fig. 14) do not hold: the bearing mode rung by the Coulomb jump at P.
@@ -157,25 +183,16 @@ fn bearing_reason(res: &Results) -> String {
 
 /// The reason found for the claim `id` that does not hold (empty if none is known).
 fn reason(res: &Results, inv: &Investigation, bearing: &str, id: &str) -> String {
-    let pair = res.model.pair();
-    let t = &res.sweep.torques_nm;
-    let w = |tq: f64| tq / pair.pinion.base_radius_m;
     let fo = mode(res, "OLOA-pinion");
     let fm = mesh_hz(res);
     match id {
         "fig11-medium-300" => format!("With the stated rig, {}. Optimum-vs-speed map (fig11-optimum-vs-speed): the medium optimum is within 300 ± {TORQUE_TOL_LBIN} lb-in at {}.", resonance_text(res), inv.medium_300),
         "fig11-long-400" => format!("With the stated rig, {}. Optimum-vs-speed map: the long optimum is within 400 ± {TORQUE_TOL_LBIN} lb-in at {}.", resonance_text(res), inv.long_400),
         "fig11-dynamic-optimum-shift" => format!("The size and sign of the shift depend on where the mesh harmonics sit relative to the mesh mode: {}. Both paper optima (medium 300, long 400 lb-in) are met together at {}.", resonance_text(res), inv.both),
-        "fig12-friction-flat" => {
-            let (t0, t1) = (t[0], t[t.len() - 1]);
-            format!(
-                "With μ independent of load, the friction force jumps by 2μN at the pitch point in single contact, so p-p ΣF ≥ 2μW = {:.1} lb at {:.0} lb-in and {:.1} lb at {:.0} lb-in: it must grow ∝ T_p. The OCR of the paper's Fig. 12 shows a 0–60 lb axis, consistent with this growth; the reading that the designs nearly coincide is claim fig12-friction-design-independent.",
-                lb(2.0 * res.mu * w(t0)),
-                lbin(t0),
-                lb(2.0 * res.mu * w(t1)),
-                lbin(t1)
-            )
-        }
+        "fig12-friction-pitch-load" => format!(
+            "Where p-p ΣF/(2μN_P) leaves the band the single-pair load peaks away from P: below its design load a relieved tooth takes its load up late and sheds it early, the load step at the ends of the single-pair zone rings the mesh mode ({}), and p-p ΣF = μ(largest load before P + largest load after P) is set by that overshoot rather than by N_P; where N turns negative (the linear contact law's tension, flagged as contact loss) the friction force reverses too. The involute, whose single-pair load peaks at P, gives p-p ΣF = 2μN_P.",
+            resonance_text(res)
+        ),
         "fig12-friction-design-independent" => "At light load the reliefs carry less load in double contact, so the dynamic ΣN fluctuation (which F = μN inherits) differs between designs; the Coulomb jump 2μW is common to all.".into(),
         "fig14-involute-smallest-oloa" => bearing.to_string(),
         "fig14-oloa-grows-with-relief" | "fig16-oloa-ratio-peaks-long" => "The OLOA response is dominated by the ringing of the bearing mode after the Coulomb jump at P, common to all designs (see fig14-involute-smallest-oloa).".into(),

@@ -9,6 +9,7 @@ use crate::geometry::relief::ReliefDesign;
 use crate::metrics::DynamicMetrics;
 use crate::study::{self, Analysis, OperatingGrid, Problem, Study};
 use crate::units::rpm_to_rad_s;
+use rayon::prelude::*;
 
 /// One operating point of one design (mesh profile built at the case's torque, eq. 14).
 pub fn simulate(problem: &Problem, design: &ReliefDesign, torque_nm: f64, speed_rad_s: f64) -> Result<crate::dynamics::DynamicSolution> {
@@ -33,6 +34,43 @@ pub fn torque_sweep(problem: &Problem, designs: &[ReliefDesign], torques_nm: &[f
 pub fn speed_sweep(problem: &Problem, designs: &[ReliefDesign], speeds_rpm: &[f64], torque_nm: f64) -> Result<Study> {
     let speeds: Vec<f64> = speeds_rpm.iter().map(|&v| rpm_to_rad_s(v)).collect();
     dynamic_study(problem, designs, &[torque_nm], &speeds)
+}
+
+/// The load at the pitch-point crossing of a pair in `sol` (N, linear between the samples
+/// around the sign change of v_si) and the jump of ΣF across those two samples (N, ≈ 2μN_P
+/// for Coulomb friction, seed eq. 5); None if no pair crosses P in contact. A sign change
+/// counts as P only where |v_si| is small on both sides (≤ 5 % of its largest value), so
+/// the relabelling of the pairs at the end of a mesh cycle (recess → approach) is not
+/// taken for P.
+pub fn pitch_crossing(sol: &crate::dynamics::DynamicSolution) -> Option<(f64, f64)> {
+    let (n, v, f) = (&sol.normal_load_n, &sol.sliding_velocity_m_s, &sol.friction_force_total_n);
+    (0..2).find_map(|i| {
+        let vmax = v[i].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        (1..v[i].len()).find_map(|k| {
+            let (a, b) = (v[i][k - 1], v[i][k]);
+            let small = a.abs() + b.abs() <= 0.05 * vmax;
+            (a != 0.0 && b != 0.0 && a.signum() != b.signum() && small).then(|| {
+                let w = a / (a - b);
+                (n[i][k - 1] + w * (n[i][k] - n[i][k - 1]), (f[k] - f[k - 1]).abs())
+            })
+        })
+    })
+}
+
+/// `[design][torque]` simulated normal load at the pitch-point crossing N_P (N) of the
+/// torque sweep of `designs` at one speed ([`pitch_crossing`]; NaN where the steady state
+/// is not a stable periodic one or no pair crosses P in contact).
+pub fn pitch_loads(problem: &Problem, designs: &[ReliefDesign], torques_nm: &[f64], speed_rad_s: f64) -> Result<Vec<Vec<f64>>> {
+    let nt = torques_nm.len();
+    let flat: Vec<f64> = (0..designs.len() * nt)
+        .into_par_iter()
+        .map(|i| {
+            let sol = simulate(problem, &designs[i / nt], torques_nm[i % nt], speed_rad_s)?;
+            let ok = matches!(sol.status, crate::dynamics::SteadyStatus::Converged);
+            Ok(pitch_crossing(&sol).filter(|_| ok).map_or(f64::NAN, |x| x.0))
+        })
+        .collect::<Result<Vec<f64>>>()?;
+    Ok(flat.chunks(nt.max(1)).map(|c| c.to_vec()).collect())
 }
 
 /// Harris sweeps (static p-p STE vs torque) of the designs.
