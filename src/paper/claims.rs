@@ -253,23 +253,36 @@ fn fig12_claims(b: &mut Builder, s: &SweepCurves<'_>, pl: &PitchLoad) {
     let st = "p-p ΣF is dictated by the normal load around the pitch point: p-p ΣF ≈ 2μN_P, with N_P ≈ W in single-pair contact at P, so it grows with the load (not flat in load)";
     let np = |d: usize, j: usize| pl.loads_n.get(d).and_then(|v| v.get(j)).copied().unwrap_or(f64::NAN);
     // r = p-p ΣF/(2μN_P): 1 if the Coulomb jump at P is the whole p-p; above 1 where the
-    // single-pair load peaks away from P.
-    let r: Vec<Vec<f64>> = (0..s.nd()).map(|d| (0..nt).map(|j| f[d][j] / (2.0 * pl.mu * np(d, j))).collect()).collect();
-    let all: Vec<f64> = r.iter().flatten().copied().filter(|v| v.is_finite()).collect();
+    // single-pair load peaks away from P. N_P ≤ 0 (the linear contact law's tension at P)
+    // gives r = ∞, out of the band; NaN marks a point without a converged steady state.
+    let ratio_at = |d: usize, j: usize| {
+        let n = np(d, j);
+        if n.is_nan() || f[d][j].is_nan() {
+            f64::NAN
+        } else if n <= 0.0 {
+            f64::INFINITY
+        } else {
+            f[d][j] / (2.0 * pl.mu * n)
+        }
+    };
+    let r: Vec<Vec<f64>> = (0..s.nd()).map(|d| (0..nt).map(|j| ratio_at(d, j)).collect()).collect();
+    let all: Vec<f64> = r.iter().flatten().copied().filter(|v| !v.is_nan()).collect();
+    let tension = all.iter().filter(|v| v.is_infinite()).count();
     let (lo, hi) = range_of(&all);
     let band = |v: f64| in_range(v, 1.0, 1.0);
     // per design: its range of r and the lightest torque from which r stays in the band
     let per: Vec<String> = (0..s.nd())
         .map(|d| {
             let (a, z) = range_of(&r[d]);
-            let from = (0..nt).rev().take_while(|&j| band(r[d][j]) || !r[d][j].is_finite()).last().map(|j| lbin(t[j]));
+            let from = (0..nt).rev().take_while(|&j| band(r[d][j]) || r[d][j].is_nan()).last().map(|j| lbin(t[j]));
             let from = from.map_or("at no torque".to_string(), |v| format!("from {v:.0} lb-in"));
             format!("{} {a:.2}–{z:.2}, in band {from}", s.sw.designs[d].name)
         })
         .collect();
     let npw: Vec<f64> = (0..s.nd()).flat_map(|d| (0..nt).map(move |j| (d, j))).map(|(d, j)| np(d, j) * pl.base_radius_m / t[j]).collect();
     let (wlo, whi) = range_of(&npw);
-    let holds = pl.mu > 0.0 && !all.is_empty() && band(lo) && band(hi);
+    let holds = pl.mu > 0.0 && !all.is_empty() && tension == 0 && band(lo) && band(hi);
+    let tension = if tension > 0 { format!("; N_P ≤ 0 (tension at P, contact loss) at {tension} points") } else { String::new() };
     let (t0, t1) = (t[0], t[nt.saturating_sub(1)]);
     b.push(
         "fig12-friction-pitch-load",
@@ -279,7 +292,7 @@ fn fig12_claims(b: &mut Builder, s: &SweepCurves<'_>, pl: &PitchLoad) {
             "p-p ΣF/(2μN_P) in [1/{RANGE_FACTOR}, {RANGE_FACTOR}] at every converged torque of every design; μ = {} (the sweep's μ_avg), N_P = the simulated normal load of the pair crossing P (interpolated at v_s = 0)",
             pl.mu
         ),
-        format!("p-p ΣF/(2μN_P) {lo:.2}–{hi:.2} (median {:.2}; {}); N_P/W {wlo:.2}–{whi:.2}", median(&all), per.join("; ")),
+        format!("p-p ΣF/(2μN_P) {lo:.2}–{hi:.2} (median {:.2}; {}){tension}; N_P/W {wlo:.2}–{whi:.2}", median(&all), per.join("; ")),
         holds,
         format!(
             "N_P grows with the load: 2μW = {:.1} lb at {:.0} lb-in and {:.1} lb at {:.0} lb-in (W = T_p/r_bp{}).",
