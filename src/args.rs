@@ -212,3 +212,24 @@ pub struct PaperArgs {
     #[arg(long)]
     pub json: bool,
 }
+
+#[derive(clap::Args)]
+pub struct ModesArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Operating pinion speed marked on the Campbell diagram, e.g. 4875rpm (default: the config's).
+    #[arg(long)]
+    pub speed: Option<String>,
+    /// Upper end of the speed axis, e.g. 20000rpm (default: the larger of 20000 rpm and twice the operating speed).
+    #[arg(long)]
+    pub max_speed: Option<String>,
+    /// Write modes.csv, modes.json and campbell.svg/.png into this folder.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace an existing --out folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -5,7 +5,7 @@
 //! errors (typos must not become silent defaults). See `configs/nasa-28t.toml`.
 
 use crate::dynamics::friction::{FrictionKind, Lubricant, FRICTION_MODEL_NAMES};
-use crate::dynamics::support::{Direction, Mounting, ShaftSection, ShaftSupport};
+use crate::dynamics::support::{Direction, Housing, Mounting, ShaftSection, ShaftSupport};
 use crate::error::{Error, Result};
 use crate::geometry::relief::Shape;
 use crate::geometry::{GearPair, GearSpec, PairSpec};
@@ -92,6 +92,17 @@ struct RawSupport {
     bearing_stiffness_loa: [String; 2],
     bearing_stiffness_oloa: [String; 2],
     section: Vec<RawSection>,
+    housing: Option<RawHousing>,
+}
+
+/// `[rig.*_support.housing]`: the housing (pedestal) mass and its mount to ground.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawHousing {
+    mass: Option<String>,
+    stiffness_loa: Option<String>,
+    stiffness_oloa: Option<String>,
+    damping_ratio: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -165,6 +176,13 @@ pub struct Rig {
     pub pinion_support: Option<ShaftSupport>,
     /// The gear's shaft–bearing support, when the stiffness comes from one.
     pub gear_support: Option<ShaftSupport>,
+    /// The pinion's housing DOFs (`[rig.pinion_support.housing]`), if modelled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pinion_housing: Option<Housing>,
+    /// The gear's housing DOFs (`[rig.gear_support.housing]`, or the pinion's with its
+    /// support), if modelled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gear_housing: Option<Housing>,
     /// Validity warnings of the supports ([`ShaftSupport::warnings`], frequencies of
     /// interest up to the 3rd mesh order at the operating speed).
     pub support_warnings: Vec<String>,
@@ -399,12 +417,20 @@ fn gear_spec(c: &Ctx<'_>, who: &str, g: &RawGear, mat: &Material) -> Result<Gear
 /// `[rig]`: bearing stiffnesses (the gear's default to the pinion's) and damping ratios.
 fn rig(c: &Ctx<'_>, r: &RawRig) -> Result<Rig> {
     let ps = r.pinion_support.as_ref().map(|s| support(c, "rig.pinion_support", s)).transpose()?;
-    // the gear's support defaults to the pinion's, as its lumped springs do
-    let gs = match &r.gear_support {
-        Some(s) => Some(support(c, "rig.gear_support", s)?),
-        None if r.gear_bearing_stiffness_loa.is_none() && r.gear_bearing_stiffness_oloa.is_none() => ps.clone(),
-        None => None,
+    let ph = r.pinion_support.as_ref().and_then(|s| s.housing.as_ref()).map(|h| housing(c, "rig.pinion_support.housing", h)).transpose()?;
+    // the gear's support (and housing) defaults to the pinion's, as its lumped springs do
+    let (gs, gh) = match &r.gear_support {
+        Some(s) => {
+            let gh = s.housing.as_ref().map(|h| housing(c, "rig.gear_support.housing", h)).transpose()?;
+            (Some(support(c, "rig.gear_support", s)?), gh)
+        }
+        None if r.gear_bearing_stiffness_loa.is_none() && r.gear_bearing_stiffness_oloa.is_none() => (ps.clone(), ph),
+        None => (None, None),
     };
+    if ph.is_some() != gh.is_some() {
+        let who = if ph.is_some() { "rig.gear_support.housing" } else { "rig.pinion_support.housing" };
+        return Err(c.err(who, "missing: the housing DOFs are modelled for both gears or for neither (give both housings)"));
+    }
     let lumped = |n: &str, v: &Option<String>| -> Result<Option<f64>> { v.as_ref().map(|s| c.pos(n, s, Dimension::Stiffness)).transpose() };
     let (kpl, kpo) =
         (lumped("rig.bearing_stiffness_loa", &r.bearing_stiffness_loa)?, lumped("rig.bearing_stiffness_oloa", &r.bearing_stiffness_oloa)?);
@@ -426,6 +452,8 @@ fn rig(c: &Ctx<'_>, r: &RawRig) -> Result<Rig> {
         support_mass_kg: [p.2, p.3, g.2, g.3],
         pinion_support: ps,
         gear_support: gs,
+        pinion_housing: ph,
+        gear_housing: gh,
         support_warnings: vec![],
     })
 }
@@ -500,6 +528,30 @@ fn support(c: &Ctx<'_>, field: &str, s: &RawSupport) -> Result<ShaftSupport> {
     };
     sup.validate().map_err(|(name, message)| c.err(&f(&name), message))?;
     Ok(sup)
+}
+
+/// `[rig.*_support.housing]` (named `field` in errors): mass, mount stiffness per
+/// direction (N/m or lb/in), damping ratio (default [`Housing::DEFAULT_DAMPING_RATIO`]).
+fn housing(c: &Ctx<'_>, field: &str, h: &RawHousing) -> Result<Housing> {
+    let f = |n: &str| format!("{field}.{n}");
+    let need = |n: &str, v: &Option<String>, d: Dimension, range: &str| -> Result<f64> {
+        let v = v.as_ref().ok_or_else(|| c.err(&f(n), format!("missing: give the housing {n} ({range})")))?;
+        let x = c.q(&f(n), v, d)?;
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(c.err(&f(n), format!("must be finite and > 0 ({range}), got {v:?}")))
+        }
+    };
+    let zeta = h.damping_ratio.unwrap_or(Housing::DEFAULT_DAMPING_RATIO);
+    let out = Housing {
+        mass_kg: need("mass", &h.mass, Dimension::Mass, "> 0 kg")?,
+        stiffness_loa_n_per_m: need("stiffness_loa", &h.stiffness_loa, Dimension::Stiffness, "> 0 N/m")?,
+        stiffness_oloa_n_per_m: need("stiffness_oloa", &h.stiffness_oloa, Dimension::Stiffness, "> 0 N/m")?,
+        damping_ratio: c.ratio(&f("damping_ratio"), zeta, 0.0, 1.0)?,
+    };
+    out.validate().map_err(|(name, message)| c.err(&f(&name), message))?;
+    Ok(out)
 }
 
 /// `[lubricant]`: the oil and surface data, and the (informative) oil temperature in °C.

@@ -45,10 +45,12 @@ enum Command {
     Optimize(OptimizeArgs),
     /// Reproduce the seed paper: Figs. 2–16, claims table, sensitivity, report.
     Paper(PaperArgs),
+    /// Natural frequencies and mode shapes (housing DOFs included), Campbell diagram.
+    Modes(ModesArgs),
 }
 
 mod args;
-use args::{DiagnoseArgs, ModelArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs, SweepArgs};
+use args::{DiagnoseArgs, ModelArgs, ModesArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs, SweepArgs};
 
 /// The binary's progress bar (stderr), hidden with `--json`.
 struct Bar(indicatif::ProgressBar);
@@ -106,6 +108,28 @@ fn geometry(model: ModelArgs, speed: Option<String>, json: bool) -> Result<()> {
     } else {
         emit(&m.geometry_text(speed))
     }
+}
+
+fn modes(a: ModesArgs) -> Result<()> {
+    use gearopt::dynamics::modal;
+    let m = a.model.load()?;
+    let speed = a.speed.map(|s| quantity("speed", &s, Dimension::AngularSpeed)).transpose()?.unwrap_or(m.config.operating.speed_rad_s);
+    let rpm = units::rad_s_to_rpm(speed);
+    let hi = a
+        .max_speed
+        .map(|s| quantity("max-speed", &s, Dimension::AngularSpeed))
+        .transpose()?
+        .map_or((2.0 * rpm).max(20_000.0), units::rad_s_to_rpm);
+    // k̄ of the perfect involute at the config torque, as `geometry`
+    let prof = m.mesh_profile(&gearopt::geometry::relief::ReliefDesign::none(), m.config.operating.torque_nm);
+    let k = modal::mean_mesh_stiffness(&prof, m.pair().base_pitch_m);
+    let r = modal::ModesReport::new(&m.config.name, m.pair(), &m.config.rig, k, rpm, hi);
+    let dir = a.out.as_ref().map(|o| gearopt::report::campbell::write_modes(&r, o, a.force)).transpose()?;
+    if a.json {
+        return emit_json(&r);
+    }
+    emit(&r.text())?;
+    dir.map_or(Ok(()), |d| emit(&format!("wrote {}\n", d.display())))
 }
 
 fn statics(a: StaticArgs) -> Result<()> {
@@ -251,6 +275,7 @@ fn run() -> Result<()> {
         Command::Optimize(a) => optimize(a),
         Command::Diagnose(a) => diagnose(a),
         Command::Paper(a) => paper(a),
+        Command::Modes(a) => modes(a),
     }
 }
 

@@ -390,31 +390,42 @@ pub fn simulate(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint)
     if !plant.excitation.is_empty() {
         return simulate_excited(plant, mesh, op, &plant.excitation);
     }
-    let (friction, settings) = (&plant.friction, &plant.settings);
     let p = Params::new(plant, mesh, op)?;
+    Ok(if p.housing.is_some() { simulate_n::<10, 4>(plant, mesh, op, &p) } else { simulate_n::<6, 2>(plant, mesh, op, &p) })
+}
+
+/// [`simulate`] with `N` LOA states and `Y` OLOA states per gear (6, 2 without housing;
+/// 10, 4 with the housing DOFs).
+fn simulate_n<const N: usize, const Y: usize>(
+    plant: &Plant,
+    mesh: &MeshStiffnessProfile,
+    op: &OperatingPoint,
+    p: &Params,
+) -> DynamicSolution {
+    let (friction, settings) = (&plant.friction, &plant.settings);
     let n_out = p.samples_per_cycle;
     let steps = build_steps(&p, n_out, settings.max_omega_h);
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
-    let lin = Coefs { p: &p, mesh, friction, formulation: Formulation::Linear, load_dependent };
+    let lin = Coefs { p, mesh, friction, formulation: Formulation::Linear, load_dependent };
     let st_lin = solver::stages(&lin, &steps);
-    let (phi, part) = solver::monodromy(&p, &steps, &st_lin);
-    let base = Base { p: &p, op: *op, settings, n_steps: steps.len(), pass_cycles: 1, out_cycles: settings.output_cycles };
+    let (phi, part) = solver::monodromy::<N>(p, &steps, &st_lin);
+    let base = Base { p, op: *op, settings, n_steps: steps.len(), pass_cycles: 1, out_cycles: settings.output_cycles };
     let (z_unit, mult) = match solver::linear_start(&phi, &part, p.tol.condition_limit) {
         LinearStart::Ok { z0, max_multiplier } => (z0, max_multiplier),
         LinearStart::Resonant { condition } => {
-            return Ok(base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, f64::NAN));
+            return base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, f64::NAN);
         }
     };
-    let pass = solver::output_pass(&lin, &steps, &st_lin, &z_unit, 1.0, n_out);
+    let pass = solver::output_pass::<N, Y>(&lin, &steps, &st_lin, &z_unit, 1.0, n_out);
     let mbar1 = pass.q[0] / p.period;
     let a0 = p.w * p.inv_me / (1.0 + p.rbg * p.rbg_over_jg * mbar1);
     if !(a0.is_finite() && a0 > 0.0) {
-        return Ok(base.failed(SteadyStatus::NonFinite, SolveMethod::Monodromy, 0, mult));
+        return base.failed(SteadyStatus::NonFinite, SolveMethod::Monodromy, 0, mult);
     }
     match settings.formulation {
         Formulation::Linear => {
             let status = if mult >= 1.0 { SteadyStatus::Unstable { max_multiplier: mult } } else { SteadyStatus::Converged };
-            Ok(base.assemble(&pass, &z_unit, a0, status, SolveMethod::Monodromy, 0, mult, Formulation::Linear))
+            base.assemble(&pass, &z_unit, a0, status, SolveMethod::Monodromy, 0, mult, Formulation::Linear)
         }
         Formulation::Separation => {
             let sep = Coefs { formulation: Formulation::Separation, ..lin };
@@ -422,10 +433,10 @@ pub fn simulate(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint)
             let z_lin = z_unit.map(|v| v * a0);
             let sh = solver::shoot(&sep, &steps, &st_sep, z_lin, a0);
             if matches!(sh.status, SteadyStatus::NoPeriodicSolution { .. } | SteadyStatus::NonFinite) {
-                return Ok(base.failed(sh.status, sh.method, sh.iterations, sh.max_multiplier));
+                return base.failed(sh.status, sh.method, sh.iterations, sh.max_multiplier);
             }
-            let pass = solver::output_pass(&sep, &steps, &st_sep, &sh.z0, sh.a0, n_out);
-            Ok(base.assemble(&pass, &sh.z0, 1.0, sh.status, sh.method, sh.iterations, sh.max_multiplier, Formulation::Separation))
+            let pass = solver::output_pass::<N, Y>(&sep, &steps, &st_sep, &sh.z0, sh.a0, n_out);
+            base.assemble(&pass, &sh.z0, 1.0, sh.status, sh.method, sh.iterations, sh.max_multiplier, Formulation::Separation)
         }
     }
 }
@@ -449,41 +460,56 @@ pub fn simulate_excited(
     op: &OperatingPoint,
     excitation: &[Excitation],
 ) -> Result<DynamicSolution, DynamicsError> {
-    let (pair, friction, settings) = (&plant.pair, &plant.friction, &plant.settings);
     let p = Params::new(plant, mesh, op)?;
-    let mut ke = KinematicError::new(pair, p.lambda, p.period, excitation)?;
+    let ke = KinematicError::new(&plant.pair, p.lambda, p.period, excitation)?;
+    Ok(if p.housing.is_some() {
+        simulate_excited_n::<10, 4>(plant, mesh, op, &p, ke)
+    } else {
+        simulate_excited_n::<6, 2>(plant, mesh, op, &p, ke)
+    })
+}
+
+/// [`simulate_excited`] with `N` LOA states and `Y` OLOA states per gear.
+fn simulate_excited_n<const N: usize, const Y: usize>(
+    plant: &Plant,
+    mesh: &MeshStiffnessProfile,
+    op: &OperatingPoint,
+    p: &Params,
+    mut ke: KinematicError,
+) -> DynamicSolution {
+    let (friction, settings) = (&plant.friction, &plant.settings);
     let cycles = ke.cycles;
     let out_cycles = settings.output_cycles.div_ceil(cycles).max(1) * cycles;
     let n_out = p.samples_per_cycle;
     let steps = build_steps(&p, n_out, settings.max_omega_h);
     ke.bind(&steps);
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
-    let lin = Coefs { p: &p, mesh, friction, formulation: Formulation::Linear, load_dependent };
+    let lin = Coefs { p, mesh, friction, formulation: Formulation::Linear, load_dependent };
     let st_lin = solver::stages(&lin, &steps);
-    let (phi, part) = solver::monodromy(&p, &steps, &st_lin);
-    let base = Base { p: &p, op: *op, settings, n_steps: steps.len(), pass_cycles: cycles, out_cycles };
+    let (phi, part) = solver::monodromy::<N>(p, &steps, &st_lin);
+    let base = Base { p, op: *op, settings, n_steps: steps.len(), pass_cycles: cycles, out_cycles };
     // a₀-driven part: mesh-periodic, the unexcited solution per unit a₀
     let (z_unit, mult) = match solver::linear_start(&phi, &part, p.tol.condition_limit) {
         LinearStart::Ok { z0, max_multiplier } => (z0, max_multiplier),
         LinearStart::Resonant { condition } => {
-            return Ok(base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, f64::NAN));
+            return base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, f64::NAN);
         }
     };
     let (_, mbar1) = solver::period_map(&lin, &steps, &st_lin, &z_unit, 1.0);
     // ε-driven part (a₀ = 0), periodic over the P cycles: Φ_rev = Φ_mesh^P
     let (z_eps, mbar_eps) = if ke.zero {
-        ([0.0; 6], 0.0)
+        ([0.0; N], 0.0)
     } else {
-        let (q, _) = solver::excited_map(&lin, &steps, &st_lin, &ke, &[0.0; 6], 0.0);
+        let (q, _) = solver::excited_map(&lin, &steps, &st_lin, &ke, &[0.0; N], 0.0);
         let mut phi_rev = phi;
         for _ in 1..cycles {
             phi_rev = phi * phi_rev;
         }
-        let q = nalgebra::SVector::<f64, 6>::from_column_slice(&q);
+        let q = nalgebra::SVector::<f64, N>::from_column_slice(&q);
         let z0 = match solver::linear_start(&phi_rev, &q, p.tol.condition_limit) {
             LinearStart::Ok { z0, .. } => z0,
             LinearStart::Resonant { condition } => {
-                return Ok(base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, mult));
+                return base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, mult);
             }
         };
         let (_, m) = solver::excited_map(&lin, &steps, &st_lin, &ke, &z0, 0.0);
@@ -493,28 +519,28 @@ pub fn simulate_excited(
     let r = p.rbg * p.rbg_over_jg;
     let a0 = (p.w * p.inv_me - r * mbar_eps) / (1.0 + r * mbar1);
     if !(a0.is_finite() && a0 > 0.0) {
-        return Ok(base.failed(SteadyStatus::NonFinite, SolveMethod::Monodromy, 0, mult));
+        return base.failed(SteadyStatus::NonFinite, SolveMethod::Monodromy, 0, mult);
     }
-    let mut z_lin = [0.0; 6];
-    for i in 0..6 {
+    let mut z_lin = [0.0; N];
+    for i in 0..N {
         z_lin[i] = a0 * z_unit[i] + z_eps[i];
     }
     match settings.formulation {
         Formulation::Linear => {
             let status = if mult >= 1.0 { SteadyStatus::Unstable { max_multiplier: mult } } else { SteadyStatus::Converged };
-            let pass = solver::output_pass_ex(&lin, &steps, &st_lin, &ke, &z_lin, a0, n_out);
-            Ok(base.assemble(&pass, &z_lin, 1.0, status, SolveMethod::Monodromy, 0, mult, Formulation::Linear))
+            let pass = solver::output_pass_ex::<N, Y>(&lin, &steps, &st_lin, &ke, &z_lin, a0, n_out);
+            base.assemble(&pass, &z_lin, 1.0, status, SolveMethod::Monodromy, 0, mult, Formulation::Linear)
         }
         Formulation::Separation => {
             let sep = Coefs { formulation: Formulation::Separation, ..lin };
             let st_sep = solver::with_formulation(&sep, &st_lin);
-            let map = |z: &[f64; 6], a: f64| solver::excited_map(&sep, &steps, &st_sep, &ke, z, a);
-            let sh = solver::shoot_map(&p, &map, z_lin, a0, (p.tol.integration_periods / cycles).max(100));
+            let map = |z: &[f64; N], a: f64| solver::excited_map(&sep, &steps, &st_sep, &ke, z, a);
+            let sh = solver::shoot_map(p, &map, z_lin, a0, (p.tol.integration_periods / cycles).max(100));
             if matches!(sh.status, SteadyStatus::NoPeriodicSolution { .. } | SteadyStatus::NonFinite) {
-                return Ok(base.failed(sh.status, sh.method, sh.iterations, sh.max_multiplier));
+                return base.failed(sh.status, sh.method, sh.iterations, sh.max_multiplier);
             }
-            let pass = solver::output_pass_ex(&sep, &steps, &st_sep, &ke, &sh.z0, sh.a0, n_out);
-            Ok(base.assemble(&pass, &sh.z0, 1.0, sh.status, sh.method, sh.iterations, sh.max_multiplier, Formulation::Separation))
+            let pass = solver::output_pass_ex::<N, Y>(&sep, &steps, &st_sep, &ke, &sh.z0, sh.a0, n_out);
+            base.assemble(&pass, &sh.z0, 1.0, sh.status, sh.method, sh.iterations, sh.max_multiplier, Formulation::Separation)
         }
     }
 }
@@ -542,8 +568,36 @@ fn periodic_2x2(phi: &[f64], yt: [f64; 2]) -> Option<[f64; 2]> {
     Some([(d * yt[0] - b * yt[1]) / det, (-c * yt[0] + a * yt[1]) / det])
 }
 
-fn mat2(phi: &[f64], y: [f64; 2]) -> [f64; 2] {
-    [phi[0] * y[0] + phi[1] * y[1], phi[2] * y[0] + phi[3] * y[1]]
+/// Periodic start y₀ = (I − Φ)⁻¹ y_T of one OLOA chain, Φ column-major (None if singular
+/// or ill-conditioned beyond `condition_limit`).
+fn periodic_chain<const Y: usize>(phi: &[[f64; Y]; Y], yt: [f64; Y], condition_limit: f64) -> Option<[f64; Y]> {
+    if Y == 2 {
+        let r = periodic_2x2(&[phi[0][0], phi[1][0], phi[0][1], phi[1][1]], [yt[0], yt[1]])?;
+        let mut o = [0.0; Y];
+        o[..2].copy_from_slice(&r);
+        return Some(o);
+    }
+    let a = nalgebra::SMatrix::<f64, Y, Y>::from_fn(|r, c| f64::from(u8::from(r == c)) - phi[c][r]);
+    let a = solver::dynamic(&a);
+    let inv = a.clone().lu().try_inverse()?;
+    let n1 = |m: &nalgebra::DMatrix<f64>| (0..Y).map(|c| m.column(c).abs().sum()).fold(0.0, f64::max);
+    if !(n1(&a) * n1(&inv) <= condition_limit) {
+        return None;
+    }
+    let x = inv * nalgebra::DVector::from_column_slice(&yt);
+    Some(std::array::from_fn(|i| x[i]))
+}
+
+/// Φ y with Φ column-major.
+fn mat_y<const Y: usize>(phi: &[[f64; Y]; Y], y: [f64; Y]) -> [f64; Y] {
+    let mut o = [0.0; Y];
+    for (r, v) in o.iter_mut().enumerate() {
+        *v = phi[0][r] * y[0];
+        for c in 1..Y {
+            *v += phi[c][r] * y[c];
+        }
+    }
+    o
 }
 
 impl Base<'_> {
@@ -588,10 +642,10 @@ impl Base<'_> {
     /// Builds the solution from an output pass started at `z0`; every load and displacement
     /// of the pass is multiplied by `scale` (the linear pass runs with a₀ = 1).
     #[allow(clippy::too_many_arguments)]
-    fn assemble(
+    fn assemble<const N: usize, const Y: usize>(
         &self,
-        pass: &Pass,
-        z0: &[f64; 6],
+        pass: &Pass<N, Y>,
+        z0: &[f64; N],
         scale: f64,
         mut status: SteadyStatus,
         method: SolveMethod,
@@ -604,33 +658,31 @@ impl Base<'_> {
         let cycles = self.out_cycles / self.pass_cycles;
         let n_pass = n * self.pass_cycles;
         let t_pass = p.period * self.pass_cycles as f64;
-        let end = &pass.end;
-        // periodic OLOA oscillators
-        let yt_p = [end[6] * scale, end[7] * scale];
-        let yt_g = [end[8] * scale, end[9] * scale];
-        let (y0p, y0g) = match (periodic_2x2(&end[10..14], yt_p), periodic_2x2(&end[14..18], yt_g)) {
-            (Some(a), Some(b)) => (a, b),
-            _ => return self.failed(SteadyStatus::Resonant { condition: f64::INFINITY }, method, iterations, max_multiplier),
-        };
+        let (zend, (ypart, phiy)) = &pass.end;
+        // periodic OLOA chains
+        let yt = ypart.map(|y| y.map(|v| v * scale));
+        let (y0p, y0g) =
+            match (periodic_chain(&phiy[0], yt[0], p.tol.condition_limit), periodic_chain(&phiy[1], yt[1], p.tol.condition_limit)) {
+                (Some(a), Some(b)) => (a, b),
+                _ => return self.failed(SteadyStatus::Resonant { condition: f64::INFINITY }, method, iterations, max_multiplier),
+            };
         // periodicity residual of the full state (positions in m, velocities / (2π/t_c))
         let (_, om) = p.scales();
-        let ypt = {
-            let a = mat2(&end[10..14], y0p);
-            let b = mat2(&end[14..18], y0g);
-            [a[0] + yt_p[0], a[1] + yt_p[1], b[0] + yt_g[0], b[1] + yt_g[1]]
-        };
-        let y0 = [y0p[0], y0p[1], y0g[0], y0g[1]];
         let mut num = 0.0;
         let mut den = 0.0;
-        for i in 0..6 {
-            let w = if i < 3 { 1.0 } else { 1.0 / (om * om) };
-            num += w * (end[i] - z0[i]).powi(2) * scale * scale;
+        for i in 0..N {
+            let w = if i < N / 2 { 1.0 } else { 1.0 / (om * om) };
+            num += w * (zend[i] - z0[i]).powi(2) * scale * scale;
             den += w * (z0[i] * scale).powi(2);
         }
-        for i in 0..4 {
-            let w = if i % 2 == 0 { 1.0 } else { 1.0 / (om * om) };
-            num += w * (ypt[i] - y0[i]).powi(2);
-            den += w * y0[i].powi(2);
+        for (g, y0) in [y0p, y0g].iter().enumerate() {
+            let a = mat_y(&phiy[g], *y0);
+            for i in 0..Y {
+                // chain states alternate position, velocity
+                let w = if i % 2 == 0 { 1.0 } else { 1.0 / (om * om) };
+                num += w * (a[i] + yt[g][i] - y0[i]).powi(2);
+                den += w * y0[i].powi(2);
+            }
         }
         let periodic_residual = (num / den.max(f64::MIN_POSITIVE)).sqrt();
 
@@ -648,10 +700,16 @@ impl Base<'_> {
                 lost += 1;
             }
             let z = s.z.map(|v| v * scale);
-            let yp = mat2(&s.phi[0..4], y0p);
-            let yg = mat2(&s.phi[4..8], y0g);
-            let yp = [yp[0] + s.ypart[0] * scale, yp[1] + s.ypart[1] * scale];
-            let yg = [yg[0] + s.ypart[2] * scale, yg[1] + s.ypart[3] * scale];
+            let (ypart, phiy) = &s.y;
+            let chain = |g: usize, y0: [f64; Y]| {
+                let mut y = mat_y(&phiy[g], y0);
+                for (v, q) in y.iter_mut().zip(&ypart[g]) {
+                    *v += q * scale;
+                }
+                y
+            };
+            let (yp, yg) = (chain(0, y0p), chain(1, y0g));
+            let (bpx, bgx) = solver::loa_support_forces(p, &z);
             out.push(Row {
                 dte: z[0] + z[1] - z[2],
                 ste: if s.k_sum > 0.0 { p.w / s.k_sum } else { f64::NAN },
@@ -663,10 +721,10 @@ impl Base<'_> {
                 xg: z[2],
                 yp: yp[0],
                 yg: yg[0],
-                bpx: -p.cpx * z[4] - p.kpx * z[1],
-                bgx: -p.cgx * z[5] - p.kgx * z[2],
-                bpy: -p.cpy * yp[1] - p.kpy * yp[0],
-                bgy: -p.cgy * yg[1] - p.kgy * yg[0],
+                bpx,
+                bgx,
+                bpy: solver::oloa_support_force(p, 0, &yp),
+                bgy: solver::oloa_support_force(p, 1, &yg),
             });
         }
         if out.dte.len() != n_pass {

@@ -1,35 +1,167 @@
 //! Periodic steady state: fixed-step RK4 over one mesh period, the monodromy matrix of the
 //! linear formulation, shooting for the separation formulation, and the output pass.
+//!
+//! State sizes are const generics: the LOA subsystem has `N` = 6 states (u, x_p, x_g and
+//! their rates) or 10 with the housing DOFs (x_hp, x_hg after x_g, rates in the same
+//! order); each gear's OLOA chain has `Y` = 2 states (y, ẏ) or 4 (y, ẏ, y_h, ẏ_h). Without
+//! housing every expression is the one of the 6-DOF model, term for term.
 
 use super::excitation::KinematicError;
 use super::system::{Coefs, Forces, Params, Stage, Step};
 use super::{SolveMethod, SteadyStatus};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, SMatrix, SVector};
 
-type M6 = SMatrix<f64, 6, 6>;
-type V6 = SVector<f64, 6>;
+/// A state the RK4 integrator combines element by element (f64 and nested fixed arrays
+/// and pairs of them).
+pub(crate) trait RkState: Copy {
+    /// self + a k.
+    fn axpy(&self, a: f64, k: &Self) -> Self;
+    /// self + h6 (k1 + 2 (k2 + k3) + k4).
+    fn rk_sum(&self, h6: f64, k: [&Self; 4]) -> Self;
+}
+
+impl RkState for f64 {
+    #[inline(always)]
+    fn axpy(&self, a: f64, k: &Self) -> Self {
+        self + a * k
+    }
+    #[inline(always)]
+    fn rk_sum(&self, h6: f64, k: [&Self; 4]) -> Self {
+        self + h6 * (k[0] + 2.0 * (k[1] + k[2]) + k[3])
+    }
+}
+
+impl<T: RkState, const M: usize> RkState for [T; M] {
+    #[inline(always)]
+    fn axpy(&self, a: f64, k: &Self) -> Self {
+        let mut o = *self;
+        for i in 0..M {
+            o[i] = self[i].axpy(a, &k[i]);
+        }
+        o
+    }
+    #[inline(always)]
+    fn rk_sum(&self, h6: f64, k: [&Self; 4]) -> Self {
+        let mut o = *self;
+        for i in 0..M {
+            o[i] = self[i].rk_sum(h6, [&k[0][i], &k[1][i], &k[2][i], &k[3][i]]);
+        }
+        o
+    }
+}
+
+impl<A: RkState, B: RkState> RkState for (A, B) {
+    #[inline(always)]
+    fn axpy(&self, a: f64, k: &Self) -> Self {
+        (self.0.axpy(a, &k.0), self.1.axpy(a, &k.1))
+    }
+    #[inline(always)]
+    fn rk_sum(&self, h6: f64, k: [&Self; 4]) -> Self {
+        (self.0.rk_sum(h6, [&k[0].0, &k[1].0, &k[2].0, &k[3].0]), self.1.rk_sum(h6, [&k[0].1, &k[1].1, &k[2].1, &k[3].1]))
+    }
+}
 
 /// One classical RK4 step with the stage coefficients at t0 (`sa`), t0 + h/2 (`sm`) and
 /// t0 + h (`sb`), all one-sided limits inside the step.
 #[inline(always)]
-fn rk4<S, const N: usize>(y: &[f64; N], h: f64, sa: &S, sm: &S, sb: &S, f: &impl Fn(&S, &[f64; N]) -> [f64; N]) -> [f64; N] {
-    let axpy = |a: f64, k: &[f64; N]| -> [f64; N] {
-        let mut o = *y;
-        for i in 0..N {
-            o[i] += a * k[i];
-        }
-        o
-    };
+fn rk4<S, Y: RkState>(y: &Y, h: f64, sa: &S, sm: &S, sb: &S, f: &impl Fn(&S, &Y) -> Y) -> Y {
     let k1 = f(sa, y);
-    let k2 = f(sm, &axpy(0.5 * h, &k1));
-    let k3 = f(sm, &axpy(0.5 * h, &k2));
-    let k4 = f(sb, &axpy(h, &k3));
-    let mut o = *y;
-    let h6 = h / 6.0;
-    for i in 0..N {
-        o[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    let k2 = f(sm, &y.axpy(0.5 * h, &k1));
+    let k3 = f(sm, &y.axpy(0.5 * h, &k2));
+    let k4 = f(sb, &y.axpy(h, &k3));
+    y.rk_sum(h / 6.0, [&k1, &k2, &k3, &k4])
+}
+
+/// Right-hand side of the LOA subsystem (docs/model.md, eqs. 6–7 and "Housing"): q̇ = v,
+/// ü = `u_acc`, and the support rows for ΣN = `sn`:
+/// m_p ẍ_p = −k_px (x_p − x_hp) − c_px (ẋ_p − ẋ_hp) − ΣN, m_g ẍ_g = ΣN − k_gx (x_g − x_hg) − …,
+/// m_hp ẍ_hp = k_px (x_p − x_hp) + c_px (ẋ_p − ẋ_hp) − k_hp x_hp − c_hp ẋ_hp, likewise for
+/// the gear; x_h ≡ 0 without housing (N = 6).
+#[inline(always)]
+fn loa_rhs<const N: usize>(p: &Params, z: &[f64; N], sn: f64, u_acc: f64) -> [f64; N] {
+    let mut d = [0.0; N];
+    let h = N / 2;
+    d[..h].copy_from_slice(&z[h..]);
+    d[h] = u_acc;
+    match &p.housing {
+        Some(hs) if N == 10 => {
+            let fp = p.kpx * (z[1] - z[3]) + p.cpx * (z[6] - z[8]);
+            let fg = p.kgx * (z[2] - z[4]) + p.cgx * (z[7] - z[9]);
+            d[6] = -(fp + sn) * p.inv_mp;
+            d[7] = (sn - fg) * p.inv_mg;
+            d[8] = (fp - hs.k[0] * z[3] - hs.c[0] * z[8]) * hs.inv_m[0];
+            d[9] = (fg - hs.k[2] * z[4] - hs.c[2] * z[9]) * hs.inv_m[2];
+        }
+        _ => {
+            d[4] = -(p.kpx * z[1] + p.cpx * z[4] + sn) * p.inv_mp;
+            d[5] = (sn - p.kgx * z[2] - p.cgx * z[5]) * p.inv_mg;
+        }
     }
-    o
+    d
+}
+
+/// (k, c, 1/m) of gear `g`'s OLOA support (0 pinion, 1 gear) and of its housing mount.
+#[inline(always)]
+fn oloa_coef(p: &Params, g: usize) -> ([f64; 3], [f64; 3]) {
+    let s = if g == 0 { [p.kpy, p.cpy, p.inv_mpy] } else { [p.kgy, p.cgy, p.inv_mgy] };
+    let h = p.housing.map_or([0.0; 3], |h| [h.k[2 * g + 1], h.c[2 * g + 1], h.inv_m[2 * g + 1]]);
+    (s, h)
+}
+
+/// Right-hand side of gear `g`'s OLOA chain driven by the force `f` on the gear (eqs. 8–9):
+/// Y = 2, (y, ẏ): m ÿ = f − k y − c ẏ; Y = 4, (y, ẏ, y_h, ẏ_h): the gear on k, c to the
+/// housing mass m_h on k_h, c_h to ground.
+#[inline(always)]
+fn oloa_rhs<const Y: usize>(p: &Params, g: usize, y: &[f64; Y], f: f64) -> [f64; Y] {
+    let ([k, c, im], [kh, ch, imh]) = oloa_coef(p, g);
+    let mut d = [0.0; Y];
+    d[0] = y[1];
+    if Y == 4 {
+        let fb = k * (y[0] - y[2]) + c * (y[1] - y[3]);
+        d[1] = (f - fb) * im;
+        d[2] = y[3];
+        d[3] = (fb - kh * y[2] - ch * y[3]) * imh;
+    } else {
+        d[1] = (f - k * y[0] - c * y[1]) * im;
+    }
+    d
+}
+
+/// Free response of gear `g`'s OLOA chain (a column of its transition matrix).
+#[inline(always)]
+fn oloa_free<const Y: usize>(p: &Params, g: usize, y: &[f64; Y]) -> [f64; Y] {
+    if Y == 2 {
+        let ([k, c, im], _) = oloa_coef(p, g);
+        let (w, dmp) = (k * im, c * im);
+        let mut d = [0.0; Y];
+        d[0] = y[1];
+        d[1] = -w * y[0] - dmp * y[1];
+        d
+    } else {
+        oloa_rhs(p, g, y, 0.0)
+    }
+}
+
+/// Force into the supporting structure per gear along the LOA (pinion, gear), on the
+/// gear body's sign convention: −k x − c ẋ of the bearing (no housing) or
+/// F_gnd = −k_h x_h − c_h ẋ_h of the housing mount.
+#[inline(always)]
+pub(crate) fn loa_support_forces<const N: usize>(p: &Params, z: &[f64; N]) -> (f64, f64) {
+    match &p.housing {
+        Some(h) if N == 10 => (-h.c[0] * z[8] - h.k[0] * z[3], -h.c[2] * z[9] - h.k[2] * z[4]),
+        _ => (-p.cpx * z[4] - p.kpx * z[1], -p.cgx * z[5] - p.kgx * z[2]),
+    }
+}
+
+/// As [`loa_support_forces`] off the LOA for gear `g`'s chain state.
+#[inline(always)]
+pub(crate) fn oloa_support_force<const Y: usize>(p: &Params, g: usize, y: &[f64; Y]) -> f64 {
+    let ([k, c, _], [kh, ch, _]) = oloa_coef(p, g);
+    if Y == 4 {
+        -ch * y[3] - kh * y[2]
+    } else {
+        -c * y[1] - k * y[0]
+    }
 }
 
 /// Stage coefficients of every step (t0, midpoint, end), evaluated once per solve.
@@ -63,38 +195,30 @@ pub(crate) fn with_formulation(co: &Coefs, st: &[[Stage; 3]]) -> Vec<[Stage; 3]>
         .collect()
 }
 
-const NC: usize = 7;
-
-/// Monodromy of the linear 6-state subsystem z = (u, x_p, x_g, u̇, ẋ_p, ẋ_g):
-/// integrates Φ (6 columns, Φ(0) = I) and the particular response p for a₀ = 1 from
-/// z = 0 (7th column) over one period. Returns (Φ(T), p(T)).
-pub(crate) fn monodromy(p: &Params, steps: &[Step], st: &[[Stage; 3]]) -> (M6, V6) {
-    let mut m = [0.0; 6 * NC];
-    for i in 0..6 {
-        m[i * NC + i] = 1.0;
-    }
-    let f = |s: &Stage, y: &[f64; 6 * NC]| -> [f64; 6 * NC] {
-        let mut d = [0.0; 6 * NC];
-        for c in 0..NC {
-            let delta = y[c] + y[NC + c] - y[2 * NC + c];
-            let dd = y[3 * NC + c] + y[4 * NC + c] - y[5 * NC + c];
-            let sn = s.ks * delta + s.cs * dd;
-            d[c] = y[3 * NC + c];
-            d[NC + c] = y[4 * NC + c];
-            d[2 * NC + c] = y[5 * NC + c];
-            d[3 * NC + c] = -s.ku * delta - s.cu * dd;
-            d[4 * NC + c] = -(p.kpx * y[NC + c] + p.cpx * y[4 * NC + c] + sn) * p.inv_mp;
-            d[5 * NC + c] = (sn - p.kgx * y[2 * NC + c] - p.cgx * y[5 * NC + c]) * p.inv_mg;
+/// Monodromy of the linear LOA subsystem (N states): integrates Φ (N columns, Φ(0) = I)
+/// and the particular response p for a₀ = 1 from z = 0 over one period. Returns (Φ(T), p(T)).
+pub(crate) fn monodromy<const N: usize>(p: &Params, steps: &[Step], st: &[[Stage; 3]]) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+    let h = N / 2;
+    let col = |s: &Stage, z: &[f64; N], forced: bool| -> [f64; N] {
+        let delta = z[0] + z[1] - z[2];
+        let dd = z[h] + z[h + 1] - z[h + 2];
+        let sn = s.ks * delta + s.cs * dd;
+        let mut ua = -s.ku * delta - s.cu * dd;
+        if forced {
+            ua += 1.0;
         }
-        d[3 * NC + 6] += 1.0;
-        d
+        loa_rhs(p, z, sn, ua)
     };
+    let f =
+        |s: &Stage, y: &([[f64; N]; N], [f64; N])| -> ([[f64; N]; N], [f64; N]) { (y.0.map(|z| col(s, &z, false)), col(s, &y.1, true)) };
+    let mut m = ([[0.0; N]; N], [0.0; N]);
+    for (i, c) in m.0.iter_mut().enumerate() {
+        c[i] = 1.0;
+    }
     for (step, s) in steps.iter().zip(st) {
         m = rk4(&m, step.h, &s[0], &s[1], &s[2], &f);
     }
-    let phi = M6::from_fn(|r, c| m[r * NC + c]);
-    let part = V6::from_fn(|r, _| m[r * NC + 6]);
-    (phi, part)
+    (SMatrix::from_fn(|r, c| m.0[c][r]), SVector::from_fn(|r, _| m.1[r]))
 }
 
 /// Sums of the pair forces needed by the equations of motion.
@@ -126,35 +250,35 @@ fn sums(p: &Params, s: &Stage, fo: &Forces) -> Sums {
     o
 }
 
+/// Right-hand side of the LOA subsystem with the pair forces of the formulation.
 #[inline(always)]
-fn z_deriv(p: &Params, z: &[f64], a0: f64, q: &Sums, d: &mut [f64]) {
-    d[0] = z[3];
-    d[1] = z[4];
-    d[2] = z[5];
-    d[3] = a0 - p.inv_me * q.sn - p.rbp_over_jp * q.sfxp - p.rbg_over_jg * q.sfxg;
-    d[4] = -(p.kpx * z[1] + p.cpx * z[4] + q.sn) * p.inv_mp;
-    d[5] = (q.sn - p.kgx * z[2] - p.cgx * z[5]) * p.inv_mg;
+fn z_deriv<const N: usize>(p: &Params, z: &[f64; N], a0: f64, q: &Sums) -> [f64; N] {
+    let ua = a0 - p.inv_me * q.sn - p.rbp_over_jp * q.sfxp - p.rbg_over_jg * q.sfxg;
+    loa_rhs(p, z, q.sn, ua)
 }
 
-/// Period map of the (possibly nonlinear) 6-state subsystem with forcing a₀:
+/// (δ, δ̇) of an LOA state.
+#[inline(always)]
+fn dte<const N: usize>(z: &[f64; N]) -> (f64, f64) {
+    let h = N / 2;
+    (z[0] + z[1] - z[2], z[h] + z[h + 1] - z[h + 2])
+}
+
+/// Period map of the (possibly nonlinear) LOA subsystem with forcing a₀:
 /// returns z(T) and M̄ = ⟨ΣF_i (X_pi/r_bp − X_gi/r_bg)⟩ over the period.
-pub(crate) fn period_map(co: &Coefs, steps: &[Step], st: &[[Stage; 3]], z0: &[f64; 6], a0: f64) -> ([f64; 6], f64) {
+pub(crate) fn period_map<const N: usize>(co: &Coefs, steps: &[Step], st: &[[Stage; 3]], z0: &[f64; N], a0: f64) -> ([f64; N], f64) {
     let p = co.p;
-    let f = |s: &Stage, y: &[f64; 7]| -> [f64; 7] {
-        let delta = y[0] + y[1] - y[2];
-        let dd = y[3] + y[4] - y[5];
+    let f = |s: &Stage, y: &([f64; N], f64)| -> ([f64; N], f64) {
+        let (delta, dd) = dte(&y.0);
         let fo = co.forces(s, delta, dd);
         let q = sums(p, s, &fo);
-        let mut d = [0.0; 7];
-        z_deriv(p, y, a0, &q, &mut d);
-        d[6] = q.mterm;
-        d
+        (z_deriv(p, &y.0, a0, &q), q.mterm)
     };
-    let mut y = [z0[0], z0[1], z0[2], z0[3], z0[4], z0[5], 0.0];
+    let mut y = (*z0, 0.0);
     for (step, s) in steps.iter().zip(st) {
         y = rk4(&y, step.h, &s[0], &s[1], &s[2], &f);
     }
-    ([y[0], y[1], y[2], y[3], y[4], y[5]], y[6] / p.period)
+    (y.0, y.1 / p.period)
 }
 
 /// Stage coefficients with the kinematic error ε_i, ε̇_i of the pairs at the stage time.
@@ -175,39 +299,45 @@ fn xstages<'a>(ke: &KinematicError, cycle: usize, j: usize, s: &'a [Stage; 3]) -
     [x(0), x(1), x(2)]
 }
 
-/// Map over the excitation period (`ke.cycles` mesh cycles) of the 6-state subsystem with
+/// Map over the excitation period (`ke.cycles` mesh cycles) of the LOA subsystem with
 /// forcing a₀ and the kinematic error: returns z(P t_c) and the mean of
 /// ΣF_i (X_pi/r_bp − X_gi/r_bg) over the P cycles.
-pub(crate) fn excited_map(co: &Coefs, steps: &[Step], st: &[[Stage; 3]], ke: &KinematicError, z0: &[f64; 6], a0: f64) -> ([f64; 6], f64) {
+pub(crate) fn excited_map<const N: usize>(
+    co: &Coefs,
+    steps: &[Step],
+    st: &[[Stage; 3]],
+    ke: &KinematicError,
+    z0: &[f64; N],
+    a0: f64,
+) -> ([f64; N], f64) {
     let p = co.p;
-    let f = |x: &XStage, y: &[f64; 7]| -> [f64; 7] {
-        let delta = y[0] + y[1] - y[2];
-        let dd = y[3] + y[4] - y[5];
+    let f = |x: &XStage, y: &([f64; N], f64)| -> ([f64; N], f64) {
+        let (delta, dd) = dte(&y.0);
         let fo = co.forces_ex(x.s, delta, dd, &x.e, &x.de);
         let q = sums(p, x.s, &fo);
-        let mut d = [0.0; 7];
-        z_deriv(p, y, a0, &q, &mut d);
-        d[6] = q.mterm;
-        d
+        (z_deriv(p, &y.0, a0, &q), q.mterm)
     };
-    let mut y = [z0[0], z0[1], z0[2], z0[3], z0[4], z0[5], 0.0];
+    let mut y = (*z0, 0.0);
     for c in 0..ke.cycles {
         for (j, (step, s)) in steps.iter().zip(st).enumerate() {
             let [xa, xm, xb] = xstages(ke, c, j, s);
             y = rk4(&y, step.h, &xa, &xm, &xb, &f);
         }
     }
-    ([y[0], y[1], y[2], y[3], y[4], y[5]], y[6] / (p.period * ke.cycles as f64))
+    (y.0, y.1 / (p.period * ke.cycles as f64))
 }
+
+/// OLOA chains of both gears: particular response from rest, and the transition matrices
+/// (columns: free responses from the unit states).
+pub(crate) type Oloa<const Y: usize> = ([[f64; Y]; 2], [[[f64; Y]; Y]; 2]);
 
 /// One output sample (right limits at a uniform output time).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Sample {
-    pub z: [f64; 6],
-    /// Particular OLOA response (y_p, ẏ_p, y_g, ẏ_g) from y(0) = 0.
-    pub ypart: [f64; 4],
-    /// OLOA transition matrices Φ_p, Φ_g (2×2 row-major each).
-    pub phi: [f64; 8],
+pub(crate) struct Sample<const N: usize, const Y: usize> {
+    pub z: [f64; N],
+    /// Particular OLOA response of each gear's chain from rest, and the chains' transition
+    /// matrices Φ_y(t) (column-major).
+    pub y: Oloa<Y>,
     pub forces: Forces,
     pub vs: [f64; 2],
     pub active: [bool; 2],
@@ -216,81 +346,65 @@ pub(crate) struct Sample {
 }
 
 /// Result of the output pass over one period.
-pub(crate) struct Pass {
-    pub samples: Vec<Sample>,
-    /// Full state at T: z (0..6), y particular (6..10), Φ_y (10..18), quadratures (18..21).
-    pub end: [f64; 21],
+pub(crate) struct Pass<const N: usize, const Y: usize> {
+    pub samples: Vec<Sample<N, Y>>,
+    /// State at the end: z, the OLOA particular responses and transition matrices.
+    pub end: ([f64; N], Oloa<Y>),
     /// Period integrals: ∫M-term, ∫Σ|F v_s|, ∫ΣF X_p.
     pub q: [f64; 3],
 }
 
 /// Integrates z from z0, the OLOA oscillators from rest together with their transition
 /// matrices, and the quadratures, sampling at the uniform output times.
-pub(crate) fn output_pass(co: &Coefs, steps: &[Step], st: &[[Stage; 3]], z0: &[f64; 6], a0: f64, n_out: usize) -> Pass {
+pub(crate) fn output_pass<const N: usize, const Y: usize>(
+    co: &Coefs,
+    steps: &[Step],
+    st: &[[Stage; 3]],
+    z0: &[f64; N],
+    a0: f64,
+    n_out: usize,
+) -> Pass<N, Y> {
     output_pass_ex(co, steps, st, &KinematicError::none(), z0, a0, n_out)
 }
 
+type PassState<const N: usize, const Y: usize> = (([f64; N], [f64; 3]), Oloa<Y>);
+
 /// As [`output_pass`] over the `ke.cycles` mesh cycles of the excitation period, with the
 /// kinematic error; `n_out` samples per mesh cycle.
-pub(crate) fn output_pass_ex(
+pub(crate) fn output_pass_ex<const N: usize, const Y: usize>(
     co: &Coefs,
     steps: &[Step],
     st: &[[Stage; 3]],
     ke: &KinematicError,
-    z0: &[f64; 6],
+    z0: &[f64; N],
     a0: f64,
     n_out: usize,
-) -> Pass {
+) -> Pass<N, Y> {
     let p = co.p;
-    let (wp, wg) = (p.kpy * p.inv_mpy, p.kgy * p.inv_mgy);
-    let (dp, dg) = (p.cpy * p.inv_mpy, p.cgy * p.inv_mgy);
-    let f = |x: &XStage, y: &[f64; 21]| -> [f64; 21] {
-        let delta = y[0] + y[1] - y[2];
-        let dd = y[3] + y[4] - y[5];
+    let f = |x: &XStage, y: &PassState<N, Y>| -> PassState<N, Y> {
+        let (delta, dd) = dte(&y.0 .0);
         let fo = co.forces_ex(x.s, delta, dd, &x.e, &x.de);
         let q = sums(p, x.s, &fo);
-        let mut d = [0.0; 21];
-        z_deriv(p, y, a0, &q, &mut d[..6]);
-        d[6] = y[7];
-        d[7] = (q.sf - p.kpy * y[6] - p.cpy * y[7]) * p.inv_mpy;
-        d[8] = y[9];
-        d[9] = (-q.sf - p.kgy * y[8] - p.cgy * y[9]) * p.inv_mgy;
-        // Φ' = A Φ with A = [[0, 1], [−k/m, −c/m]], Φ row-major [a b; c d]
-        d[10] = y[12];
-        d[11] = y[13];
-        d[12] = -wp * y[10] - dp * y[12];
-        d[13] = -wp * y[11] - dp * y[13];
-        d[14] = y[16];
-        d[15] = y[17];
-        d[16] = -wg * y[14] - dg * y[16];
-        d[17] = -wg * y[15] - dg * y[17];
-        d[18] = q.mterm;
-        d[19] = q.power;
-        d[20] = q.sfxp;
-        d
+        let (yp, phi) = &y.1;
+        let dy = [oloa_rhs(p, 0, &yp[0], q.sf), oloa_rhs(p, 1, &yp[1], -q.sf)];
+        let dphi = [phi[0].map(|c| oloa_free(p, 0, &c)), phi[1].map(|c| oloa_free(p, 1, &c))];
+        ((z_deriv(p, &y.0 .0, a0, &q), [q.mterm, q.power, q.sfxp]), (dy, dphi))
     };
-    let mut y = [0.0; 21];
-    y[..6].copy_from_slice(z0);
-    y[10] = 1.0;
-    y[13] = 1.0;
-    y[14] = 1.0;
-    y[17] = 1.0;
+    let mut eye = [[0.0; Y]; Y];
+    for (i, c) in eye.iter_mut().enumerate() {
+        c[i] = 1.0;
+    }
+    let mut y: PassState<N, Y> = ((*z0, [0.0; 3]), ([[0.0; Y]; 2], [eye, eye]));
     let mut samples = Vec::with_capacity(n_out * ke.cycles);
     for (c, (j, (step, s))) in (0..ke.cycles).flat_map(|c| steps.iter().zip(st).enumerate().map(move |x| (c, x))) {
         let [xa, xm, xb] = xstages(ke, c, j, s);
         if step.sample.is_some() {
             let sa = xa.s;
-            let fo = co.forces_ex(sa, y[0] + y[1] - y[2], y[3] + y[4] - y[5], &xa.e, &xa.de);
-            let mut z = [0.0; 6];
-            z.copy_from_slice(&y[..6]);
-            let mut ypart = [0.0; 4];
-            ypart.copy_from_slice(&y[6..10]);
-            let mut phi = [0.0; 8];
-            phi.copy_from_slice(&y[10..18]);
+            let (delta, dd) = dte(&y.0 .0);
+            let fo = co.forces_ex(sa, delta, dd, &xa.e, &xa.de);
             samples.push(Sample {
-                z,
-                ypart,
-                phi,
+                z: y.0 .0,
+                y: y.1,
                 forces: fo,
                 vs: [sa.pair[0].vs, sa.pair[1].vs],
                 active: [sa.pair[0].active, sa.pair[1].active],
@@ -300,30 +414,36 @@ pub(crate) fn output_pass_ex(
         }
         y = rk4(&y, step.h, &xa, &xm, &xb, &f);
     }
-    Pass { samples, end: y, q: [y[18], y[19], y[20]] }
+    Pass { samples, end: (y.0 .0, y.1), q: y.0 .1 }
 }
 
-/// Largest modulus of the eigenvalues (Floquet multipliers) of a 6×6 matrix.
-pub(crate) fn max_multiplier(m: &M6) -> f64 {
-    let ev = m.complex_eigenvalues();
+/// A dynamically sized copy (nalgebra's decompositions of generic static sizes need typenum bounds).
+pub(crate) fn dynamic<const N: usize, const M: usize>(m: &SMatrix<f64, N, M>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(N, M, m.as_slice())
+}
+
+/// Largest modulus of the eigenvalues (Floquet multipliers) of a square matrix.
+pub(crate) fn max_multiplier<const N: usize>(m: &SMatrix<f64, N, N>) -> f64 {
+    let ev = dynamic(m).complex_eigenvalues();
     ev.iter().map(|c| c.norm()).fold(0.0, f64::max)
 }
 
 /// 1-norm condition number of a matrix from its inverse.
-fn cond1(a: &M6, inv: &M6) -> f64 {
-    let n1 = |m: &M6| (0..6).map(|c| m.column(c).abs().sum()).fold(0.0, f64::max);
+fn cond1<const N: usize>(a: &SMatrix<f64, N, N>, inv: &SMatrix<f64, N, N>) -> f64 {
+    let n1 = |m: &SMatrix<f64, N, N>| (0..N).map(|c| m.column(c).abs().sum()).fold(0.0, f64::max);
     n1(a) * n1(inv)
 }
 
 /// Periodic solution of the linear subsystem for a₀ = 1: x0 = (I − Φ)⁻¹ p(T).
-pub(crate) enum LinearStart {
-    Ok { z0: [f64; 6], max_multiplier: f64 },
+pub(crate) enum LinearStart<const N: usize> {
+    Ok { z0: [f64; N], max_multiplier: f64 },
     Resonant { condition: f64 },
 }
 
-pub(crate) fn linear_start(phi: &M6, part: &V6, condition_limit: f64) -> LinearStart {
-    let a = M6::identity() - phi;
-    let inv = a.lu().try_inverse();
+pub(crate) fn linear_start<const N: usize>(phi: &SMatrix<f64, N, N>, part: &SVector<f64, N>, condition_limit: f64) -> LinearStart<N> {
+    let a = SMatrix::<f64, N, N>::identity() - phi;
+    // nalgebra's LU needs a typenum dimension for static sizes: factor the dynamic copy
+    let inv = dynamic(&a).lu().try_inverse().map(|m| SMatrix::<f64, N, N>::from_column_slice(m.as_slice()));
     let Some(inv) = inv else {
         return LinearStart::Resonant { condition: f64::INFINITY };
     };
@@ -332,16 +452,16 @@ pub(crate) fn linear_start(phi: &M6, part: &V6, condition_limit: f64) -> LinearS
         return LinearStart::Resonant { condition };
     }
     let x = inv * part;
-    let mut z0 = [0.0; 6];
-    for i in 0..6 {
+    let mut z0 = [0.0; N];
+    for i in 0..N {
         z0[i] = x[i];
     }
     LinearStart::Ok { z0, max_multiplier: max_multiplier(phi) }
 }
 
 /// Outcome of the nonlinear steady-state search.
-pub(crate) struct Shoot {
-    pub z0: [f64; 6],
+pub(crate) struct Shoot<const N: usize> {
+    pub z0: [f64; N],
     pub a0: f64,
     pub status: SteadyStatus,
     pub method: SolveMethod,
@@ -349,24 +469,24 @@ pub(crate) struct Shoot {
     pub max_multiplier: f64,
 }
 
-fn finite(z: &[f64; 6]) -> bool {
+fn finite(z: &[f64]) -> bool {
     z.iter().all(|v| v.is_finite())
 }
 
 /// A period map (z₀, a₀) ↦ (z(T), M̄).
-pub(crate) type PeriodMap<'a> = dyn Fn(&[f64; 6], f64) -> ([f64; 6], f64) + 'a;
+pub(crate) type PeriodMap<'a, const N: usize> = dyn Fn(&[f64; N], f64) -> ([f64; N], f64) + 'a;
 
 /// Finite-difference Jacobian of the period map at (z, a0) with base value pz.
-fn fd_jacobian(p: &Params, map: &PeriodMap, z: &[f64; 6], pz: &[f64; 6], a0: f64) -> M6 {
+fn fd_jacobian<const N: usize>(p: &Params, map: &PeriodMap<N>, z: &[f64; N], pz: &[f64; N], a0: f64) -> SMatrix<f64, N, N> {
     let (d0, om) = p.scales();
-    let mut j = M6::zeros();
-    for c in 0..6 {
-        let scale = if c < 3 { d0 } else { d0 * om };
+    let mut j = SMatrix::<f64, N, N>::zeros();
+    for c in 0..N {
+        let scale = if c < N / 2 { d0 } else { d0 * om };
         let h = 1e-6 * scale + 1e-7 * z[c].abs();
         let mut zc = *z;
         zc[c] += h;
         let (pc, _) = map(&zc, a0);
-        for r in 0..6 {
+        for r in 0..N {
             j[(r, c)] = (pc[r] - pz[r]) / h;
         }
     }
@@ -374,9 +494,9 @@ fn fd_jacobian(p: &Params, map: &PeriodMap, z: &[f64; 6], pz: &[f64; 6], a0: f64
 }
 
 /// Relative periodicity defect ‖P(z) − z‖/‖z‖ (weighted norm).
-fn defect(p: &Params, z: &[f64; 6], pz: &[f64; 6]) -> f64 {
-    let mut r = [0.0; 6];
-    for i in 0..6 {
+fn defect<const N: usize>(p: &Params, z: &[f64; N], pz: &[f64; N]) -> f64 {
+    let mut r = [0.0; N];
+    for i in 0..N {
         r[i] = pz[i] - z[i];
     }
     p.wnorm(&r) / p.wnorm(z).max(f64::MIN_POSITIVE)
@@ -384,13 +504,13 @@ fn defect(p: &Params, z: &[f64; 6], pz: &[f64; 6]) -> f64 {
 
 /// Newton shooting on the period map with a finite-difference Jacobian, the forcing a₀
 /// updated from M̄ at each iterate; falls back to long integration with a convergence check.
-pub(crate) fn shoot(co: &Coefs, steps: &[Step], st: &[[Stage; 3]], z_start: [f64; 6], a0_start: f64) -> Shoot {
-    shoot_map(co.p, &|z: &[f64; 6], a0: f64| period_map(co, steps, st, z, a0), z_start, a0_start, co.p.tol.integration_periods)
+pub(crate) fn shoot<const N: usize>(co: &Coefs, steps: &[Step], st: &[[Stage; 3]], z_start: [f64; N], a0_start: f64) -> Shoot<N> {
+    shoot_map(co.p, &|z: &[f64; N], a0: f64| period_map(co, steps, st, z, a0), z_start, a0_start, co.p.tol.integration_periods)
 }
 
 /// [`shoot`] on an arbitrary period map (e.g. over the excitation period); the fallback
 /// integrates at most `max_periods` periods.
-pub(crate) fn shoot_map(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start: f64, max_periods: usize) -> Shoot {
+pub(crate) fn shoot_map<const N: usize>(p: &Params, map: &PeriodMap<N>, z_start: [f64; N], a0_start: f64, max_periods: usize) -> Shoot<N> {
     let tol = &p.tol;
     let mut z = z_start;
     let mut a0 = a0_start;
@@ -416,14 +536,14 @@ pub(crate) fn shoot_map(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start
             }
             break; // an unstable periodic orbit: not the state the rig settles to
         }
-        let a = jac - M6::identity();
-        let r = V6::from_fn(|i, _| pz[i] - z[i]);
-        let Some(dz) = a.lu().solve(&(-r)) else { break };
+        let a = jac - SMatrix::<f64, N, N>::identity();
+        let r = SVector::<f64, N>::from_fn(|i, _| pz[i] - z[i]);
+        let Some(dz) = dynamic(&a).lu().solve(&DMatrix::from_column_slice(N, 1, (-r).as_slice())) else { break };
         let mut alpha = 1.0;
         let mut accepted = false;
         for _ in 0..8 {
             let mut zt = z;
-            for i in 0..6 {
+            for i in 0..N {
                 zt[i] += alpha * dz[i];
             }
             let (pzt, _) = map(&zt, a0);
@@ -445,7 +565,7 @@ pub(crate) fn shoot_map(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start
 /// Fallback: integrate period after period until the periodicity defect is below
 /// `integration_tolerance`
 /// (at most `max_periods` periods).
-fn integrate_to_steady(p: &Params, map: &PeriodMap, z_start: [f64; 6], a0_start: f64, max_periods: usize) -> Shoot {
+fn integrate_to_steady<const N: usize>(p: &Params, map: &PeriodMap<N>, z_start: [f64; N], a0_start: f64, max_periods: usize) -> Shoot<N> {
     let mut z = z_start;
     let mut a0 = a0_start;
     let mut res = f64::INFINITY;

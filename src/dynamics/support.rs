@@ -358,6 +358,55 @@ impl ShaftSupport {
     }
 }
 
+/// A housing (pedestal) of one gear, layout (c) of the support-model spec: one mass m_h
+/// that translates along and off the LOA, on a spring k_h and a damper c_h = 2ζ_h √(k_h m_h)
+/// to ground per direction, in series between the bearing and ground (equations in
+/// [`crate::dynamics`], "Housing"). Values come from FE or a modal test; no defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Housing {
+    /// Housing (pedestal) mass m_h (kg), > 0.
+    pub mass_kg: f64,
+    /// Mount stiffness to ground along the LOA, k_h (N/m), > 0.
+    pub stiffness_loa_n_per_m: f64,
+    /// Mount stiffness to ground off the LOA (N/m), > 0.
+    pub stiffness_oloa_n_per_m: f64,
+    /// Damping ratio ζ_h of the mount (c_h = 2ζ_h √(k_h m_h)), 0 ≤ ζ_h ≤ 1.
+    pub damping_ratio: f64,
+}
+
+impl Housing {
+    /// Default ζ_h when the config gives none: 0.01, structural damping of a machine
+    /// frame (Tiwari, NPTEL 112103024 module 9 lecture 4, after Clough & Penzien).
+    pub const DEFAULT_DAMPING_RATIO: f64 = 0.01;
+
+    /// Mount stiffness in direction `d` (N/m).
+    pub fn stiffness(&self, d: Direction) -> f64 {
+        match d {
+            Direction::Loa => self.stiffness_loa_n_per_m,
+            Direction::Oloa => self.stiffness_oloa_n_per_m,
+        }
+    }
+
+    /// Checks the values: `Err((field, message))`, the field named as in the config's
+    /// `housing` section.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        for (f, v, unit) in [
+            ("mass", self.mass_kg, "kg"),
+            ("stiffness_loa", self.stiffness_loa_n_per_m, "N/m"),
+            ("stiffness_oloa", self.stiffness_oloa_n_per_m, "N/m"),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((f.to_string(), format!("must be finite and > 0 {unit}, got {v}")));
+            }
+        }
+        let z = self.damping_ratio;
+        if !(z.is_finite() && (0.0..=1.0).contains(&z)) {
+            return Err(("damping_ratio".to_string(), format!("must be within 0…1, got {z}")));
+        }
+        Ok(())
+    }
+}
+
 /// Load-ratio ρ = k_⊥/k_r at `z` rolling elements: quadratic through (8, 12, 16), held at
 /// the end values outside 8…16 (the source tabulates no more).
 fn perpendicular_ratio(z: f64, table: [f64; 3]) -> f64 {

@@ -54,6 +54,42 @@ pub(crate) struct Params {
     pub tol: SolverTolerances,
     /// Output samples per mesh period ([`super::DynamicSettings::samples_per_mode_period`]).
     pub samples_per_cycle: usize,
+    /// Housing DOFs of both gears, if modelled.
+    pub housing: Option<HousingParams>,
+}
+
+/// Housing masses, mount stiffnesses and dampers, each ordered
+/// [pinion LOA, pinion OLOA, gear LOA, gear OLOA] (`docs/model.md`, "Housing").
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct HousingParams {
+    /// 1/m_h (1/kg).
+    pub inv_m: [f64; 4],
+    /// k_h (N/m).
+    pub k: [f64; 4],
+    /// c_h = 2ζ_h √(k_h m_h) (N·s/m).
+    pub c: [f64; 4],
+}
+
+impl HousingParams {
+    /// From the rig's housings (both or neither, checked by the config).
+    fn of(rig: &crate::config::Rig) -> Result<Option<HousingParams>, DynamicsError> {
+        let (hp, hg) = match (&rig.pinion_housing, &rig.gear_housing) {
+            (None, None) => return Ok(None),
+            (Some(a), Some(b)) => (a, b),
+            _ => return Err(invalid("rig.gear_housing", "housing DOFs need a housing for both gears or for neither")),
+        };
+        let mut out = HousingParams { inv_m: [0.0; 4], k: [0.0; 4], c: [0.0; 4] };
+        for (g, (who, h)) in [("pinion", hp), ("gear", hg)].into_iter().enumerate() {
+            h.validate().map_err(|(f, m)| invalid(&format!("rig.{who}_support.housing.{f}"), m))?;
+            for (d, dir) in [super::support::Direction::Loa, super::support::Direction::Oloa].into_iter().enumerate() {
+                let k = h.stiffness(dir);
+                out.inv_m[2 * g + d] = 1.0 / h.mass_kg;
+                out.k[2 * g + d] = k;
+                out.c[2 * g + d] = 2.0 * h.damping_ratio * (k * h.mass_kg).sqrt();
+            }
+        }
+        Ok(Some(out))
+    }
 }
 
 fn invalid(field: &str, message: impl Into<String>) -> DynamicsError {
@@ -204,9 +240,17 @@ impl Params {
                 k2 = k2.max(a + b);
             }
         }
-        // λ_max of M⁻¹K ≤ its trace (K ≥ 0): bearings plus the rank-one mesh term in (u, x_p, x_g).
-        let trace = kpx / mpx + kgx / mgx + k2 * (1.0 / me + 1.0 / mpx + 1.0 / mgx);
-        let omega_max = trace.max(kpy / mpy).max(kgy / mgy).sqrt();
+        // λ_max of M⁻¹K ≤ its trace (K ≥ 0): bearings plus the rank-one mesh term in (u, x_p, x_g),
+        // plus the housing rows (k_sb + k_h)/m_h when modelled.
+        let housing = HousingParams::of(rig)?;
+        let mut trace = kpx / mpx + kgx / mgx + k2 * (1.0 / me + 1.0 / mpx + 1.0 / mgx);
+        let (mut tpy, mut tgy) = (kpy / mpy, kgy / mgy);
+        if let Some(h) = &housing {
+            trace += (kpx + h.k[0]) * h.inv_m[0] + (kgx + h.k[2]) * h.inv_m[2];
+            tpy += (kpy + h.k[1]) * h.inv_m[1];
+            tgy += (kgy + h.k[3]) * h.inv_m[3];
+        }
+        let omega_max = trace.max(tpy).max(tgy).sqrt();
         let period = pair.mesh_period_s(omega_p);
         // RK4 resolves the fastest mode (ω_max h ≤ max_omega_h), so the steps per mesh
         // period grow like 1/Ω_p; refuse speeds that would need more than MAX_STEPS.
@@ -254,6 +298,7 @@ impl Params {
             omega_max,
             tol: settings.tolerances,
             samples_per_cycle,
+            housing,
         })
     }
 
@@ -276,10 +321,13 @@ impl Params {
         (self.w / self.k_mean, 2.0 * std::f64::consts::PI / self.period)
     }
 
-    /// Weighted norm of a 6-state: positions as they are, velocities divided by 2π/t_c.
-    pub fn wnorm(&self, z: &[f64; 6]) -> f64 {
+    /// Weighted norm of an LOA state (positions, then as many velocities): positions as
+    /// they are, velocities divided by 2π/t_c.
+    pub fn wnorm(&self, z: &[f64]) -> f64 {
         let (_, om) = self.scales();
-        (z[0] * z[0] + z[1] * z[1] + z[2] * z[2] + (z[3] * z[3] + z[4] * z[4] + z[5] * z[5]) / (om * om)).sqrt()
+        let d = z.len() / 2;
+        let sq = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>();
+        (sq(&z[..d]) + sq(&z[d..]) / (om * om)).sqrt()
     }
 }
 
