@@ -289,6 +289,16 @@ pub enum SteadyStatus {
     },
     /// The integration produced non-finite values.
     NonFinite,
+    /// The mean-stiffness system has a mode at (numerically) zero frequency, ω_min ≤
+    /// 1e-6 ω_max (a support or housing so soft that its stiffness is lost in the rounding of
+    /// the stiffest one): no steady state exists; nothing was integrated.
+    ZeroFrequencyMode {
+        /// Name of the mode ([`modal::Mode::name`]).
+        mode: String,
+        /// Its frequency (Hz).
+        #[serde(rename = "frequency_Hz")]
+        frequency_hz: f64,
+    },
 }
 
 impl SteadyStatus {
@@ -403,6 +413,14 @@ fn simulate_n<const N: usize, const Y: usize>(
     p: &Params,
 ) -> DynamicSolution {
     let (friction, settings) = (&plant.friction, &plant.settings);
+    if let Some(st) = zero_mode_status(p) {
+        return Base { p, op: *op, settings, n_steps: 0, pass_cycles: 1, out_cycles: settings.output_cycles }.failed(
+            st,
+            SolveMethod::Monodromy,
+            0,
+            f64::NAN,
+        );
+    }
     let n_out = p.samples_per_cycle;
     let steps = build_steps(&p, n_out, settings.max_omega_h);
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
@@ -479,6 +497,10 @@ fn simulate_excited_n<const N: usize, const Y: usize>(
 ) -> DynamicSolution {
     let (friction, settings) = (&plant.friction, &plant.settings);
     let cycles = ke.cycles;
+    if let Some(st) = zero_mode_status(p) {
+        let out_cycles = settings.output_cycles.div_ceil(cycles).max(1) * cycles;
+        return Base { p, op: *op, settings, n_steps: 0, pass_cycles: cycles, out_cycles }.failed(st, SolveMethod::Monodromy, 0, f64::NAN);
+    }
     let out_cycles = settings.output_cycles.div_ceil(cycles).max(1) * cycles;
     let n_out = p.samples_per_cycle;
     let steps = build_steps(&p, n_out, settings.max_omega_h);
@@ -543,6 +565,13 @@ fn simulate_excited_n<const N: usize, const Y: usize>(
             base.assemble(&pass, &sh.z0, 1.0, sh.status, sh.method, sh.iterations, sh.max_multiplier, Formulation::Separation)
         }
     }
+}
+
+/// [`SteadyStatus::ZeroFrequencyMode`] when the lowest mode of the mean-stiffness system is
+/// at ω ≤ 1e-6 ω_max ([`Params::lowest_mode`]).
+fn zero_mode_status(p: &Params) -> Option<SteadyStatus> {
+    let (mode, f, f_max) = p.lowest_mode.clone()?;
+    (!(f > 1e-6 * f_max)).then_some(SteadyStatus::ZeroFrequencyMode { mode, frequency_hz: f })
 }
 
 /// Shared data for building a [`DynamicSolution`].

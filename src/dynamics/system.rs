@@ -56,6 +56,8 @@ pub(crate) struct Params {
     pub samples_per_cycle: usize,
     /// Housing DOFs of both gears, if modelled.
     pub housing: Option<HousingParams>,
+    /// (name, frequency, highest frequency) of the lowest mode of the mean-stiffness system (Hz).
+    pub lowest_mode: Option<(String, f64, f64)>,
 }
 
 /// Housing masses, mount stiffnesses and dampers, each ordered
@@ -175,6 +177,13 @@ fn samples_per_cycle(pair: &GearPair, rig: &crate::config::Rig, k_mesh: f64, per
     // bounded: the caller refuses more than MAX_STEPS_PER_PERIOD steps
     let mult = (needed / base as f64).ceil().min(MAX_STEPS_PER_PERIOD);
     base * mult as usize
+}
+
+/// (name, frequency, highest frequency) of the lowest natural mode at mesh stiffness `k` (Hz).
+fn lowest_mode(pair: &GearPair, rig: &crate::config::Rig, k: f64) -> Option<(String, f64, f64)> {
+    let modes = super::modal::natural_modes(pair, rig, k);
+    let f_max = modes.iter().map(|m| m.frequency_hz).fold(0.0, f64::max);
+    modes.into_iter().min_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz)).map(|m| (m.name, m.frequency_hz, f_max))
 }
 
 impl Params {
@@ -299,6 +308,7 @@ impl Params {
             tol: settings.tolerances,
             samples_per_cycle,
             housing,
+            lowest_mode: lowest_mode(pair, rig, k_mean),
         })
     }
 
