@@ -58,8 +58,8 @@ fn a_stiff_housing_reproduces_the_rigid_housing_numbers() {
 
 /// The assembled mean-stiffness matrices, built here from the config independently of
 /// `dynamics::modal`: DOFs (u, x_p, x_g, x_hp, x_hg), (y_p, y_hp), (y_g, y_hg).
-fn independent_frequencies(c: &Config, k_mesh: f64) -> Vec<f64> {
-    use nalgebra::{DMatrix, SymmetricEigen};
+fn independent_matrices(c: &Config, k_mesh: f64) -> (nalgebra::DMatrix<f64>, [f64; 9]) {
+    use nalgebra::DMatrix;
     let (p, r) = (&c.pair, &c.rig);
     let (hp, hg) = (r.pinion_housing.unwrap(), r.gear_housing.unwrap());
     let sm = r.support_mass_kg;
@@ -95,6 +95,12 @@ fn independent_frequencies(c: &Config, k_mesh: f64) -> Vec<f64> {
     k[(4, 4)] += hg.stiffness_loa_n_per_m;
     k[(6, 6)] += hp.stiffness_oloa_n_per_m;
     k[(8, 8)] += hg.stiffness_oloa_n_per_m;
+    (k, m)
+}
+
+fn independent_frequencies(c: &Config, k_mesh: f64) -> Vec<f64> {
+    use nalgebra::{DMatrix, SymmetricEigen};
+    let (k, m) = independent_matrices(c, k_mesh);
     let a = DMatrix::from_fn(9, 9, |i, j| k[(i, j)] / (m[i] * m[j]).sqrt());
     let mut f: Vec<f64> = SymmetricEigen::new(a).eigenvalues.iter().map(|l| l.max(0.0).sqrt() / (2.0 * PI)).collect();
     f.sort_by(f64::total_cmp);
@@ -115,11 +121,17 @@ fn modal_frequencies_with_housing_match_an_eigen_solution_of_the_assembled_matri
     for (g, w) in got.iter().zip(&want) {
         assert!((g - w).abs() <= 1e-9 * w, "{g} vs {w} Hz");
     }
-    // shapes: largest component +1, and each shape satisfies (K − ω² M) q = 0 is implied by
-    // the frequencies; here check normalisation and that a housing mode names a housing DOF
+    // shapes (same DOF order as the independent matrices): K q = ω² M q, largest component +1
+    let (kk, mm) = independent_matrices(&c, k);
+    assert_eq!(ma.dofs, ["u", "x_p", "x_g", "x_hp", "x_hg", "y_p", "y_hp", "y_g", "y_hg"]);
     for m in &ma.modes {
+        let q = nalgebra::DVector::from_column_slice(&m.shape);
+        let w2 = (2.0 * PI * m.frequency_Hz).powi(2);
+        let kq = &kk * &q;
+        let res = (0..9).map(|i| (kq[i] - w2 * mm[i] * q[i]).powi(2)).sum::<f64>().sqrt();
+        assert!(res <= 1e-8 * kq.norm(), "{}: residual {res:.3e} of |Kq| {:.3e}", m.name, kq.norm());
         let big = m.shape.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        assert!((big - 1.0).abs() < 1e-12 && m.shape.iter().any(|v| *v == 1.0), "{}: {:?}", m.name, m.shape);
+        assert!((big - 1.0).abs() < 1e-12 && m.shape.contains(&1.0), "{}: {:?}", m.name, m.shape);
     }
     assert!(ma.modes.iter().any(|m| m.dominant_dof == "x_hp" || m.dominant_dof == "x_hg"));
 }

@@ -39,9 +39,20 @@
 //! - Bearing forces (on the gear bodies): F_pbx = −c_px ẋ_p − k_px x_p (mean = ⟨ΣN⟩ =
 //!   W − ⟨ΣF_i X_pi⟩/r_bp), F_pby = −c_py ẏ_p − k_py y_p, likewise for the gear.
 //!
+//! # Housing DOFs (optional; support-model spec layout (c), `docs/model.md` §6b)
+//!
+//! With `[rig.*_support.housing]` each gear's bearing springs end on a housing mass m_h
+//! (x_hp, x_hg, y_hp, y_hg) on a mount k_h, c_h = 2ζ_h √(k_h m_h) to ground:
+//! m_p ẍ_p + c_px (ẋ_p − ẋ_hp) + k_px (x_p − x_hp) + ΣN = 0,
+//! m_hp ẍ_hp + c_hp ẋ_hp + k_hp x_hp − k_px (x_p − x_hp) − c_px (ẋ_p − ẋ_hp) = 0, likewise
+//! for the gear (mesh force −ΣN) and off the LOA (±ΣF). The mesh law uses x_p, x_g only.
+//! The reported bearing forces are then the forces into ground, F_gnd = −k_h x_h − c_h ẋ_h
+//! (without housing: F_b above, the force into the rigid housing); ⟨F_gnd⟩ = ⟨F_b⟩.
+//! A mean-stiffness mode at ω ≤ 1e-6 ω_max gives [`SteadyStatus::ZeroFrequencyMode`].
+//!
 //! # Solution
 //!
-//! (u, x_p, x_g) and their rates form a 6-state LTV subsystem ż = A(t) z + a₀ e₄ (friction
+//! (u, x_p, x_g[, x_hp, x_hg]) and their rates form a 6- (10-) state LTV subsystem ż = A(t) z + a₀ e₄ (friction
 //! torque feeds back into u); y_p, y_g are LTI oscillators driven by ΣF(t) and do not feed
 //! back. One mesh period is integrated with fixed-step classical RK4 on a grid of
 //! `steps_per_cycle` uniform intervals with the meshing events inserted as step boundaries
@@ -422,7 +433,7 @@ fn simulate_n<const N: usize, const Y: usize>(
         );
     }
     let n_out = p.samples_per_cycle;
-    let steps = build_steps(&p, n_out, settings.max_omega_h);
+    let steps = build_steps(p, n_out, settings.max_omega_h);
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
     let lin = Coefs { p, mesh, friction, formulation: Formulation::Linear, load_dependent };
     let st_lin = solver::stages(&lin, &steps);
@@ -503,7 +514,7 @@ fn simulate_excited_n<const N: usize, const Y: usize>(
     }
     let out_cycles = settings.output_cycles.div_ceil(cycles).max(1) * cycles;
     let n_out = p.samples_per_cycle;
-    let steps = build_steps(&p, n_out, settings.max_omega_h);
+    let steps = build_steps(p, n_out, settings.max_omega_h);
     ke.bind(&steps);
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
     let lin = Coefs { p, mesh, friction, formulation: Formulation::Linear, load_dependent };
@@ -571,7 +582,8 @@ fn simulate_excited_n<const N: usize, const Y: usize>(
 /// at ω ≤ 1e-6 ω_max ([`Params::lowest_mode`]).
 fn zero_mode_status(p: &Params) -> Option<SteadyStatus> {
     let (mode, f, f_max) = p.lowest_mode.clone()?;
-    (!(f > 1e-6 * f_max)).then_some(SteadyStatus::ZeroFrequencyMode { mode, frequency_hz: f })
+    let resolved = f > 1e-6 * f_max; // false for NaN
+    (!resolved).then_some(SteadyStatus::ZeroFrequencyMode { mode, frequency_hz: f })
 }
 
 /// Shared data for building a [`DynamicSolution`].
@@ -610,7 +622,8 @@ fn periodic_chain<const Y: usize>(phi: &[[f64; Y]; Y], yt: [f64; Y], condition_l
     let a = solver::dynamic(&a);
     let inv = a.clone().lu().try_inverse()?;
     let n1 = |m: &nalgebra::DMatrix<f64>| (0..Y).map(|c| m.column(c).abs().sum()).fold(0.0, f64::max);
-    if !(n1(&a) * n1(&inv) <= condition_limit) {
+    let condition = n1(&a) * n1(&inv);
+    if condition.is_nan() || condition > condition_limit {
         return None;
     }
     let x = inv * nalgebra::DVector::from_column_slice(&yt);

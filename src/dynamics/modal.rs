@@ -54,8 +54,9 @@ pub struct ModeShape {
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModalAnalysis {
-    /// DOF names of the shape components: `u` (r_bp θ_p − r_bg θ_g), `x_p`, `x_g`
-    /// (LOA), `x_hp`, `x_hg` (housings, LOA), `y_p`, `y_g`, `y_hp`, `y_hg` (OLOA).
+    /// DOF names of the shape components, in this order: `u` (r_bp θ_p − r_bg θ_g, m),
+    /// `x_p`, `x_g` (LOA), [`x_hp`, `x_hg` (housings, LOA)], `y_p`, [`y_hp`], `y_g`,
+    /// [`y_hg`] (OLOA); the bracketed ones with housing DOFs only.
     pub dofs: Vec<String>,
     /// Mean mesh stiffness k̄ used (N/m).
     pub mean_mesh_stiffness_N_per_m: f64,

@@ -32,7 +32,9 @@
 //! m + m_se as the gear's translational mass in that direction (its polar inertia is
 //! unchanged). The reported bearing force is F_b = −k_sb x − c_sb ẋ: the force transmitted
 //! through the shaft and bearings into the (rigid) housing, with the sign of the seed's
-//! force on the gear body.
+//! force on the gear body. With a [`Housing`] (layout (c)) k_sb ends on the housing mass
+//! and the reported force is the one into ground at the housing mount
+//! (equations in [`crate::dynamics`], "Housing DOFs").
 //!
 //! # Bearing stiffness fallback
 //!
