@@ -179,6 +179,22 @@ fn samples_per_cycle(pair: &GearPair, rig: &crate::config::Rig, k_mesh: f64, per
     base * mult as usize
 }
 
+/// Upper bound of the highest natural frequency (rad/s): λ_max of M⁻¹K ≤ its trace (K ≥ 0)
+/// per uncoupled block; supports `k` and masses `m` ordered [p LOA, p OLOA, g LOA, g OLOA],
+/// mesh stiffness `k2` on (u, x_p, x_g), the housing rows (k_sb + k_h)/m_h when modelled.
+fn omega_bound(k: [f64; 4], m: [f64; 4], me: f64, k2: f64, housing: Option<&HousingParams>) -> f64 {
+    let [kpx, kpy, kgx, kgy] = k;
+    let [mpx, mpy, mgx, mgy] = m;
+    let mut trace = kpx / mpx + kgx / mgx + k2 * (1.0 / me + 1.0 / mpx + 1.0 / mgx);
+    let (mut tpy, mut tgy) = (kpy / mpy, kgy / mgy);
+    if let Some(h) = housing {
+        trace += (kpx + h.k[0]) * h.inv_m[0] + (kgx + h.k[2]) * h.inv_m[2];
+        tpy += (kpy + h.k[1]) * h.inv_m[1];
+        tgy += (kgy + h.k[3]) * h.inv_m[3];
+    }
+    trace.max(tpy).max(tgy).sqrt()
+}
+
 /// (name, frequency, highest frequency) of the lowest natural mode at mesh stiffness `k` (Hz).
 fn lowest_mode(pair: &GearPair, rig: &crate::config::Rig, k: f64) -> Option<(String, f64, f64)> {
     let modes = super::modal::natural_modes(pair, rig, k);
@@ -249,17 +265,8 @@ impl Params {
                 k2 = k2.max(a + b);
             }
         }
-        // λ_max of M⁻¹K ≤ its trace (K ≥ 0): bearings plus the rank-one mesh term in (u, x_p, x_g),
-        // plus the housing rows (k_sb + k_h)/m_h when modelled.
         let housing = HousingParams::of(rig)?;
-        let mut trace = kpx / mpx + kgx / mgx + k2 * (1.0 / me + 1.0 / mpx + 1.0 / mgx);
-        let (mut tpy, mut tgy) = (kpy / mpy, kgy / mgy);
-        if let Some(h) = &housing {
-            trace += (kpx + h.k[0]) * h.inv_m[0] + (kgx + h.k[2]) * h.inv_m[2];
-            tpy += (kpy + h.k[1]) * h.inv_m[1];
-            tgy += (kgy + h.k[3]) * h.inv_m[3];
-        }
-        let omega_max = trace.max(tpy).max(tgy).sqrt();
+        let omega_max = omega_bound([kpx, kpy, kgx, kgy], [mpx, mpy, mgx, mgy], me, k2, housing.as_ref());
         let period = pair.mesh_period_s(omega_p);
         // RK4 resolves the fastest mode (ω_max h ≤ max_omega_h), so the steps per mesh
         // period grow like 1/Ω_p; refuse speeds that would need more than MAX_STEPS.
