@@ -225,3 +225,33 @@ fn bad_housing_values_name_the_file_the_field_and_the_range() {
     let e = Config::from_str(&t, Path::new("one-housing.toml")).expect_err("one housing").to_string();
     assert!(e.contains("rig.gear_support.housing") && e.contains("both"), "{e}");
 }
+
+#[test]
+fn with_housing_a_zero_kinematic_error_is_simulate_and_runout_gives_a_periodic_state() {
+    use gearopt::dynamics::Excitation;
+    let c = housing("5 kg", "1e8 N/m", 0.02);
+    let o = op(400.0, 4875.0);
+    let mesh = table_profile(&c.pair, o.torque_nm, 256);
+    let plant = Plant::new(&c.pair, &c.rig, &coulomb(0.04), &settings(256));
+    let a = simulate(&plant, &mesh, &o).unwrap();
+    let zero = Plant {
+        excitation: vec![Excitation::Eccentricity { pinion_m: 0.0, pinion_phase_rad: 1.0, gear_m: 0.0, gear_phase_rad: 0.0 }],
+        ..plant.clone()
+    };
+    let b = simulate(&zero, &mesh, &o).unwrap();
+    assert!(a.status.is_converged() && b.status.is_converged());
+    for (x, y) in [
+        (a.metrics.dte.pp, b.metrics.dte.pp),
+        (a.metrics.bearing_pinion_loa.pp, b.metrics.bearing_pinion_loa.pp),
+        (a.metrics.bearing_gear_oloa.pp, b.metrics.bearing_gear_oloa.pp),
+    ] {
+        assert!(rel(y, x) < 1e-9, "{x} vs {y}");
+    }
+    let runout = Plant {
+        excitation: vec![Excitation::Eccentricity { pinion_m: 5e-6, pinion_phase_rad: 0.3, gear_m: 0.0, gear_phase_rad: 0.0 }],
+        ..plant
+    };
+    let r = simulate(&runout, &mesh, &o).unwrap();
+    assert!(r.status.is_converged() && r.periodic_residual < 1e-8, "{:?} {}", r.status, r.periodic_residual);
+    assert!(r.metrics.dte.pp > a.metrics.dte.pp, "runout adds a once-per-revolution DTE");
+}
