@@ -412,12 +412,12 @@ pub fn simulate(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint)
         return simulate_excited(plant, mesh, op, &plant.excitation);
     }
     let p = Params::new(plant, mesh, op)?;
-    Ok(if p.housing.is_some() { simulate_n::<10, 4>(plant, mesh, op, &p) } else { simulate_n::<6, 2>(plant, mesh, op, &p) })
+    Ok(if p.housing.is_some() { simulate_n::<10, 4, 110>(plant, mesh, op, &p) } else { simulate_n::<6, 2, 42>(plant, mesh, op, &p) })
 }
 
 /// [`simulate`] with `N` LOA states and `Y` OLOA states per gear (6, 2 without housing;
-/// 10, 4 with the housing DOFs).
-fn simulate_n<const N: usize, const Y: usize>(
+/// 10, 4 with the housing DOFs); `NN` = N (N + 1), the monodromy block.
+fn simulate_n<const N: usize, const Y: usize, const NN: usize>(
     plant: &Plant,
     mesh: &MeshStiffnessProfile,
     op: &OperatingPoint,
@@ -437,7 +437,7 @@ fn simulate_n<const N: usize, const Y: usize>(
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
     let lin = Coefs { p, mesh, friction, formulation: Formulation::Linear, load_dependent };
     let st_lin = solver::stages(&lin, &steps);
-    let (phi, part) = solver::monodromy::<N>(p, &steps, &st_lin);
+    let (phi, part) = solver::monodromy::<N, NN>(p, &steps, &st_lin);
     let base = Base { p, op: *op, settings, n_steps: steps.len(), pass_cycles: 1, out_cycles: settings.output_cycles };
     let (z_unit, mult) = match solver::linear_start(&phi, &part, p.tol.condition_limit) {
         LinearStart::Ok { z0, max_multiplier } => (z0, max_multiplier),
@@ -492,14 +492,14 @@ pub fn simulate_excited(
     let p = Params::new(plant, mesh, op)?;
     let ke = KinematicError::new(&plant.pair, p.lambda, p.period, excitation)?;
     Ok(if p.housing.is_some() {
-        simulate_excited_n::<10, 4>(plant, mesh, op, &p, ke)
+        simulate_excited_n::<10, 4, 110>(plant, mesh, op, &p, ke)
     } else {
-        simulate_excited_n::<6, 2>(plant, mesh, op, &p, ke)
+        simulate_excited_n::<6, 2, 42>(plant, mesh, op, &p, ke)
     })
 }
 
-/// [`simulate_excited`] with `N` LOA states and `Y` OLOA states per gear.
-fn simulate_excited_n<const N: usize, const Y: usize>(
+/// [`simulate_excited`] with `N` LOA states and `Y` OLOA states per gear; `NN` = N (N + 1).
+fn simulate_excited_n<const N: usize, const Y: usize, const NN: usize>(
     plant: &Plant,
     mesh: &MeshStiffnessProfile,
     op: &OperatingPoint,
@@ -519,7 +519,7 @@ fn simulate_excited_n<const N: usize, const Y: usize>(
     let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
     let lin = Coefs { p, mesh, friction, formulation: Formulation::Linear, load_dependent };
     let st_lin = solver::stages(&lin, &steps);
-    let (phi, part) = solver::monodromy::<N>(p, &steps, &st_lin);
+    let (phi, part) = solver::monodromy::<N, NN>(p, &steps, &st_lin);
     let base = Base { p, op: *op, settings, n_steps: steps.len(), pass_cycles: cycles, out_cycles };
     // a₀-driven part: mesh-periodic, the unexcited solution per unit a₀
     let (z_unit, mult) = match solver::linear_start(&phi, &part, p.tol.condition_limit) {

@@ -196,29 +196,93 @@ pub(crate) fn with_formulation(co: &Coefs, st: &[[Stage; 3]]) -> Vec<[Stage; 3]>
 }
 
 /// Monodromy of the linear LOA subsystem (N states): integrates Φ (N columns, Φ(0) = I)
-/// and the particular response p for a₀ = 1 from z = 0 over one period. Returns (Φ(T), p(T)).
-pub(crate) fn monodromy<const N: usize>(p: &Params, steps: &[Step], st: &[[Stage; 3]]) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
-    let h = N / 2;
-    let col = |s: &Stage, z: &[f64; N], forced: bool| -> [f64; N] {
-        let delta = z[0] + z[1] - z[2];
-        let dd = z[h] + z[h + 1] - z[h + 2];
-        let sn = s.ks * delta + s.cs * dd;
-        let mut ua = -s.ku * delta - s.cu * dd;
-        if forced {
-            ua += 1.0;
+/// and the particular response p for a₀ = 1 from z = 0 over one period, as one flat
+/// row-major N × (N + 1) block (`NN` = N (N + 1): the layout the RK4 loop vectorises).
+/// Returns (Φ(T), p(T)).
+pub(crate) fn monodromy<const N: usize, const NN: usize>(
+    p: &Params,
+    steps: &[Step],
+    st: &[[Stage; 3]],
+) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+    assert_eq!(NN, N * (N + 1), "monodromy block size");
+    if N == 6 {
+        let (phi, part) = monodromy6(p, steps, st);
+        return (SMatrix::from_column_slice(phi.as_slice()), SVector::from_column_slice(part.as_slice()));
+    }
+    monodromy_columns::<N, NN>(p, steps, st)
+}
+
+/// The monodromy block integrated column by column through [`loa_rhs`] (any N).
+fn monodromy_columns<const N: usize, const NN: usize>(
+    p: &Params,
+    steps: &[Step],
+    st: &[[Stage; 3]],
+) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+    let (h, nc) = (N / 2, N + 1);
+    let f = |s: &Stage, y: &[f64; NN]| -> [f64; NN] {
+        let mut d = [0.0; NN];
+        for c in 0..nc {
+            let z: [f64; N] = std::array::from_fn(|r| y[r * nc + c]);
+            let delta = z[0] + z[1] - z[2];
+            let dd = z[h] + z[h + 1] - z[h + 2];
+            let sn = s.ks * delta + s.cs * dd;
+            let mut ua = -s.ku * delta - s.cu * dd;
+            if c == N {
+                ua += 1.0;
+            }
+            for (r, v) in loa_rhs(p, &z, sn, ua).into_iter().enumerate() {
+                d[r * nc + c] = v;
+            }
         }
-        loa_rhs(p, z, sn, ua)
+        d
     };
-    let f =
-        |s: &Stage, y: &([[f64; N]; N], [f64; N])| -> ([[f64; N]; N], [f64; N]) { (y.0.map(|z| col(s, &z, false)), col(s, &y.1, true)) };
-    let mut m = ([[0.0; N]; N], [0.0; N]);
-    for (i, c) in m.0.iter_mut().enumerate() {
-        c[i] = 1.0;
+    let mut m = [0.0; NN];
+    for i in 0..N {
+        m[i * nc + i] = 1.0;
     }
     for (step, s) in steps.iter().zip(st) {
         m = rk4(&m, step.h, &s[0], &s[1], &s[2], &f);
     }
-    (SMatrix::from_fn(|r, c| m.0[c][r]), SVector::from_fn(|r, _| m.1[r]))
+    (SMatrix::from_fn(|r, c| m[r * nc + c]), SVector::from_fn(|r, _| m[r * nc + N]))
+}
+
+/// The 6-state monodromy (no housing) with every row written across the 7 columns, so the
+/// column loop vectorises (about 3× faster than [`monodromy_columns`], measured at 300 rpm);
+/// the expressions are those of [`loa_rhs`] for N = 6, term for term (unit test).
+fn monodromy6(p: &Params, steps: &[Step], st: &[[Stage; 3]]) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
+    const NC: usize = 7;
+    let mut m = [0.0; 6 * NC];
+    for i in 0..6 {
+        m[i * NC + i] = 1.0;
+    }
+    let f = |s: &Stage, y: &[f64; 6 * NC]| -> [f64; 6 * NC] {
+        let mut d = [0.0; 6 * NC];
+        for c in 0..NC {
+            let delta = y[c] + y[NC + c] - y[2 * NC + c];
+            let dd = y[3 * NC + c] + y[4 * NC + c] - y[5 * NC + c];
+            let sn = s.ks * delta + s.cs * dd;
+            d[c] = y[3 * NC + c];
+            d[NC + c] = y[4 * NC + c];
+            d[2 * NC + c] = y[5 * NC + c];
+            d[3 * NC + c] = -s.ku * delta - s.cu * dd;
+            d[4 * NC + c] = -(p.kpx * y[NC + c] + p.cpx * y[4 * NC + c] + sn) * p.inv_mp;
+            d[5 * NC + c] = (sn - p.kgx * y[2 * NC + c] - p.cgx * y[5 * NC + c]) * p.inv_mg;
+        }
+        d[3 * NC + 6] += 1.0;
+        d
+    };
+    for (step, s) in steps.iter().zip(st) {
+        m = rk4(&m, step.h, &s[0], &s[1], &s[2], &f);
+    }
+    (SMatrix::from_fn(|r, c| m[r * NC + c]), SVector::from_fn(|r, _| m[r * NC + 6]))
+}
+
+/// Test hook: the generic column-wise monodromy equals the 6-state one bit for bit.
+#[cfg(test)]
+pub(crate) fn monodromy_paths_agree(p: &Params, steps: &[Step], st: &[[Stage; 3]]) -> bool {
+    let (a, b) = monodromy6(p, steps, st);
+    let (c, d) = monodromy_columns::<6, 42>(p, steps, st);
+    a.as_slice() == c.as_slice() && b.as_slice() == d.as_slice()
 }
 
 /// Sums of the pair forces needed by the equations of motion.
@@ -604,5 +668,28 @@ fn integrate_to_steady<const N: usize>(p: &Params, map: &PeriodMap<N>, z_start: 
         method: SolveMethod::Integration,
         iterations: max_periods,
         max_multiplier: f64::NAN,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::system::{build_steps, Coefs, Params};
+    use super::super::{friction::FrictionModel, DynamicSettings, Formulation, OperatingPoint, Plant};
+
+    #[test]
+    fn the_6_state_monodromy_is_the_generic_one_bit_for_bit() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/nasa-28t.toml");
+        let c = crate::config::Config::load(&path).unwrap();
+        let pair = &c.pair;
+        let mesh =
+            crate::contact::MeshStiffnessProfile::constant(4e8, pair.path_length_m, pair.base_pitch_m, 64, 45.0, pair.pinion.base_radius_m);
+        let friction = FrictionModel::Coulomb { mu_avg: 0.04 };
+        let plant = Plant::new(pair, &c.rig, &friction, &DynamicSettings { samples_per_mode_period: 0, ..DynamicSettings::default() });
+        let op = OperatingPoint { torque_nm: 45.0, speed_rad_s: 500.0 };
+        let p = Params::new(&plant, &mesh, &op).unwrap();
+        let steps = build_steps(&p, p.samples_per_cycle, plant.settings.max_omega_h);
+        let co = Coefs { p: &p, mesh: &mesh, friction: &friction, formulation: Formulation::Linear, load_dependent: false };
+        let st = super::stages(&co, &steps);
+        assert!(super::monodromy_paths_agree(&p, &steps, &st));
     }
 }
