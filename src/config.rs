@@ -343,6 +343,7 @@ impl Config {
         let (peak, shape) = relief(&c, raw.relief.as_ref())?;
         let statics = static_settings(&c, raw.statics.as_ref(), path)?;
         let operating = operating(&c, raw.operating.as_ref())?;
+        check_operating_range(&c, raw.operating.as_ref(), &operating, &pair)?;
         rig.support_warnings = support_warnings(&rig, &pair, operating.speed_rad_s);
         Ok(Config {
             path: path.to_path_buf(),
@@ -635,6 +636,24 @@ fn operating(c: &Ctx<'_>, op: Option<&RawOperating>) -> Result<Operating> {
             Some(t) => units::Range::parse(t, Dimension::Torque).map_err(|e| c.err("operating.torque_range", e.to_string()))?.values(),
         },
     })
+}
+
+/// The `[operating]` values a config gives lie in the pair's physical range
+/// ([`GearPair::check_operating`]).
+fn check_operating_range(c: &Ctx<'_>, raw: Option<&RawOperating>, op: &Operating, pair: &GearPair) -> Result<()> {
+    let Some(raw) = raw else { return Ok(()) };
+    let v_max = pair.operating_limits().max_speed_rad_s;
+    let check = |field: &str, t: f64, w: f64| pair.check_operating(t, w).map_err(|(_, m)| c.err(field, m));
+    if raw.torque.is_some() {
+        check("operating.torque", op.torque_nm, v_max)?;
+    }
+    if raw.speed.is_some() {
+        check("operating.speed", 0.0, op.speed_rad_s)?;
+    }
+    if raw.torque_range.is_some() {
+        op.torque_range_nm.iter().try_for_each(|&t| check("operating.torque_range", t, v_max))?;
+    }
+    Ok(())
 }
 
 /// 1-based line and column of a byte offset.

@@ -59,6 +59,14 @@ pub enum Error {
     /// Bad input to the dynamic model.
     #[error(transparent)]
     Dynamics(#[from] crate::dynamics::DynamicsError),
+    /// An operating value outside the range in which the model means something.
+    #[error("`{field}`: {message}")]
+    OutOfRange {
+        /// `torque` or `speed` (the binary names its flag).
+        field: String,
+        /// The value, the cause and the allowed range.
+        message: String,
+    },
     /// The dynamic model refused the input of one point of a study.
     #[error("design `{design}` at {torque_nm:.4} N·m, {speed_rad_s:.4} rad/s: {source}")]
     Point {

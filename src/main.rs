@@ -98,6 +98,18 @@ fn quantity(flag: &str, v: &str, d: Dimension) -> Result<f64> {
     Ok(x)
 }
 
+/// Refuse torques or speeds outside the pair's physical range, naming the flag.
+fn check_operating(pair: &gearopt::geometry::GearPair, torques: &[f64], speeds: &[f64], flags: (&str, &str)) -> Result<()> {
+    let v_max = pair.operating_limits().max_speed_rad_s;
+    for &t in torques {
+        pair.check_operating(t, v_max).map_err(|(_, m)| anyhow::anyhow!("{}: {m}", flags.0))?;
+    }
+    for &w in speeds {
+        pair.check_operating(0.0, w).map_err(|(_, m)| anyhow::anyhow!("{}: {m}", flags.1))?;
+    }
+    Ok(())
+}
+
 fn range_or(flag: &str, v: &Option<String>, d: Dimension, default: Vec<f64>) -> Result<Vec<f64>> {
     v.as_ref().map_or(Ok(default), |r| Range::parse(r, d).map(|r| r.values()).with_context(|| format!("--{flag}")))
 }
@@ -142,6 +154,12 @@ fn statics(a: StaticArgs) -> Result<()> {
     };
     anyhow::ensure!(torques.iter().all(|&t| t >= 0.0), "--torque-range: torques must be ≥ 0 N·m");
     let speed = a.speed.map(|s| quantity("speed", &s, Dimension::AngularSpeed)).transpose()?;
+    check_operating(
+        &m.config.pair,
+        &torques,
+        speed.as_slice(),
+        (if a.torque.is_some() { "--torque" } else { "--torque-range" }, "--speed"),
+    )?;
     let designs = m.designs(&a.relief)?;
     // Every input is read: refuse a bad --out before computing, creating nothing.
     a.out.iter().try_for_each(|d| gearopt::report::check_output_dir(d, a.force))?;
@@ -171,6 +189,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     let torque = a.torque.as_ref().map_or(Ok(m.config.operating.torque_nm), |t| quantity("torque", t, Dimension::Torque))?;
     anyhow::ensure!(torque > 0.0, "--torque: must be > 0");
     let speed = a.speed.as_ref().map_or(Ok(m.config.operating.speed_rad_s), |s| quantity("speed", s, Dimension::AngularSpeed))?;
+    check_operating(&m.config.pair, &[torque], &[speed], ("--torque", "--speed"))?;
     let designs = m.designs(&a.relief)?;
     anyhow::ensure!(designs.len() == 1, "--relief: simulate takes one design (none|short|medium|long|FILE)");
     let problem = a.dynamic.problem(m)?;
@@ -218,6 +237,7 @@ fn sweep(a: SweepArgs) -> Result<()> {
         Some(s) => vec![quantity("speed", s, Dimension::AngularSpeed)?],
         None => range_or("speed-range", &a.speed_range, Dimension::AngularSpeed, vec![m.config.operating.speed_rad_s])?,
     };
+    check_operating(&m.config.pair, &torques, &speeds, ("--torque-range", "--speed/--speed-range"))?;
     let designs = m.designs(&a.relief)?;
     let problem = a.dynamic.problem(m)?;
     let grid = OperatingGrid::new(designs, torques, speeds).context("--torque-range/--speed-range")?;

@@ -142,7 +142,14 @@ fn staged_dir_replaces_with_force() {
     let final_dir = root.path().join("report");
     std::fs::create_dir(&final_dir).unwrap();
     std::fs::write(final_dir.join("old.txt"), b"old").unwrap();
+    // A folder gearopt did not write is refused even with force, and left as it is.
+    let err = StagedDir::create(&final_dir, true).unwrap_err();
+    assert!(matches!(err, ReportError::OutputRefused { .. }), "{err}");
+    assert!(final_dir.join("old.txt").is_file() && std::fs::read_dir(root.path()).unwrap().count() == 1);
+    // An earlier report (it carries the marker) is replaced.
+    std::fs::write(final_dir.join(gearopt::report::MARKER), b"").unwrap();
     let staged = StagedDir::create(&final_dir, true).unwrap();
+    assert!(staged.path().join(gearopt::report::MARKER).is_file(), "a staged report carries the marker");
     std::fs::write(staged.path().join("new.txt"), b"new").unwrap();
     assert!(final_dir.join("old.txt").is_file(), "old report kept until commit");
     staged.commit().unwrap();

@@ -408,4 +408,70 @@ impl GearPair {
     pub fn gear_roll_angle(&self, s: f64) -> f64 {
         (self.l_ya_m - s) / self.gear.base_radius_m
     }
+
+    /// Hertz pressure at the pitch point under the whole load, p₀ = √(w′E*/(πR′)),
+    /// w′ = W/b, W = T_p/r_bp, 1/R′ = 1/ρ_p + 1/ρ_g (line contact; Johnson, *Contact
+    /// Mechanics*, 1985, eq. 4.45) (Pa).
+    pub fn pitch_hertz_pressure_pa(&self, pinion_torque_nm: f64) -> f64 {
+        let w = pinion_torque_nm.abs() / self.pinion.base_radius_m / self.face_width_m;
+        let (rp, rg) = (self.rho_p(self.s_p()), self.rho_g(self.s_p()));
+        let r = rp * rg / (rp + rg);
+        (w * self.e_star_pa() / (std::f64::consts::PI * r)).sqrt()
+    }
+
+    /// The operating range in which this model means something ([`OperatingLimits`]).
+    pub fn operating_limits(&self) -> OperatingLimits {
+        let p1 = self.pitch_hertz_pressure_pa(1.0);
+        OperatingLimits {
+            max_torque_nm: (MAX_HERTZ_PRESSURE_PA / p1).powi(2),
+            max_speed_rad_s: MAX_PITCH_LINE_VELOCITY_M_S / self.pinion.pitch_radius_m,
+        }
+    }
+
+    /// `Err(message)` when a pinion torque (N·m) or speed (rad/s) lies outside
+    /// [`GearPair::operating_limits`]; the message gives the value, the cause and the range.
+    pub fn check_operating(&self, torque_nm: f64, speed_rad_s: f64) -> std::result::Result<(), (&'static str, String)> {
+        let lim = self.operating_limits();
+        if !(torque_nm.is_finite() && torque_nm >= 0.0 && torque_nm <= lim.max_torque_nm) {
+            let p = self.pitch_hertz_pressure_pa(torque_nm) / 1e9;
+            return Err(("torque", format!(
+                "{torque_nm} N·m is outside 0…{:.1} N·m: it gives a pitch-point Hertz pressure of {p:.3} GPa, above the {:.1} GPa at which this elastic model stops meaning anything",
+                lim.max_torque_nm,
+                MAX_HERTZ_PRESSURE_PA / 1e9
+            )));
+        }
+        if !(speed_rad_s.is_finite() && speed_rad_s > 0.0 && speed_rad_s <= lim.max_speed_rad_s) {
+            let v = speed_rad_s * self.pinion.pitch_radius_m;
+            return Err((
+                "speed",
+                format!(
+                    "{} rpm is outside (0, {:.0}] rpm: its pitch-line velocity {v:.1} m/s exceeds {MAX_PITCH_LINE_VELOCITY_M_S} m/s",
+                    crate::units::rad_s_to_rpm(speed_rad_s),
+                    crate::units::rad_s_to_rpm(lim.max_speed_rad_s)
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Largest pitch-point Hertz pressure the elastic model accepts (Pa): 4.0 GPa, the
+/// line-contact pressure at which hardened bearing steel takes a permanent set of
+/// 10⁻⁴ of the roller diameter (ISO 76:2006, static load rating of roller bearings).
+/// Case-hardened gears are rated at σ_Hlim ≈ 1.5 GPa (ISO 6336-5, MQ), so any design
+/// load sits well inside it.
+pub const MAX_HERTZ_PRESSURE_PA: f64 = 4.0e9;
+
+/// Largest pitch-line velocity (m/s): 200 m/s, the upper end of high-speed turbo gear
+/// units (Niemann & Winter, *Maschinenelemente* II, 1989, §21); beyond it windage,
+/// lubricant film and centrifugal effects this model lacks dominate.
+pub const MAX_PITCH_LINE_VELOCITY_M_S: f64 = 200.0;
+
+/// The physical operating range of a pair ([`GearPair::operating_limits`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingLimits {
+    /// Pinion torque giving [`MAX_HERTZ_PRESSURE_PA`] at the pitch point (N·m).
+    pub max_torque_nm: f64,
+    /// Pinion speed giving [`MAX_PITCH_LINE_VELOCITY_M_S`] (rad/s).
+    pub max_speed_rad_s: f64,
 }

@@ -75,6 +75,14 @@ impl Problem {
         self.model.mesh_profile(design, torque_nm)
     }
 
+    /// Refuse a torque or speed outside the pair's physical range
+    /// ([`crate::geometry::GearPair::check_operating`]).
+    pub fn check_operating(&self, torque_nm: f64, speed_rad_s: f64) -> Result<()> {
+        self.pair()
+            .check_operating(torque_nm, speed_rad_s)
+            .map_err(|(field, message)| Error::OutOfRange { field: field.to_string(), message })
+    }
+
     /// Periodic steady state of one design at one operating point.
     pub fn simulate(&self, design: &ReliefDesign, op: &OperatingPoint) -> std::result::Result<DynamicSolution, DynamicsError> {
         dynamics::simulate(&self.plant, &self.mesh_profile(design, op.torque_nm), op)

@@ -32,6 +32,13 @@ pub fn run(problem: &Problem, grid: &OperatingGrid, analysis: Analysis, progress
     for d in &grid.designs {
         d.validate(problem.pair())?;
     }
+    let check_speeds = if analysis == Analysis::Dynamic { grid.speeds_rad_s.as_slice() } else { &[] };
+    for &t in &grid.torques_nm {
+        problem.check_operating(t, problem.pair().operating_limits().max_speed_rad_s)?;
+    }
+    for &s in check_speeds {
+        problem.check_operating(0.0, s)?;
+    }
     let (nd, nt) = (grid.designs.len(), grid.torques_nm.len());
     let dynamic = analysis == Analysis::Dynamic;
     progress.start((nd * nt + if dynamic { grid.len() } else { 0 }) as u64);

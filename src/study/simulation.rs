@@ -29,6 +29,7 @@ pub struct Simulation {
 impl Simulation {
     /// Simulates `design` at `op` on `problem` (an input the model refuses is an error).
     pub fn run(problem: &Problem, design: &ReliefDesign, op: &OperatingPoint) -> Result<Simulation> {
+        problem.check_operating(op.torque_nm, op.speed_rad_s)?;
         let solution = problem.simulate(design, op)?;
         Ok(Simulation {
             design: design.clone(),
