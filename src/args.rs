@@ -30,10 +30,10 @@ pub struct DynamicArgs {
     #[arg(long, value_enum)]
     pub friction: Option<FrictionKind>,
     /// μ_avg of models I and IV, 0…0.5 (default: the config's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub mu: Option<f64>,
     /// φ of model IV, e.g. "5000 1/m" (default: the config's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub phi: Option<String>,
     /// Normal-load formulation: linear (seed eq. 3 with eq. 14) or separation (contact loss).
     #[arg(long, value_enum, default_value = "linear")]
@@ -72,13 +72,13 @@ pub struct StaticArgs {
     #[arg(long, default_value = "all")]
     pub relief: ReliefChoice,
     /// One pinion torque, e.g. 400lbin.
-    #[arg(long, conflicts_with = "torque_range")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "torque_range")]
     pub torque: Option<String>,
     /// Torque range A:B:S, e.g. 0lbin:1000lbin:25lbin (default: the config's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub torque_range: Option<String>,
     /// Pinion speed (for the mesh period), e.g. 4875rpm.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub speed: Option<String>,
     /// Folder for the figures (SVG + PNG) and summary.json.
     #[arg(long)]
@@ -101,10 +101,10 @@ pub struct SimulateArgs {
     #[arg(long, default_value = "none")]
     pub relief: ReliefChoice,
     /// Pinion torque, e.g. 400lbin (default: the config's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub torque: Option<String>,
     /// Pinion speed, e.g. 4875rpm (default: the config's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub speed: Option<String>,
     /// Folder for the time-series CSV (measurement-format columns) and plots.
     #[arg(long)]
@@ -164,13 +164,13 @@ pub struct SweepArgs {
     #[arg(long, default_value = "all")]
     pub relief: ReliefChoice,
     /// Torque range A:B:S (default: the config's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub torque_range: Option<String>,
     /// One speed (default: the config's).
-    #[arg(long, conflicts_with = "speed_range")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "speed_range")]
     pub speed: Option<String>,
     /// Speed range A:B:S, e.g. 500rpm:10000rpm:250rpm.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub speed_range: Option<String>,
     /// Output folder (CSV, JSON, plots).
     #[arg(long, default_value = "reports/sweep")]
@@ -229,7 +229,7 @@ pub struct FrictionSensitivityArgs {
     #[arg(long, default_value = "objectives/balanced.toml")]
     pub objective: PathBuf,
     /// μ_avg values, comma-separated, each 0…0.5, no repeats, at most 50.
-    #[arg(long, value_delimiter = ',', num_args = 1.., default_value = "0,0.02,0.04,0.06,0.08")]
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', num_args = 1.., default_value = "0,0.02,0.04,0.06,0.08")]
     pub mu: Vec<f64>,
     /// Friction law whose μ_avg is varied: coulomb or smooth (default: the objective's, else the config's).
     #[arg(long, value_enum)]
@@ -250,10 +250,10 @@ pub struct ModesArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Operating pinion speed marked on the Campbell diagram, e.g. 4875rpm (default: the config's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub speed: Option<String>,
     /// Upper end of the speed axis, e.g. 20000rpm (default: the larger of 20000 rpm and twice the operating speed).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub max_speed: Option<String>,
     /// Write modes.csv, modes.json and campbell.svg/.png into this folder.
     #[arg(long)]

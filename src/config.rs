@@ -613,12 +613,27 @@ fn relief(c: &Ctx<'_>, r: Option<&RawRelief>) -> Result<(f64, Shape)> {
     }
 }
 
+/// `static.stiffness_table`: a relative path that stays inside the config file's folder
+/// (docs/config-reference.md); an absolute path or a `..` step is refused (give any other
+/// table with `--stiffness-table`).
+fn table_path(c: &Ctx<'_>, config: &Path, table: &str) -> Result<PathBuf> {
+    let p = Path::new(table);
+    let inside = p.components().all(|k| matches!(k, std::path::Component::Normal(_) | std::path::Component::CurDir));
+    if table.trim().is_empty() || !inside {
+        return Err(c.err(
+            "static.stiffness_table",
+            format!("{table:?} must be a relative path inside the config file's folder (no absolute path, no `..`); use --stiffness-table for a table elsewhere"),
+        ));
+    }
+    Ok(config.parent().unwrap_or(Path::new(".")).join(p))
+}
+
 /// `[static]`: the static-model settings; the stiffness table resolves against the config's folder `path`.
 fn static_settings(c: &Ctx<'_>, st: Option<&RawStatic>, path: &Path) -> Result<StaticSettings> {
     Ok(StaticSettings {
         positions_per_cycle: c.count("static.positions_per_cycle", st.and_then(|s| s.positions_per_cycle), 256, 16, 65_536)?,
         face_slices: c.count("static.face_slices", st.and_then(|s| s.face_slices), 1, 1, 200)?,
-        stiffness_table: st.and_then(|s| s.stiffness_table.as_ref()).map(|p| path.parent().unwrap_or(Path::new(".")).join(p)),
+        stiffness_table: st.and_then(|s| s.stiffness_table.as_deref()).map(|p| table_path(c, path, p)).transpose()?,
         stiffness_points: c.count("static.stiffness_points", st.and_then(|s| s.stiffness_points), 201, 11, 10_001)?,
         integration_points: c.count("static.integration_points", st.and_then(|s| s.integration_points), 400, 20, 100_000)?,
     })

@@ -27,7 +27,7 @@ enum Command {
         #[command(flatten)]
         model: ModelArgs,
         /// Pinion speed for the mesh period, e.g. 4875rpm.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         speed: Option<String>,
         /// Print one JSON object.
         #[arg(long)]
@@ -231,6 +231,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
 fn sweep(a: SweepArgs) -> Result<()> {
     let m = a.model.load()?;
     let torques = range_or("torque-range", &a.torque_range, Dimension::Torque, m.config.operating.torque_range_nm.clone())?;
+    anyhow::ensure!(torques.iter().all(|&t| t >= 0.0), "--torque-range: torques must be ≥ 0 N·m (a zero torque is skipped)");
     let torques: Vec<f64> = torques.into_iter().filter(|&t| t > 0.0).collect();
     anyhow::ensure!(!torques.is_empty(), "--torque-range: needs at least one torque > 0");
     let speeds = match &a.speed {
@@ -339,6 +340,32 @@ fn run() -> Result<()> {
     }
 }
 
+/// The command-line flag behind each internal settings field a library error may name.
+const FLAG_OF_FIELD: [(&str, &str); 4] = [
+    ("`settings.steps_per_cycle`", "`--steps-per-cycle`"),
+    ("`settings.output_cycles`", "`--cycles`"),
+    ("`settings.formulation`", "`--formulation`"),
+    ("`operating.speed_rad_s`", "`--speed` (or the config's operating.speed)"),
+];
+
+/// The error and its causes joined by ": ", leaving out a cause whose text the message
+/// already ends with (library errors print their source inline: one I/O message, not two).
+fn chain_text(e: &anyhow::Error) -> String {
+    e.chain().skip(1).fold(e.to_string(), |acc, cause| {
+        let c = cause.to_string();
+        if acc.ends_with(&c) {
+            acc
+        } else {
+            format!("{acc}: {c}")
+        }
+    })
+}
+
+/// A library message with the flags a user types in place of internal field names.
+fn flag_names(message: &str) -> String {
+    FLAG_OF_FIELD.iter().fold(message.to_string(), |m, (field, flag)| m.replace(field, flag))
+}
+
 fn main() {
     // No output of this process may be, contain or lie inside one of its inputs.
     gearopt::report::protect_inputs();
@@ -349,8 +376,8 @@ fn main() {
         std::process::exit(130);
     });
     if let Err(e) = run() {
-        eprintln!("error: {e:#}");
-        if format!("{e:#}").contains("(set force to replace it)") {
+        eprintln!("error: {}", flag_names(&chain_text(&e)));
+        if chain_text(&e).contains("(set force to replace it)") {
             eprintln!("hint: pass --force to replace it");
         }
         std::process::exit(2);

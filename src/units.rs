@@ -181,7 +181,12 @@ pub fn parse(input: &str, dim: Dimension) -> Result<f64, UnitError> {
             if !value.is_finite() {
                 return Err(err("the number is not finite"));
             }
-            return Ok(value * u.2);
+            // "1e308 lb/in" is finite as written but overflows in SI.
+            let si = value * u.2;
+            if !si.is_finite() {
+                return Err(err("the number overflows once converted to SI"));
+            }
+            return Ok(si);
         }
     }
     if number_only.is_some() {

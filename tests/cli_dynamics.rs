@@ -195,7 +195,8 @@ fn sweep_writes_csv_json_and_plots_atomically() {
 fn very_low_speed_is_refused_not_a_crash() {
     let (ok, _, err) = gearopt(&["simulate", "--config", "configs/nasa-28t.toml", "--speed", "0.01rpm"]);
     assert!(!ok);
-    assert!(err.contains("operating.speed_rad_s") && err.contains("rpm"), "{err}");
+    // The binary names the flag, not the internal field (`operating.speed_rad_s`).
+    assert!(err.contains("`--speed`") && !err.contains("speed_rad_s") && err.contains("rpm"), "{err}");
 }
 
 #[test]

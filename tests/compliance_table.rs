@@ -113,11 +113,12 @@ fn empty_file() {
 
 #[test]
 fn wrong_header() {
-    expect_table_error("s,k\n0,1e8\n0.02,1e8\n", Z, 1, &["wrong header", "`s,k`", "s_m,k_N_per_m"]);
-    expect_table_error("k_N_per_m,s_m\n0,1e8\n0.02,1e8\n", Z, 1, &["wrong header"]);
-    expect_table_error("s_m,k_N_per_m,extra\n0,1e8,1\n", Z, 1, &["wrong header"]);
+    // The offending line is never echoed (the file may not be a table at all).
+    expect_table_error("s,k\n0,1e8\n0.02,1e8\n", Z, 1, &["not the header", "s_m,k_N_per_m"]);
+    expect_table_error("k_N_per_m,s_m\n0,1e8\n0.02,1e8\n", Z, 1, &["not the header"]);
+    expect_table_error("s_m,k_N_per_m,extra\n0,1e8,1\n", Z, 1, &["not the header"]);
     // A data row where the header should be.
-    expect_table_error("0,1e8\n0.02,1e8\n", Z, 1, &["wrong header"]);
+    expect_table_error("0,1e8\n0.02,1e8\n", Z, 1, &["not the header"]);
 }
 
 #[test]

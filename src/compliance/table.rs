@@ -38,7 +38,8 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
     if fields != HEADER {
         return Err(err(
             header_line,
-            format!("wrong header `{}`: expected exactly `{}`", header.iter().collect::<Vec<_>>().join(","), HEADER.join(",")),
+            // The line itself is not echoed: the file may not be a table at all.
+            format!("the first line is not the header: expected exactly `{}`", HEADER.join(",")),
         ));
     }
 

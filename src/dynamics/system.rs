@@ -2,7 +2,7 @@
 //! coefficients evaluated on it (one-sided limits inside each step).
 
 use super::friction::{ContactKinematics, FrictionModel};
-use super::{DynamicsError, Formulation, OperatingPoint, Plant, SolverTolerances};
+use super::{DynamicSettings, DynamicsError, Formulation, OperatingPoint, Plant, SolverTolerances};
 use crate::contact::MeshStiffnessProfile;
 use crate::geometry::GearPair;
 use crate::units::rad_s_to_rpm;
@@ -100,6 +100,48 @@ fn invalid(field: &str, message: impl Into<String>) -> DynamicsError {
 
 /// Largest number of RK4 steps in one mesh period (memory ≈ 0.7 kB per step).
 pub(crate) const MAX_STEPS_PER_PERIOD: f64 = 1.0e6;
+
+/// Largest number of output samples of one steady state, `output_cycles` × samples per
+/// mesh period (the series hold ≈ 30 columns of 8 bytes: 4e6 samples ≈ 1 GB).
+pub(crate) const MAX_OUTPUT_SAMPLES: f64 = 4.0e6;
+
+/// A Σk peak above this multiple of its period mean is a spike of the stiffness input,
+/// not a mesh (a real spur mesh varies by less than 2 : 1 over the period).
+const STIFFNESS_SPIKE_RATIO: f64 = 100.0;
+
+/// The work budget of one steady state, checked before anything is allocated. The error
+/// names the input that causes the excess: the asked resolution (`settings.steps_per_cycle`),
+/// the record length (`settings.output_cycles`), a spike in the stiffness input, or the
+/// speed (RK4 must resolve the fastest mode, so steps per period grow like 1/Ω_p).
+fn check_work(settings: &DynamicSettings, samples: usize, steps_needed: f64, spike: f64, omega_p: f64) -> Result<(), DynamicsError> {
+    let explicit = settings.samples_per_mode_period == 0;
+    if !(steps_needed.is_finite() && steps_needed <= MAX_STEPS_PER_PERIOD) {
+        if explicit && samples as f64 > 0.5 * MAX_STEPS_PER_PERIOD {
+            return Err(invalid("settings.steps_per_cycle", format!(
+                "{samples} samples per mesh period need {steps_needed:.3e} RK4 steps (limit {MAX_STEPS_PER_PERIOD:.0e}): ask for fewer steps per cycle"
+            )));
+        }
+        if spike > STIFFNESS_SPIKE_RATIO {
+            return Err(invalid("mesh.k_eff_n_per_m", format!(
+                "the mesh stiffness peaks at {spike:.3e} × its period mean, which needs {steps_needed:.3e} RK4 steps per mesh period (limit {MAX_STEPS_PER_PERIOD:.0e}): check the stiffness table"
+            )));
+        }
+        let min_rpm = rad_s_to_rpm(omega_p) * steps_needed / MAX_STEPS_PER_PERIOD;
+        return Err(invalid("operating.speed_rad_s", format!(
+            "{:.4} rpm needs {steps_needed:.3e} RK4 steps per mesh period (limit {MAX_STEPS_PER_PERIOD:.0e}) to resolve the fastest mode; use ≥ {min_rpm:.3} rpm (quasi-static: use the static model)",
+            rad_s_to_rpm(omega_p)
+        )));
+    }
+    let out = settings.output_cycles as f64 * samples as f64;
+    if out > MAX_OUTPUT_SAMPLES {
+        let why = if explicit { "" } else { " (the default resolution is raised to resolve the fastest mode)" };
+        return Err(invalid("settings.output_cycles", format!(
+            "{} cycles × {samples} samples per cycle{why} = {out:.3e} output samples, above the limit {MAX_OUTPUT_SAMPLES:.0e}: ask for fewer cycles or steps per cycle",
+            settings.output_cycles
+        )));
+    }
+    Ok(())
+}
 
 fn check_pos(field: &str, v: f64) -> Result<f64, DynamicsError> {
     if v.is_finite() && v > 0.0 {
@@ -273,12 +315,7 @@ impl Params {
         // the highest natural frequency at the stiffest instant of the period (Σk = k2)
         let samples_per_cycle = samples_per_cycle(pair, rig, k2, period, settings);
         let steps_needed = period * omega_max / settings.max_omega_h + samples_per_cycle as f64;
-        if steps_needed.is_nan() || steps_needed > MAX_STEPS_PER_PERIOD {
-            let min_rpm = rad_s_to_rpm(omega_p) * steps_needed / MAX_STEPS_PER_PERIOD;
-            return Err(invalid("operating.speed_rad_s", format!(
-                "{:.4} rpm needs {steps_needed:.3e} RK4 steps per mesh period (limit {MAX_STEPS_PER_PERIOD:.0e}); use ≥ {min_rpm:.3} rpm (quasi-static: use the static model)",
-                rad_s_to_rpm(omega_p))));
-        }
+        check_work(settings, samples_per_cycle, steps_needed, k2 / k_mean, omega_p)?;
         Ok(Params {
             rbp,
             rbg,
