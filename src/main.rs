@@ -301,6 +301,8 @@ fn friction_sensitivity(a: FrictionSensitivityArgs) -> Result<()> {
 fn diagnose(a: DiagnoseArgs) -> Result<()> {
     let opts = gearopt::diagnose::DiagnoseOptions { stiffness_table: a.stiffness_table, ..Default::default() };
     let summary = gearopt::diagnose::diagnose_with(&a.dataset, a.config.as_deref(), a.out.as_deref(), a.force, &opts)?;
+    // The measurement reader's warnings (ignored columns, keys, …) reach the console too.
+    summary.warnings.iter().for_each(|w| eprintln!("warning: {w}"));
     if a.json {
         return emit_json(&summary);
     }

@@ -107,3 +107,21 @@ fn one_message_per_io_failure_and_no_file_content_echoed() {
     let (code, err) = run(w.path(), &["geometry", "--config", "cfg.toml", "--stiffness-table", "t.csv"]);
     assert!(code == 2 && err.contains("t.csv:1") && !err.contains("SECRET"), "{err}");
 }
+
+#[test]
+fn measurement_warnings_reach_the_console_and_outputs_stay_out_of_the_set() {
+    let w = workspace();
+    let (code, err) = run(w.path(), &["simulate", "--config", "cfg.toml", "--export-measurement", "ms", "--export-cycles", "8"]);
+    assert_eq!(code, 0, "{err}");
+    let ds = w.path().join("ms/dataset.toml");
+    let text = std::fs::read_to_string(&ds).unwrap();
+    std::fs::write(&ds, text.replacen("name = ", "mystery_key = 1\nname = ", 1)).unwrap();
+    let before = listing(&w.path().join("ms"));
+    // A report inside the measurement set is refused, and the set is untouched.
+    let (code, err) = run(w.path(), &["diagnose", "ms", "--config", "cfg.toml", "--out", "ms/report"]);
+    assert!(code == 2 && err.contains("lies inside the input"), "{err}");
+    assert_eq!(listing(&w.path().join("ms")), before);
+    let (code, err) = run(w.path(), &["diagnose", "ms", "--config", "cfg.toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning:") && err.contains("mystery_key"), "{err}");
+}
