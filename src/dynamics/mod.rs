@@ -86,6 +86,7 @@
 pub mod excitation;
 pub mod friction;
 pub mod modal;
+pub mod plausibility;
 mod solver;
 pub mod support;
 mod system;
@@ -312,6 +313,26 @@ pub enum SteadyStatus {
         #[serde(rename = "frequency_Hz")]
         frequency_hz: f64,
     },
+    /// A periodic solution was found, but no tooth pair is in contact (ΣN ≤ 0) for more
+    /// than `limit` of the period ([`plausibility::NO_CONTACT_FRACTION_LIMIT`]): total or
+    /// near-total contact loss, not a state of a transmitting pair. The series are filled.
+    ContactLoss {
+        /// Fraction of the period with ΣN ≤ 0.
+        no_contact_fraction: f64,
+        /// The limit it exceeds.
+        limit: f64,
+    },
+    /// A periodic solution was found, but a p-p value is beyond its physical bound (DTE
+    /// above the pinion tooth depth, mesh or bearing force above 100 W; see
+    /// [`plausibility`]). The series are filled.
+    ImplausibleAmplitude {
+        /// The quantity, as its metric key (`dte_pp_m`, `bearing_loa_pp_N`, …).
+        quantity: String,
+        /// Its value (SI).
+        value: f64,
+        /// The bound it exceeds (SI).
+        bound: f64,
+    },
 }
 
 impl SteadyStatus {
@@ -337,7 +358,8 @@ pub enum SolveMethod {
 /// `output_cycles` mesh periods from t = 0 (pair #1 entering at A).
 #[derive(Debug, Clone, Serialize)]
 pub struct DynamicSolution {
-    /// Outcome; the series are empty for `Resonant`, `NonFinite`, `NoPeriodicSolution`.
+    /// Outcome; the series are empty for `Resonant`, `NonFinite`, `NoPeriodicSolution`,
+    /// filled (but not a state of the rig) for `ContactLoss`, `ImplausibleAmplitude`.
     pub status: SteadyStatus,
     /// Formulation used.
     pub formulation: Formulation,
@@ -416,11 +438,12 @@ pub fn simulate(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint)
     let p = Params::new(plant, mesh, op)?;
     // The Benedict–Kelley-average rule becomes Coulomb with this point's μ_avg.
     let friction = plant.friction.at_operating_point(&plant.pair, mesh, op.speed_rad_s);
-    Ok(if p.housing.is_some() {
+    let sol = if p.housing.is_some() {
         simulate_n::<10, 4, 110>(plant, &friction, mesh, op, &p)
     } else {
         simulate_n::<6, 2, 42>(plant, &friction, mesh, op, &p)
-    })
+    };
+    Ok(plausibility::classify(sol, &plant.pair))
 }
 
 /// [`simulate`] with `N` LOA states and `Y` OLOA states per gear (6, 2 without housing;
@@ -501,11 +524,12 @@ pub fn simulate_excited(
     let p = Params::new(plant, mesh, op)?;
     let ke = KinematicError::new(&plant.pair, p.lambda, p.period, excitation)?;
     let friction = plant.friction.at_operating_point(&plant.pair, mesh, op.speed_rad_s);
-    Ok(if p.housing.is_some() {
+    let sol = if p.housing.is_some() {
         simulate_excited_n::<10, 4, 110>(plant, &friction, mesh, op, &p, ke)
     } else {
         simulate_excited_n::<6, 2, 42>(plant, &friction, mesh, op, &p, ke)
-    })
+    };
+    Ok(plausibility::classify(sol, &plant.pair))
 }
 
 /// [`simulate_excited`] with `N` LOA states and `Y` OLOA states per gear; `NN` = N (N + 1).

@@ -5,6 +5,7 @@
 use super::spec::{Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, Reference, RobustMode};
 use crate::analysis::PairModel;
 use crate::dynamics::friction::FrictionModel;
+use crate::dynamics::SteadyStatus;
 use crate::error::{Error, Result};
 use crate::geometry::relief::{ReliefDesign, ToothRelief};
 use crate::study::{self, Analysis, OperatingGrid, PointResult, Problem};
@@ -24,7 +25,8 @@ pub enum Status {
     Ok,
     /// Evaluated, violates a constraint.
     Infeasible(String),
-    /// Not evaluable (invalid design, no stable periodic solution): penalised.
+    /// Not evaluable (invalid design, no stable periodic solution, a physically implausible
+    /// steady state: near-total contact loss or p-p beyond bounds): penalised.
     Failed(String),
 }
 
@@ -352,6 +354,17 @@ pub fn mean_amount(d: &ReliefDesign) -> f64 {
     }
 }
 
+/// Why a periodic solution is not a state of the rig (dynamics::plausibility), for the log.
+fn implausible_text(s: &SteadyStatus) -> String {
+    match s {
+        SteadyStatus::ContactLoss { no_contact_fraction, limit } => {
+            format!("no pair in contact over {:.1} % of the period (limit {:.0} %)", 100.0 * no_contact_fraction, 100.0 * limit)
+        }
+        SteadyStatus::ImplausibleAmplitude { quantity, value, bound } => format!("{quantity} = {value:.4e} beyond {bound:.4e}"),
+        other => format!("{other:?}"),
+    }
+}
+
 /// The failure message of a point the objective cannot use (the messages name the point).
 fn point_failure(p: &PointResult, analysis: Analysis) -> std::result::Result<(), String> {
     let (t, w) = (p.torque_nm, p.speed_rad_s);
@@ -366,6 +379,9 @@ fn point_failure(p: &PointResult, analysis: Analysis) -> std::result::Result<(),
     }
     match &p.steady {
         Some(s) if s.is_converged() => {}
+        Some(s @ (SteadyStatus::ContactLoss { .. } | SteadyStatus::ImplausibleAmplitude { .. })) => {
+            return Err(format!("physically implausible steady state at {t:.3} N·m, {w:.2} rad/s: {}", implausible_text(s)));
+        }
         Some(s) => return Err(format!("no stable periodic solution at {t:.3} N·m, {w:.2} rad/s: {s:?}")),
         None => return Err(format!("no steady state computed at {t:.3} N·m, {w:.2} rad/s")),
     }

@@ -1,0 +1,147 @@
+//! Physical plausibility as status (issue 12 item 4): a steady state with (near-)total
+//! contact loss or p-p values beyond physical bounds is a distinct non-converged status,
+//! and the optimizer treats it as a failed design, never as a good one.
+//!
+//! The case: the NASA pair with a deep long relief (50 µm over 7 mm on both gears, the
+//! longest length the balanced objective allows) at 20 lb-in, 4000 rpm, Coulomb μ = 0.04,
+//! separation formulation. Measured on main before this check (`gearopt simulate`): status
+//! "Converged", contact lost over 100 % of the period, p-p ΣN = 0 N, p-p bearing forces
+//! 0 N, p-p DTE 1.15e6 m (the bodies drift apart along the line of action).
+
+use gearopt::analysis::PairModel;
+use gearopt::dynamics::friction::FrictionModel;
+use gearopt::dynamics::plausibility::{self, DTE_PP_TOOTH_DEPTHS, FORCE_PP_LOADS, NO_CONTACT_FRACTION_LIMIT};
+use gearopt::dynamics::{DynamicSettings, Formulation, OperatingPoint, SteadyStatus};
+use gearopt::geometry::relief::{ReliefDesign, Shape};
+use gearopt::objective::{Evaluator, ObjectiveSpec, Status, FAILED_COST};
+use gearopt::optimize::optimize;
+use gearopt::study::{Problem, Simulation};
+use std::path::Path;
+
+const LBIN: f64 = 0.112_984_829;
+
+fn op(torque_lbin: f64) -> OperatingPoint {
+    OperatingPoint { torque_nm: torque_lbin * LBIN, speed_rad_s: 4000.0 * std::f64::consts::PI / 30.0 }
+}
+
+fn model() -> PairModel {
+    PairModel::load(Path::new("configs/nasa-28t.toml"), None).expect("config")
+}
+
+fn simulate(model: &PairModel, design: &ReliefDesign, torque_lbin: f64, f: Formulation) -> Simulation {
+    let settings = DynamicSettings { formulation: f, ..DynamicSettings::default() };
+    let problem = Problem::new(model.clone(), FrictionModel::Coulomb { mu_avg: 0.04 }, settings);
+    Simulation::run(&problem, design, &op(torque_lbin)).expect("valid input")
+}
+
+fn deep() -> ReliefDesign {
+    ReliefDesign::symmetric("deep", 50e-6, 7e-3, Shape::Linear)
+}
+
+#[test]
+fn deep_relief_at_light_load_is_not_converged_under_separation() {
+    let m = model();
+    let sim = simulate(&m, &deep(), 20.0, Formulation::Separation);
+    let sol = &sim.solution;
+    let pair = m.pair();
+    let depth = pair.pinion.tip_radius_m - pair.pinion.root_radius_m;
+    let f = plausibility::no_contact_fraction(sol);
+    eprintln!(
+        "deep relief, 20 lb-in, 4000 rpm, separation: status {:?}, no-contact fraction {f:.3}, contact_loss_fraction {:.3}, \
+         p-p DTE {:.3e} m (tooth depth {depth:.3e} m), p-p LOA bearing {:.3e} N (W = {:.1} N)",
+        sol.status,
+        sol.contact_loss_fraction,
+        sol.metrics.dte.pp,
+        sol.metrics.bearing_pinion_loa.pp,
+        op(20.0).torque_nm / pair.pinion.base_radius_m
+    );
+    assert!(!sol.status.is_converged(), "{:?}", sol.status);
+    assert!(matches!(sol.status, SteadyStatus::ContactLoss { .. } | SteadyStatus::ImplausibleAmplitude { .. }), "{:?}", sol.status);
+    // The status is what the series say: either no contact over > 90 % of the period, or a
+    // p-p beyond its bound.
+    match &sol.status {
+        SteadyStatus::ContactLoss { no_contact_fraction, limit } => {
+            assert_eq!(*limit, NO_CONTACT_FRACTION_LIMIT);
+            assert!(*no_contact_fraction > NO_CONTACT_FRACTION_LIMIT && *no_contact_fraction == f);
+        }
+        SteadyStatus::ImplausibleAmplitude { value, bound, .. } => assert!(value > bound),
+        _ => unreachable!(),
+    }
+    // The status reaches the JSON of `gearopt simulate` and the text.
+    let v = sim.to_json(&[]);
+    let kind = v["status"]["kind"].as_str().unwrap_or_default().to_string();
+    assert!(kind == "contact-loss" || kind == "implausible-amplitude", "{kind}");
+    assert!(!sim.text().contains("Converged"));
+}
+
+#[test]
+fn the_same_relief_under_the_linear_formulation_and_at_design_load_stays_converged() {
+    // Limit of the classification: the linear formulation (contact never lost by
+    // construction) and the separation formulation at a transmitting load keep "converged".
+    let m = model();
+    let lin = simulate(&m, &deep(), 20.0, Formulation::Linear);
+    assert_eq!(lin.solution.status, SteadyStatus::Converged, "{:?}", lin.solution.status);
+    for design in [ReliefDesign::none(), ReliefDesign::symmetric("medium", 20e-6, 4.5e-3, Shape::Linear)] {
+        for t in [300.0, 550.0] {
+            let s = simulate(&m, &design, t, Formulation::Separation).solution;
+            assert_eq!(s.status, SteadyStatus::Converged, "{} at {t} lb-in", design.name);
+            assert!(plausibility::no_contact_fraction(&s) <= NO_CONTACT_FRACTION_LIMIT);
+            let depth = m.pair().pinion.tip_radius_m - m.pair().pinion.root_radius_m;
+            assert!(s.metrics.dte.pp < DTE_PP_TOOTH_DEPTHS * depth);
+            let w = t * LBIN / m.pair().pinion.base_radius_m;
+            assert!(s.metrics.bearing_pinion_loa.pp < FORCE_PP_LOADS * w);
+        }
+    }
+}
+
+const LIGHT: &str = r#"
+name = "light-load-separation"
+[terms.loa_pp]
+weight = 1.0
+[terms.oloa_pp]
+weight = 1.0
+[load]
+torques = ["20 lbin"]
+speeds = ["4000 rpm"]
+[friction]
+model = "coulomb"
+mu = 0.04
+[design]
+amount = ["0 um", "50 um"]
+length = ["0.5 mm", "7 mm"]
+[optimizer]
+grid = 3
+starts = 1
+local_iterations = 6
+restarts = 0
+[dynamics]
+formulation = "separation"
+"#;
+
+/// On main before this check, `gearopt optimize` with this objective recommended 42.19 µm
+/// over 7 mm on both gears with J = 1.1e-24 (p-p bearing forces 0 N: no contact at all);
+/// the grid corner 50 µm × 7 mm had J = 1.6e-9, status "ok".
+#[test]
+fn optimizer_never_recommends_a_design_without_contact() {
+    let m = model();
+    let spec = ObjectiveSpec::from_str(LIGHT, Path::new("light.toml")).expect("objective");
+    let ev = Evaluator::new(&m, &spec, false).expect("evaluator");
+    let e = ev.evaluate(&deep());
+    eprintln!("deep relief evaluation: cost {:.3e}, J {:.3e}, {}", e.cost, e.objective, e.status.text());
+    assert_eq!(e.cost, FAILED_COST);
+    assert!(matches!(&e.status, Status::Failed(msg) if msg.contains("implausible")), "{:?}", e.status);
+    let r = optimize(&ev, &());
+    let best = r.best();
+    eprintln!("optimum x = {:?} m, cost {:.4e}, {}", best.x, best.eval.cost, best.eval.status.text());
+    assert_eq!(best.eval.status, Status::Ok);
+    assert!(best.eval.cost < 10.0, "a good, finite J: {}", best.eval.cost);
+    for p in &best.eval.points {
+        assert!(p.converged(), "{} at {} N·m: {}", p.design, p.torque_nm, p.status_word());
+    }
+    // The deep corner of the bounds was visited by the grid and failed there.
+    let corner = r.records.iter().find(|rec| rec.x[0] >= 50e-6 * (1.0 - 1e-12) && rec.x[1] >= 7e-3 * (1.0 - 1e-12));
+    let corner = corner.expect("the grid visits the deep corner");
+    assert_eq!(corner.eval.cost, FAILED_COST, "{}", corner.eval.status.text());
+    let log = String::from_utf8(gearopt::optimize::write_log_csv(&r).expect("csv")).expect("utf8");
+    assert!(log.contains("implausible"), "the reason is in the evaluation log");
+}
