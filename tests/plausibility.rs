@@ -15,7 +15,7 @@ use gearopt::dynamics::{DynamicSettings, Formulation, OperatingPoint, SteadyStat
 use gearopt::geometry::relief::{ReliefDesign, Shape};
 use gearopt::objective::{Evaluator, ObjectiveSpec, Status, FAILED_COST};
 use gearopt::optimize::optimize;
-use gearopt::study::{Problem, Simulation};
+use gearopt::study::{self, Analysis, OperatingGrid, Problem, Simulation};
 use std::path::Path;
 
 const LBIN: f64 = 0.112_984_829;
@@ -34,6 +34,11 @@ fn simulate(model: &PairModel, design: &ReliefDesign, torque_lbin: f64, f: Formu
     Simulation::run(&problem, design, &op(torque_lbin)).expect("valid input")
 }
 
+/// The light-load objective's evaluator (its problem is the one the optimizer sees).
+fn light_evaluator<'a>(m: &'a PairModel, spec: &'a ObjectiveSpec) -> Evaluator<'a> {
+    Evaluator::new(m, spec, false).expect("evaluator")
+}
+
 fn deep() -> ReliefDesign {
     ReliefDesign::symmetric("deep", 50e-6, 7e-3, Shape::Linear)
 }
@@ -41,7 +46,14 @@ fn deep() -> ReliefDesign {
 #[test]
 fn deep_relief_at_light_load_is_not_converged_under_separation() {
     let m = model();
-    let sim = simulate(&m, &deep(), 20.0, Formulation::Separation);
+    let spec = ObjectiveSpec::from_str(LIGHT, Path::new("light.toml")).expect("objective");
+    let ev = light_evaluator(&m, &spec);
+    // The objective's own operating point (its unit conversions, to the last bit: the
+    // drifting orbit is a numerical artefact, and a change of an ulp in torque or speed
+    // can turn it into "no periodic solution" instead).
+    let r = &ev.reference()[0];
+    let light = OperatingPoint { torque_nm: r.torque_nm, speed_rad_s: r.speed_rad_s };
+    let sim = Simulation::run(ev.problem(), &deep(), &light).expect("valid input");
     let sol = &sim.solution;
     let pair = m.pair();
     let depth = pair.pinion.tip_radius_m - pair.pinion.root_radius_m;
@@ -53,7 +65,7 @@ fn deep_relief_at_light_load_is_not_converged_under_separation() {
         sol.contact_loss_fraction,
         sol.metrics.dte.pp,
         sol.metrics.bearing_pinion_loa.pp,
-        op(20.0).torque_nm / pair.pinion.base_radius_m
+        light.torque_nm / pair.pinion.base_radius_m
     );
     assert!(!sol.status.is_converged(), "{:?}", sol.status);
     assert!(matches!(sol.status, SteadyStatus::ContactLoss { .. } | SteadyStatus::ImplausibleAmplitude { .. }), "{:?}", sol.status);
@@ -72,6 +84,14 @@ fn deep_relief_at_light_load_is_not_converged_under_separation() {
     let kind = v["status"]["kind"].as_str().unwrap_or_default().to_string();
     assert!(kind == "contact-loss" || kind == "implausible-amplitude", "{kind}");
     assert!(!sim.text().contains("Converged"));
+    // … and the status column of a sweep (CSV and JSON).
+    let grid = OperatingGrid::new(vec![deep()], vec![light.torque_nm], vec![light.speed_rad_s]).expect("grid");
+    let study = study::run(ev.problem(), &grid, Analysis::Dynamic, &()).expect("study");
+    let word = study.points[0].status_word();
+    assert_eq!(word, kind);
+    assert!(!study.points[0].converged());
+    assert!(study.to_csv().lines().nth(1).is_some_and(|l| l.contains(&format!(",{word},"))), "{}", study.to_csv());
+    assert_eq!(study.rows_json()[0]["status"], word.as_str());
 }
 
 #[test]
@@ -125,7 +145,7 @@ formulation = "separation"
 fn optimizer_never_recommends_a_design_without_contact() {
     let m = model();
     let spec = ObjectiveSpec::from_str(LIGHT, Path::new("light.toml")).expect("objective");
-    let ev = Evaluator::new(&m, &spec, false).expect("evaluator");
+    let ev = light_evaluator(&m, &spec);
     let e = ev.evaluate(&deep());
     eprintln!("deep relief evaluation: cost {:.3e}, J {:.3e}, {}", e.cost, e.objective, e.status.text());
     assert_eq!(e.cost, FAILED_COST);
