@@ -11,7 +11,7 @@
 use gearopt::analysis::PairModel;
 use gearopt::dynamics::friction::FrictionModel;
 use gearopt::dynamics::plausibility::{self, DTE_PP_TOOTH_DEPTHS, FORCE_PP_LOADS, NO_CONTACT_FRACTION_LIMIT};
-use gearopt::dynamics::{DynamicSettings, Formulation, OperatingPoint, SteadyStatus};
+use gearopt::dynamics::{DynamicSettings, DynamicSolution, Formulation, OperatingPoint, SteadyStatus};
 use gearopt::geometry::relief::{ReliefDesign, Shape};
 use gearopt::objective::{Evaluator, ObjectiveSpec, Status, FAILED_COST};
 use gearopt::optimize::optimize;
@@ -164,4 +164,104 @@ fn optimizer_never_recommends_a_design_without_contact() {
     assert_eq!(corner.eval.cost, FAILED_COST, "{}", corner.eval.status.text());
     let log = String::from_utf8(gearopt::optimize::write_log_csv(&r).expect("csv")).expect("utf8");
     assert!(log.contains("implausible"), "the reason is in the evaluation log");
+}
+
+/// Limit of the classification: every design of the committed report
+/// `reports/nasa-balanced` (perfect involute, the classical reliefs, the STE-only optimum
+/// and the optimum, linear formulation over 100–900 lb-in) keeps its status "ok", every
+/// point converged, and its objective J.
+#[test]
+fn committed_report_designs_keep_their_status() {
+    let m = model();
+    let text = std::fs::read_to_string("objectives/balanced.toml").expect("objective file");
+    let spec = ObjectiveSpec::from_str(&text, Path::new("objectives/balanced.toml")).expect("objective");
+    let ev = Evaluator::new(&m, &spec, false).expect("evaluator");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("reports/nasa-balanced/summary.json").expect("summary")).expect("json");
+    let designs = summary["designs"].as_array().expect("designs");
+    assert_eq!(designs.len(), 6);
+    for d in designs {
+        let name = d["design"]["name"].as_str().expect("name");
+        let design = match d["design"]["pinion"].as_object() {
+            None => ReliefDesign::none(),
+            Some(p) => ReliefDesign::symmetric(
+                name,
+                p["amount_m"].as_f64().expect("amount"),
+                p["length_m"].as_f64().expect("length"),
+                Shape::Linear,
+            ),
+        };
+        let e = ev.evaluate(&design);
+        assert_eq!(d["status"], "ok");
+        assert_eq!(e.status, Status::Ok, "{name}: {}", e.status.text());
+        for p in &e.points {
+            assert!(p.converged(), "{name} at {} N·m: {}", p.torque_nm, p.status_word());
+        }
+        let j = d["objective"].as_f64().expect("J");
+        assert!((e.objective - j).abs() <= 1e-6 * j, "{name}: J {} vs committed {j}", e.objective);
+    }
+}
+
+/// The classification's contract on a real converged solution with edited series: each
+/// bound fires just above its threshold and not at it; contact loss is checked first;
+/// a status other than converged is never re-labelled.
+#[test]
+fn each_bound_fires_just_above_its_threshold() {
+    let m = model();
+    let pair = m.pair();
+    let base = simulate(&m, &ReliefDesign::none(), 300.0, Formulation::Separation).solution;
+    assert_eq!(base.status, SteadyStatus::Converged);
+    let depth = pair.pinion.tip_radius_m - pair.pinion.root_radius_m;
+    let w = base.operating.torque_nm / pair.pinion.base_radius_m;
+    let classify = |edit: &dyn Fn(&mut DynamicSolution)| {
+        let mut s = base.clone();
+        edit(&mut s);
+        plausibility::classify(s, pair).status
+    };
+    // no contact over the most samples within 90 %: kept; one sample more: contact loss
+    let n = base.normal_load_total_n.len();
+    let zero_first = |k: usize| move |s: &mut DynamicSolution| s.normal_load_total_n[..k].fill(0.0);
+    let k90 = (NO_CONTACT_FRACTION_LIMIT * n as f64).floor() as usize;
+    assert_eq!(classify(&zero_first(k90)), SteadyStatus::Converged);
+    assert!(matches!(classify(&zero_first(k90 + 1)), SteadyStatus::ContactLoss { no_contact_fraction, .. }
+        if no_contact_fraction == (k90 + 1) as f64 / n as f64));
+    // p-p DTE at the tooth depth: kept; above: implausible
+    assert_eq!(classify(&|s| s.metrics.dte.pp = DTE_PP_TOOTH_DEPTHS * depth), SteadyStatus::Converged);
+    assert!(matches!(classify(&|s| s.metrics.dte.pp = 1.01 * depth),
+        SteadyStatus::ImplausibleAmplitude { quantity, .. } if quantity == "dte_pp_m"));
+    // every force bound, at 100 W kept, above it named by its metric key
+    type Edit = fn(&mut DynamicSolution, f64);
+    let forces: [(&str, Edit); 5] = [
+        ("normal_load_pp_N", |s, v| s.metrics.normal_load_total.pp = v),
+        ("bearing_loa_pp_N", |s, v| s.metrics.bearing_pinion_loa.pp = v),
+        ("bearing_oloa_pp_N", |s, v| s.metrics.bearing_pinion_oloa.pp = v),
+        ("bearing_gear_loa_pp_N", |s, v| s.metrics.bearing_gear_loa.pp = v),
+        ("bearing_gear_oloa_pp_N", |s, v| s.metrics.bearing_gear_oloa.pp = v),
+    ];
+    for (key, set) in forces {
+        assert_eq!(classify(&|s| set(s, FORCE_PP_LOADS * w)), SteadyStatus::Converged, "{key}");
+        match classify(&|s| set(s, 1.01 * FORCE_PP_LOADS * w)) {
+            SteadyStatus::ImplausibleAmplitude { quantity, value, bound } => {
+                assert_eq!(quantity, key);
+                assert!(value > bound && (bound - FORCE_PP_LOADS * w).abs() <= 1e-9 * bound);
+            }
+            other => panic!("{key}: {other:?}"),
+        }
+    }
+    // contact loss is reported before an amplitude; a non-converged status is kept
+    assert!(matches!(
+        classify(&|s| {
+            s.normal_load_total_n.fill(0.0);
+            s.metrics.dte.pp = 1.0;
+        }),
+        SteadyStatus::ContactLoss { .. }
+    ));
+    let unstable = SteadyStatus::Unstable { max_multiplier: 1.5 };
+    assert_eq!(
+        classify(&|s| {
+            s.status = unstable.clone();
+            s.normal_load_total_n.fill(0.0);
+        }),
+        unstable
+    );
 }
