@@ -86,6 +86,7 @@
 pub mod excitation;
 pub mod friction;
 pub mod modal;
+mod power;
 mod solver;
 pub mod support;
 mod system;
@@ -96,6 +97,7 @@ use crate::geometry::GearPair;
 use crate::metrics::{DynamicMetrics, SignalStats};
 use excitation::KinematicError;
 pub use excitation::{excitation_period_cycles, kinematic_error_series, pair_teeth, Excitation};
+pub use power::{power_balance, PowerBalance};
 use friction::{FrictionError, FrictionModel};
 use serde::{Deserialize, Serialize};
 use solver::{LinearStart, Pass};

@@ -64,7 +64,7 @@ impl<A: RkState, B: RkState> RkState for (A, B) {
 /// One classical RK4 step with the stage coefficients at t0 (`sa`), t0 + h/2 (`sm`) and
 /// t0 + h (`sb`), all one-sided limits inside the step.
 #[inline(always)]
-fn rk4<S, Y: RkState>(y: &Y, h: f64, sa: &S, sm: &S, sb: &S, f: &impl Fn(&S, &Y) -> Y) -> Y {
+pub(crate) fn rk4<S, Y: RkState>(y: &Y, h: f64, sa: &S, sm: &S, sb: &S, f: &impl Fn(&S, &Y) -> Y) -> Y {
     let k1 = f(sa, y);
     let k2 = f(sm, &y.axpy(0.5 * h, &k1));
     let k3 = f(sm, &y.axpy(0.5 * h, &k2));
@@ -102,7 +102,7 @@ fn loa_rhs<const N: usize>(p: &Params, z: &[f64; N], sn: f64, u_acc: f64) -> [f6
 
 /// (k, c, 1/m) of gear `g`'s OLOA support (0 pinion, 1 gear) and of its housing mount.
 #[inline(always)]
-fn oloa_coef(p: &Params, g: usize) -> ([f64; 3], [f64; 3]) {
+pub(crate) fn oloa_coef(p: &Params, g: usize) -> ([f64; 3], [f64; 3]) {
     let s = if g == 0 { [p.kpy, p.cpy, p.inv_mpy] } else { [p.kgy, p.cgy, p.inv_mgy] };
     let h = p.housing.map_or([0.0; 3], |h| [h.k[2 * g + 1], h.c[2 * g + 1], h.inv_m[2 * g + 1]]);
     (s, h)
@@ -112,7 +112,7 @@ fn oloa_coef(p: &Params, g: usize) -> ([f64; 3], [f64; 3]) {
 /// Y = 2, (y, ẏ): m ÿ = f − k y − c ẏ; Y = 4, (y, ẏ, y_h, ẏ_h): the gear on k, c to the
 /// housing mass m_h on k_h, c_h to ground.
 #[inline(always)]
-fn oloa_rhs<const Y: usize>(p: &Params, g: usize, y: &[f64; Y], f: f64) -> [f64; Y] {
+pub(crate) fn oloa_rhs<const Y: usize>(p: &Params, g: usize, y: &[f64; Y], f: f64) -> [f64; Y] {
     let ([k, c, im], [kh, ch, imh]) = oloa_coef(p, g);
     let mut d = [0.0; Y];
     d[0] = y[1];
@@ -286,18 +286,18 @@ pub(crate) fn monodromy_paths_agree(p: &Params, steps: &[Step], st: &[[Stage; 3]
 }
 
 /// Sums of the pair forces needed by the equations of motion.
-struct Sums {
-    sn: f64,
-    sf: f64,
-    sfxp: f64,
-    sfxg: f64,
+pub(crate) struct Sums {
+    pub sn: f64,
+    pub sf: f64,
+    pub sfxp: f64,
+    pub sfxg: f64,
     /// Σ F_i (X_pi/r_bp − X_gi/r_bg), integrand of M̄.
-    mterm: f64,
+    pub mterm: f64,
     /// Σ |F_i v_si|, friction power.
-    power: f64,
+    pub power: f64,
 }
 
-fn sums(p: &Params, s: &Stage, fo: &Forces) -> Sums {
+pub(crate) fn sums(p: &Params, s: &Stage, fo: &Forces) -> Sums {
     let mut o = Sums { sn: 0.0, sf: 0.0, sfxp: 0.0, sfxg: 0.0, mterm: 0.0, power: 0.0 };
     for i in 0..2 {
         let c = &s.pair[i];
@@ -316,14 +316,14 @@ fn sums(p: &Params, s: &Stage, fo: &Forces) -> Sums {
 
 /// Right-hand side of the LOA subsystem with the pair forces of the formulation.
 #[inline(always)]
-fn z_deriv<const N: usize>(p: &Params, z: &[f64; N], a0: f64, q: &Sums) -> [f64; N] {
+pub(crate) fn z_deriv<const N: usize>(p: &Params, z: &[f64; N], a0: f64, q: &Sums) -> [f64; N] {
     let ua = a0 - p.inv_me * q.sn - p.rbp_over_jp * q.sfxp - p.rbg_over_jg * q.sfxg;
     loa_rhs(p, z, q.sn, ua)
 }
 
 /// (δ, δ̇) of an LOA state.
 #[inline(always)]
-fn dte<const N: usize>(z: &[f64; N]) -> (f64, f64) {
+pub(crate) fn dte<const N: usize>(z: &[f64; N]) -> (f64, f64) {
     let h = N / 2;
     (z[0] + z[1] - z[2], z[h] + z[h + 1] - z[h + 2])
 }
