@@ -30,6 +30,14 @@ use gearopt::dynamics::{power_balance, simulate, DynamicSettings, Formulation, P
 
 fn config(name: &str) -> Config {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs").join(name);
+    if name == "nasa-28t-rig.toml + housing" {
+        // the rig on housing DOFs (5 kg on 1e8 N/m, ζ_h = 0.02; as tests/housing_dynamics.rs)
+        let t = std::fs::read_to_string(path.with_file_name("nasa-28t-rig.toml")).unwrap();
+        let at = "[[rig.pinion_support.section]]";
+        let body = "mass = \"5 kg\"\nstiffness_loa = \"1e8 N/m\"\nstiffness_oloa = \"1e8 N/m\"\ndamping_ratio = 0.02";
+        let t = t.replacen(at, &format!("[rig.pinion_support.housing]\n{body}\n\n{at}"), 1);
+        return Config::from_str(&t, std::path::Path::new("housing.toml")).expect("valid housing");
+    }
     Config::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
@@ -47,7 +55,7 @@ fn balance(cfg: &Config, mesh: &MeshStiffnessProfile, fr: &FrictionModel, s: Dyn
 
 #[test]
 fn mean_input_power_equals_friction_plus_damping_loss() {
-    for name in ["nasa-28t.toml", "nasa-28t-rig.toml"] {
+    for name in ["nasa-28t.toml", "nasa-28t-rig.toml", "nasa-28t-rig.toml + housing"] {
         let cfg = config(name);
         for (label, mesh) in designs(&cfg) {
             for fr in [FrictionModel::None, coulomb(0.04)] {
@@ -82,10 +90,12 @@ fn mean_input_power_equals_friction_plus_damping_loss() {
                         assert_eq!(b.friction_rigid_w, 0.0, "{case}");
                         assert_eq!(b.friction_vibration_w, 0.0, "{case}");
                     } else {
-                        // ⟨ΣF v_s⟩ is the friction power the solution reports (no tension here)
+                        // ⟨ΣF v_s⟩ is the friction power ⟨Σ|F v_s|⟩ the solution reports
+                        // wherever no pair is in tension (always with separation)
                         let sol = simulate(&Plant::new(&cfg.pair, &cfg.rig, &fr, &s), &mesh, &op(TORQUE_LBIN, 4875.0)).unwrap();
-                        assert!(!sol.contact_lost, "{case}");
-                        assert!(rel(b.friction_rigid_w, sol.metrics.friction_power_w) < 1e-6, "{case}: {b:?}");
+                        if f == Formulation::Separation || !sol.contact_lost {
+                            assert!(rel(b.friction_rigid_w, sol.metrics.friction_power_w) < 1e-6, "{case}: {b:?}");
+                        }
                     }
                 }
             }
@@ -99,13 +109,19 @@ fn the_balance_error_shrinks_under_time_step_refinement() {
     let mesh = relief_profile(&cfg.pair, TORQUE_LBIN * LBIN, 256, 20e-6, 4.5e-3);
     for f in [Formulation::Linear, Formulation::Separation] {
         let mut errs = Vec::new();
-        for h in [1.0, 0.5, 0.25] {
-            let s = DynamicSettings { formulation: f, max_omega_h: h, ..DynamicSettings::default() };
+        for h in [2.0, 1.0, 0.5, 0.25] {
+            // steps bounded by ω_max h alone (16 samples per period, no mode rule)
+            let s = DynamicSettings { formulation: f, max_omega_h: h, ..settings(16) };
             let b = balance(&cfg, &mesh, &coulomb(0.04), s, 10000.0);
             assert_eq!(b.status, SteadyStatus::Converged);
             errs.push(b.vibratory_error().abs());
         }
-        eprintln!("{f:?}: vibratory balance error at ω_max h = 1, 0.5, 0.25: {errs:?}");
-        assert!(errs[1] < errs[0] && errs[2] < errs[1], "{f:?}: {errs:?}");
+        eprintln!("{f:?}: vibratory balance error at ω_max h = 2, 1, 0.5, 0.25: {errs:?}");
+        // RK4: each halving of the step cuts a discretisation error by ~16 (measured ≥ 10);
+        // a modelling inconsistency would stay put
+        for k in 0..3 {
+            assert!(errs[k + 1] < errs[k] / 4.0, "{f:?}: no convergence {errs:?}");
+        }
+        assert!(errs[3] < 1e-6, "{f:?}: {errs:?}");
     }
 }
