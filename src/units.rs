@@ -181,7 +181,12 @@ pub fn parse(input: &str, dim: Dimension) -> Result<f64, UnitError> {
             if !value.is_finite() {
                 return Err(err("the number is not finite"));
             }
-            return Ok(value * u.2);
+            let si = value * u.2;
+            if !si.is_finite() {
+                // e.g. "1e308 lb/in": finite as written, inf in SI (issue 12, class 5)
+                return Err(err("the value overflows to infinity in SI units"));
+            }
+            return Ok(si);
         }
     }
     if number_only.is_some() {
@@ -363,6 +368,14 @@ mod tests {
         let e = parse("3 in", Dimension::Torque).unwrap_err().to_string();
         assert!(e.contains("unit of length"), "{e}");
         assert!(parse("inf Nm", Dimension::Torque).is_err());
+    }
+
+    #[test]
+    fn a_value_that_overflows_in_si_is_refused() {
+        // 1e308 lb/in is finite as written and 1.75e310 N/m (inf) in SI.
+        let e = parse("1e308 lb/in", Dimension::Stiffness).unwrap_err().to_string();
+        assert!(e.contains("infinity") && e.contains("1e308 lb/in"), "{e}");
+        assert!(parse("1e308 N/m", Dimension::Stiffness).is_ok());
     }
 
     #[test]

@@ -13,6 +13,16 @@ use super::ComplianceError;
 
 const HEADER: [&str; 2] = ["s_m", "k_N_per_m"];
 
+/// Physical range of a single-pair mesh stiffness (N/m). Spur-gear pairs have about
+/// 14 N/(mm·µm) per face width (ISO 6336-1 c' ≈ 14 N/(mm·µm)), so 1–1000 mm of face give
+/// 1.4e7…1.4e10 N/m; the range is two decades wider on each side. Outside it (e.g. k = 1e-300)
+/// the static transmission error is not finite (issue 12, class 5).
+pub const K_MIN_N_PER_M: f64 = 1e5;
+/// Upper end of the physical range of a single-pair stiffness (N/m), see [`K_MIN_N_PER_M`].
+pub const K_MAX_N_PER_M: f64 = 1e13;
+/// Largest table file read (bytes): 1e6 rows of two numbers fit in 64 MB.
+const MAX_BYTES: u64 = 64 << 20;
+
 /// Reads a stiffness table for a path of contact of length `path_length_m` (m).
 ///
 /// Errors name the file and the 1-based line: unreadable file, wrong header, wrong
@@ -24,6 +34,14 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
     }
     let err = |line: u64, message: String| ComplianceError::Table { path: path.to_path_buf(), line, message };
     crate::report::register_input(path);
+    let meta = std::fs::metadata(path).map_err(|e| ComplianceError::Io { path: path.to_path_buf(), source: e })?;
+    if !meta.is_file() {
+        // A FIFO would block the open forever, a folder gives an unhelpful OS error.
+        return Err(err(0, "not a regular file (a folder, named pipe or device): expected a CSV file".to_string()));
+    }
+    if meta.len() > MAX_BYTES {
+        return Err(err(0, format!("{} bytes: a stiffness table is at most {MAX_BYTES} bytes", meta.len())));
+    }
     let file = std::fs::File::open(path).map_err(|e| ComplianceError::Io { path: path.to_path_buf(), source: e })?;
     let mut rdr = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(file);
     let mut records = rdr.records();
@@ -36,10 +54,7 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
     let header_line = header.position().map_or(1, |p| p.line());
     let fields: Vec<&str> = header.iter().map(str::trim).collect();
     if fields != HEADER {
-        return Err(err(
-            header_line,
-            format!("wrong header `{}`: expected exactly `{}`", header.iter().collect::<Vec<_>>().join(","), HEADER.join(",")),
-        ));
+        return Err(err(header_line, format!("wrong header{}: expected exactly `{}`", shown_header(&fields), HEADER.join(","))));
     }
 
     let (mut s_m, mut k_m): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
@@ -65,6 +80,12 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
         }
         if k <= 0.0 {
             return Err(err(line, format!("`k_N_per_m`: {k} N/m must be positive")));
+        }
+        if !(K_MIN_N_PER_M..=K_MAX_N_PER_M).contains(&k) {
+            return Err(err(
+                line,
+                format!("`k_N_per_m`: {k} N/m is outside the physical range {K_MIN_N_PER_M:e}…{K_MAX_N_PER_M:e} N/m"),
+            ));
         }
         if let Some(&prev) = s_m.last() {
             if s <= prev {
@@ -97,4 +118,16 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
 fn csv_err(path: &Path, e: csv::Error) -> ComplianceError {
     let line = e.position().map_or(0, |p| p.line());
     ComplianceError::Table { path: path.to_path_buf(), line, message: format!("malformed CSV: {e}") }
+}
+
+/// The header as written, only when it looks like a misspelt CSV header (two short fields
+/// of letters, digits and `_`); the content of a file that is not a table is never echoed
+/// (issue 12, class 6).
+fn shown_header(fields: &[&str]) -> String {
+    let plain = |f: &&str| f.len() <= 32 && f.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if (1..=3).contains(&fields.len()) && fields.iter().all(plain) {
+        format!(" `{}`", fields.join(","))
+    } else {
+        String::new()
+    }
 }

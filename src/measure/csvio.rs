@@ -123,7 +123,7 @@ pub(crate) fn read_record(path: &Path, warnings: &mut Vec<String>) -> Result<Rec
     let bytes = std::fs::read(path).map_err(|e| MeasureError::Io {
         file: path.to_path_buf(),
         action: "read the run CSV".to_string(),
-        source: e,
+        cause: e,
     })?;
     parse_record(path, &bytes, warnings)
 }

@@ -8,15 +8,15 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum MeasureError {
     /// A file or directory could not be read, written, created or renamed.
-    #[error("{}: cannot {action}: {source}", file.display())]
+    #[error("{}: cannot {action}: {cause}", file.display())]
     Io {
         /// The file or directory involved.
         file: PathBuf,
         /// What was attempted, e.g. `read the file`.
         action: String,
-        /// The I/O error.
-        #[source]
-        source: std::io::Error,
+        /// The I/O error. Shown in the message and deliberately not an error `source`, so a
+        /// chain printer (anyhow's `{:#}`) shows it once (issue 12, class 6).
+        cause: std::io::Error,
     },
     /// `dataset.toml` is not valid TOML, or a key is missing, of the wrong type or
     /// out of range.

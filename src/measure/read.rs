@@ -147,14 +147,14 @@ pub fn read_dataset(dir: &Path, mesh_period_s: &dyn Fn(&str, f64) -> Result<f64,
     // A named pipe, device or folder here would block or fail mid-read: regular files only.
     if let Ok(m) = std::fs::symlink_metadata(&toml_path) {
         if !m.is_file() {
-            let source = std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a named pipe, device, folder or link)");
-            return Err(MeasureError::Io { file: toml_path, action: "read the dataset description".to_string(), source });
+            let cause = std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a named pipe, device, folder or link)");
+            return Err(MeasureError::Io { file: toml_path, action: "read the dataset description".to_string(), cause });
         }
     }
     let bytes = std::fs::read(&toml_path).map_err(|e| MeasureError::Io {
         file: toml_path.clone(),
         action: format!("read the dataset description (a measurement folder must contain {DATASET_FILE})"),
-        source: e,
+        cause: e,
     })?;
     let text = decode_utf8(&bytes).map_err(|(line, column)| MeasureError::Toml {
         file: toml_path.clone(),
@@ -232,7 +232,7 @@ fn read_run_entries(doc: &TomlDoc<'_>, dir: &Path, warnings: &mut Vec<String>) -
     let canon_dir = std::fs::canonicalize(dir).map_err(|e| MeasureError::Io {
         file: dir.to_path_buf(),
         action: "resolve the dataset folder".to_string(),
-        source: e,
+        cause: e,
     })?;
     let mut raw_runs: Vec<RawRun> = Vec::with_capacity(n_runs);
     for i in 0..n_runs {

@@ -37,7 +37,7 @@ fn invalid(dir: &Path, key: String, message: String) -> MeasureError {
 }
 
 fn io_err(file: &Path, action: &str, source: std::io::Error) -> MeasureError {
-    MeasureError::Io { file: file.to_path_buf(), action: action.to_string(), source }
+    MeasureError::Io { file: file.to_path_buf(), action: action.to_string(), cause: source }
 }
 
 /// Check that `ds` is a valid measurement set (everything the reader checks except
