@@ -313,8 +313,28 @@ pub fn load_dataset(dir: &Path, config: Option<&Path>) -> Result<(Dataset, PairM
             Config::load(&p)?
         }
     };
+    check_run_operating(dir, &ds, &cfg)?;
     let model = PairModel::new(cfg, None)?;
     Ok((ds, model))
+}
+
+/// Every run's pinion torque and speed must lie in the pair's operating range
+/// ([`crate::geometry::GearPair::check_operating`]: pitch-point Hertz pressure ≤ 4.0 GPa,
+/// pitch-line velocity ≤ 200 m/s), the same range as on the command line (issue 12, class 5).
+fn check_run_operating(dir: &Path, ds: &Dataset, cfg: &Config) -> Result<(), DiagnoseError> {
+    for (i, run) in ds.runs.iter().enumerate() {
+        if let Err((which, message)) = cfg.pair.check_operating(run.pinion_torque_Nm, rpm_to_rad_s(run.pinion_speed_rpm)) {
+            let key = if which == "torque" { "pinion_torque_Nm" } else { "pinion_speed_rpm" };
+            return Err(DiagnoseError::Measure(MeasureError::Toml {
+                file: dir.join(measure::DATASET_FILE),
+                line: None,
+                column: None,
+                key: Some(format!("run[{}].{key}", i + 1)),
+                message: format!("{message} (gear pair `{}`)", cfg.name),
+            }));
+        }
+    }
+    Ok(())
 }
 
 /// Nominal mean mesh stiffness (N/m) at `torque_nm`; `None` when it is not finite and

@@ -476,7 +476,13 @@ impl ObjectiveSpec {
     /// Read and validate an objective file.
     pub fn load(path: &Path) -> Result<ObjectiveSpec> {
         crate::report::register_input(path);
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.to_path_buf(), source: e })?;
+        let io = |e| Error::Io { path: path.to_path_buf(), source: e };
+        // A named pipe would block the read forever (issue 12, class 3): regular files only.
+        if !std::fs::metadata(path).map_err(io)?.is_file() {
+            let kind = std::io::ErrorKind::InvalidInput;
+            return Err(io(std::io::Error::new(kind, "not a regular file (a folder, named pipe or device): expected a TOML file")));
+        }
+        let text = std::fs::read_to_string(path).map_err(io)?;
         ObjectiveSpec::from_str(&text, path)
     }
 
@@ -673,7 +679,9 @@ fn parse_load(c: &Ctx, l: &RawLoad) -> Result<Load> {
     }
     for (i, &t) in torques.iter().enumerate() {
         if t.is_nan() || t <= 0.0 {
-            return Err(c.err(&format!("load.torques[{i}]"), format!("a torque must be > 0 (the dynamics need a mean load), got {t} N·m")));
+            // name the key the user wrote: the list entry, or the range that produced it
+            let key = if l.range.is_some() { "load.range".to_string() } else { format!("load.torques[{i}]") };
+            return Err(c.err(&key, format!("a torque must be > 0 (the dynamics need a mean load), got {t} N·m")));
         }
     }
     let tw = c.weights("load.weights", &l.weights, torques.len())?;
