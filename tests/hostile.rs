@@ -259,12 +259,7 @@ fn check_status(case: &Case, s: std::process::ExitStatus, stderr: &str, tmp: &Pa
     }
 }
 
-fn check_untouched(
-    case: &Case,
-    before: &BTreeMap<PathBuf, String>,
-    after: &BTreeMap<PathBuf, String>,
-    problems: &mut Vec<String>,
-) {
+fn check_untouched(case: &Case, before: &BTreeMap<PathBuf, String>, after: &BTreeMap<PathBuf, String>, problems: &mut Vec<String>) {
     let allowed = |p: &Path| case.writes.iter().any(|w| p.starts_with(w));
     for (p, v) in before {
         match after.get(p) {
@@ -350,9 +345,6 @@ fn hostile_corpus() {
     for f in &fixed {
         eprintln!("FIXED {f}");
     }
-    assert!(
-        shipped == shipped_snapshot(),
-        "a case changed a shipped file under configs/, objectives/ or tests/data/"
-    );
+    assert!(shipped == shipped_snapshot(), "a case changed a shipped file under configs/, objectives/ or tests/data/");
     assert!(failures.is_empty(), "{} hostile case(s) failed:\n{}", failures.len(), failures.join("\n"));
 }

@@ -32,8 +32,22 @@ fn hostile_value() -> impl Strategy<Value = String> {
         (-5i64..100_000).prop_map(|v| v.to_string()),
     ];
     let unit = prop_oneof![
-        Just(""), Just(" in"), Just(" mm"), Just(" um"), Just(" deg"), Just(" psi"), Just(" lb/in"), Just(" N/m"),
-        Just(" lbin"), Just(" Nm"), Just(" rpm"), Just(" cP"), Just(" C"), Just(" 1/m"), Just(" kg/m^3"), Just(" bogus"),
+        Just(""),
+        Just(" in"),
+        Just(" mm"),
+        Just(" um"),
+        Just(" deg"),
+        Just(" psi"),
+        Just(" lb/in"),
+        Just(" N/m"),
+        Just(" lbin"),
+        Just(" Nm"),
+        Just(" rpm"),
+        Just(" cP"),
+        Just(" C"),
+        Just(" 1/m"),
+        Just(" kg/m^3"),
+        Just(" bogus"),
     ];
     prop_oneof![
         4 => (number.clone(), unit).prop_map(|(n, u)| format!("\"{n}{u}\"")),
@@ -73,9 +87,11 @@ fn replace_line(text: &str, line: usize, key_path: &str, value: &str) -> String 
 /// An error of a config or objective names the file and some backticked dotted field path
 /// (not `(document)` or a value).
 fn names_file_and_field(msg: &str, file: &str) -> bool {
-    let field = msg.split('`').skip(1).step_by(2).any(|f| {
-        !f.is_empty() && !f.contains(' ') && f.chars().next().is_some_and(|c| c.is_ascii_lowercase())
-    });
+    let field = msg
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .any(|f| !f.is_empty() && !f.contains(' ') && f.chars().next().is_some_and(|c| c.is_ascii_lowercase()));
     msg.contains(file) && field
 }
 
@@ -200,15 +216,21 @@ proptest! {
         }
     }
 
-    /// Stiffness table: arbitrary bytes never panic, and the error never echoes a line of
-    /// the file (only a short misspelt header is shown).
+    /// Stiffness table: arbitrary bytes never panic, the error names the file, and a first
+    /// line that is not a plain two-field header is never echoed.
     #[test]
     fn stiffness_table_arbitrary_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("k.csv");
         std::fs::write(&p, &bytes).unwrap();
         if let Err(e) = read_table(&p, 14.715e-3) {
-            prop_assert!(e.to_string().contains("k.csv"), "{e}");
+            let m = e.to_string();
+            prop_assert!(m.contains("k.csv"), "{m}");
+            let first = String::from_utf8_lossy(&bytes).lines().next().unwrap_or("").trim().to_string();
+            let plain = first.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == ',');
+            if m.contains("wrong header") && first.len() > 3 && !plain {
+                prop_assert!(!m.contains(&first), "echoed {first:?}: {m}");
+            }
         }
     }
 }

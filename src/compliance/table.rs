@@ -82,10 +82,7 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
             return Err(err(line, format!("`k_N_per_m`: {k} N/m must be positive")));
         }
         if !(K_MIN_N_PER_M..=K_MAX_N_PER_M).contains(&k) {
-            return Err(err(
-                line,
-                format!("`k_N_per_m`: {k} N/m is outside the physical range {K_MIN_N_PER_M:e}…{K_MAX_N_PER_M:e} N/m"),
-            ));
+            return Err(err(line, format!("`k_N_per_m`: {k} N/m is outside the physical range {K_MIN_N_PER_M:e}…{K_MAX_N_PER_M:e} N/m")));
         }
         if let Some(&prev) = s_m.last() {
             if s <= prev {

@@ -120,11 +120,8 @@ pub(crate) fn check_time(t: &[f64]) -> Result<(), (Option<usize>, String)> {
 /// Read and validate one run CSV. Unknown columns are ignored with a warning
 /// pushed to `warnings`. The mesh-cycle length check is done by the caller.
 pub(crate) fn read_record(path: &Path, warnings: &mut Vec<String>) -> Result<Record, MeasureError> {
-    let bytes = std::fs::read(path).map_err(|e| MeasureError::Io {
-        file: path.to_path_buf(),
-        action: "read the run CSV".to_string(),
-        cause: e,
-    })?;
+    let bytes =
+        std::fs::read(path).map_err(|e| MeasureError::Io { file: path.to_path_buf(), action: "read the run CSV".to_string(), cause: e })?;
     parse_record(path, &bytes, warnings)
 }
 
