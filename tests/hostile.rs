@@ -309,6 +309,7 @@ fn hostile_corpus() {
     let mut known = Vec::new();
     let mut fixed = Vec::new();
     let mut worst = (0.0, "");
+    let mut worst_done = (0.0, ""); // the slowest case that was not killed
     for (i, r) in &results {
         let c = &cases[*i];
         let o = match r {
@@ -320,6 +321,9 @@ fn hostile_corpus() {
         };
         if o.wall > worst.0 {
             worst = (o.wall, c.name.as_str());
+        }
+        if o.wall > worst_done.0 && !o.problems.iter().any(|p| p.starts_with("hang")) {
+            worst_done = (o.wall, c.name.as_str());
         }
         if o.problems.iter().any(|p| p.starts_with("SKIP")) {
             eprintln!("SKIP  {} [{}]: mkfifo unavailable", c.name, c.class);
@@ -337,7 +341,14 @@ fn hostile_corpus() {
     for c in cases.iter().filter(|c| c.expect_fail.is_some()) {
         *by_class.entry(c.class.as_str()).or_default() += 1;
     }
-    eprintln!("hostile corpus: {} cases, worst wall {:.2} s ({})", cases.len(), worst.0, worst.1);
+    eprintln!(
+        "hostile corpus: {} cases, worst wall {:.2} s ({}), worst not killed {:.2} s ({})",
+        cases.len(),
+        worst.0,
+        worst.1,
+        worst_done.0,
+        worst_done.1
+    );
     eprintln!("known failures by class (expect_fail): {by_class:?}");
     for k in &known {
         eprintln!("KNOWN {k}");

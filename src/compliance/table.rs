@@ -2,9 +2,10 @@
 //!
 //! Format: CSV, header exactly `s_m,k_N_per_m`, then one row per position: `s_m`
 //! position along the line of action measured from A (m), strictly increasing;
-//! `k_N_per_m` single-pair stiffness for the whole face width (N/m), finite and
-//! positive. The rows must cover the whole path [0, Z] within a tolerance of
-//! max(1e-9 m, 1e-6 Z); at least 2 rows.
+//! `k_N_per_m` single-pair stiffness for the whole face width (N/m), finite and within
+//! [`K_MIN_N_PER_M`]…[`K_MAX_N_PER_M`]. The rows must cover the whole path [0, Z] within a
+//! tolerance of max(1e-9 m, 1e-6 Z); at least 2 rows. The table is a regular file (never a
+//! named pipe or folder) of at most 64 MiB.
 
 use std::path::Path;
 
