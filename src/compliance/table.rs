@@ -2,9 +2,10 @@
 //!
 //! Format: CSV, header exactly `s_m,k_N_per_m`, then one row per position: `s_m`
 //! position along the line of action measured from A (m), strictly increasing;
-//! `k_N_per_m` single-pair stiffness for the whole face width (N/m), finite and
-//! positive. The rows must cover the whole path [0, Z] within a tolerance of
-//! max(1e-9 m, 1e-6 Z); at least 2 rows.
+//! `k_N_per_m` single-pair stiffness for the whole face width (N/m), finite and within
+//! [`K_MIN_N_PER_M`]…[`K_MAX_N_PER_M`]. The rows must cover the whole path [0, Z] within a
+//! tolerance of max(1e-9 m, 1e-6 Z); at least 2 rows. The table is a regular file (never a
+//! named pipe or folder) of at most 64 MiB.
 
 use std::path::Path;
 
@@ -12,6 +13,16 @@ use super::stiffness::SinglePairStiffness;
 use super::ComplianceError;
 
 const HEADER: [&str; 2] = ["s_m", "k_N_per_m"];
+
+/// Physical range of a single-pair mesh stiffness (N/m). Spur-gear pairs have about
+/// 14 N/(mm·µm) per face width (ISO 6336-1 c' ≈ 14 N/(mm·µm)), so 1–1000 mm of face give
+/// 1.4e7…1.4e10 N/m; the range is two decades wider on each side. Outside it (e.g. k = 1e-300)
+/// the static transmission error is not finite (issue 12, class 5).
+pub const K_MIN_N_PER_M: f64 = 1e5;
+/// Upper end of the physical range of a single-pair stiffness (N/m), see [`K_MIN_N_PER_M`].
+pub const K_MAX_N_PER_M: f64 = 1e13;
+/// Largest table file read (bytes): 1e6 rows of two numbers fit in 64 MB.
+const MAX_BYTES: u64 = 64 << 20;
 
 /// Reads a stiffness table for a path of contact of length `path_length_m` (m).
 ///
@@ -24,6 +35,14 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
     }
     let err = |line: u64, message: String| ComplianceError::Table { path: path.to_path_buf(), line, message };
     crate::report::register_input(path);
+    let meta = std::fs::metadata(path).map_err(|e| ComplianceError::Io { path: path.to_path_buf(), source: e })?;
+    if !meta.is_file() {
+        // A FIFO would block the open forever, a folder gives an unhelpful OS error.
+        return Err(err(0, "not a regular file (a folder, named pipe or device): expected a CSV file".to_string()));
+    }
+    if meta.len() > MAX_BYTES {
+        return Err(err(0, format!("{} bytes: a stiffness table is at most {MAX_BYTES} bytes", meta.len())));
+    }
     let file = std::fs::File::open(path).map_err(|e| ComplianceError::Io { path: path.to_path_buf(), source: e })?;
     let mut rdr = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(file);
     let mut records = rdr.records();
@@ -66,6 +85,9 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
         }
         if k <= 0.0 {
             return Err(err(line, format!("`k_N_per_m`: {k} N/m must be positive")));
+        }
+        if !(K_MIN_N_PER_M..=K_MAX_N_PER_M).contains(&k) {
+            return Err(err(line, format!("`k_N_per_m`: {k} N/m is outside the physical range {K_MIN_N_PER_M:e}…{K_MAX_N_PER_M:e} N/m")));
         }
         if let Some(&prev) = s_m.last() {
             if s <= prev {
