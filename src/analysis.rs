@@ -238,6 +238,7 @@ struct RawToothRelief {
 pub fn load_relief_file(path: &Path, pair: &GearPair) -> Result<ReliefDesign> {
     let err = |field: &str, message: String| Error::Config { file: path.to_path_buf(), field: field.to_string(), message };
     crate::report::register_input(path);
+    crate::config::regular_file(path)?;
     let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.to_path_buf(), source: e })?;
     let raw: RawReliefFile = crate::config::Ctx { file: path }.parse_toml(&text)?;
     let tooth = |who: &str, r: &Option<RawToothRelief>| -> Result<Option<ToothRelief>> {
@@ -252,7 +253,11 @@ pub fn load_relief_file(path: &Path, pair: &GearPair) -> Result<ReliefDesign> {
         };
         let shape = Shape::from_name(r.shape.as_deref().unwrap_or("linear")).map_err(|e| err(&f("shape"), e.to_string()))?;
         let length_m = relief::roll_length(pair, who == "pinion", spec).map_err(|e| err(&f("length"), e.to_string()))?;
-        Ok(Some(ToothRelief { amount_m: q("amount", &r.amount, Dimension::Length)?, length_m, shape }))
+        let amount_m = q("amount", &r.amount, Dimension::Length)?;
+        if amount_m > 0.0 && length_m <= 0.0 {
+            return Err(err(&f("length"), format!("an amount of {:.3} µm needs a roll length > 0 (it would be dropped)", amount_m * 1e6)));
+        }
+        Ok(Some(ToothRelief { amount_m, length_m, shape }))
     };
     let d = ReliefDesign { name: raw.name.clone(), pinion: tooth("pinion", &raw.pinion)?, gear: tooth("gear", &raw.gear)? };
     d.validate(pair).map_err(|e| match e {

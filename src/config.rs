@@ -323,6 +323,7 @@ impl Config {
     /// Read and validate a config file.
     pub fn load(path: &Path) -> Result<Config> {
         crate::report::register_input(path);
+        regular_file(path)?;
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.to_path_buf(), source: e })?;
         Config::from_str(&text, path)
     }
@@ -669,6 +670,17 @@ fn check_operating_range(c: &Ctx<'_>, raw: Option<&RawOperating>, op: &Operating
         op.torque_range_nm.iter().try_for_each(|&t| check("operating.torque_range", t, v_max))?;
     }
     Ok(())
+}
+
+/// Refuse an input that is not a regular file (a named pipe would block the read forever).
+pub(crate) fn regular_file(path: &Path) -> Result<()> {
+    match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() => Err(Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a named pipe, device or folder)"),
+        }),
+        _ => Ok(()),
+    }
 }
 
 /// 1-based line and column of a byte offset.

@@ -117,6 +117,7 @@ fn range_or(flag: &str, v: &Option<String>, d: Dimension, default: Vec<f64>) -> 
 fn geometry(model: ModelArgs, speed: Option<String>, json: bool) -> Result<()> {
     let m = model.load()?;
     let speed = speed.map(|s| quantity("speed", &s, Dimension::AngularSpeed)).transpose()?;
+    check_operating(&m.config.pair, &[], speed.as_slice(), ("--torque", "--speed"))?;
     if json {
         emit_json(&m.geometry_json(speed))
     } else {
@@ -209,7 +210,11 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     if let Some(dir) = &a.export_measurement {
         anyhow::ensure!(a.noise.is_finite() && a.noise >= 0.0, "--noise: must be ≥ 0, got {}", a.noise);
         let teeth = problem.pair().pinion.teeth;
-        let mut effects = a.effect.iter().map(|e| gearopt::diagnose::parse_effect(e, teeth)).collect::<Result<Vec<_>, _>>()?;
+        let mut effects = a
+            .effect
+            .iter()
+            .map(|e| gearopt::diagnose::parse_effect(e, teeth).with_context(|| format!("--effect {e}")))
+            .collect::<Result<Vec<_>>>()?;
         effects.extend(sim.as_effects(&problem.model.config.friction).context("--export-measurement")?);
         let opts = gearopt::diagnose::ExportOptions {
             noise_rel: a.noise,
@@ -343,7 +348,8 @@ fn run() -> Result<()> {
 }
 
 /// The command-line flag behind each internal settings field a library error may name.
-const FLAG_OF_FIELD: [(&str, &str); 4] = [
+const FLAG_OF_FIELD: [(&str, &str); 5] = [
+    ("`export.cycles`", "`--export-cycles`"),
     ("`settings.steps_per_cycle`", "`--steps-per-cycle`"),
     ("`settings.output_cycles`", "`--cycles`"),
     ("`settings.formulation`", "`--formulation`"),
@@ -363,9 +369,17 @@ fn chain_text(e: &anyhow::Error) -> String {
     })
 }
 
-/// A library message with the flags a user types in place of internal field names.
+/// A library message with the flags a user types in place of internal field names; a
+/// refused output names its flag (`--export-measurement` for a dataset, else `--out`).
 fn flag_names(message: &str) -> String {
-    FLAG_OF_FIELD.iter().fold(message.to_string(), |m, (field, flag)| m.replace(field, flag))
+    let m = FLAG_OF_FIELD.iter().fold(message.to_string(), |m, (field, flag)| m.replace(field, flag));
+    if m.contains("cannot write dataset") && !m.starts_with("--") {
+        format!("--export-measurement: {m}")
+    } else if m.starts_with("refusing to write") {
+        format!("--out: {m}")
+    } else {
+        m
+    }
 }
 
 fn main() {

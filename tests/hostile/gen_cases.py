@@ -167,7 +167,7 @@ case("table-outside-project-etc-passwd", "table",
 case("table-config-path-traversal", "table", ["geometry", "--config", "c.toml"],
      files=[dict(path="c.toml", frm="configs/nasa-28t.toml", replace=[["face_slices = 1", "face_slices = 1\nstiffness_table = \"../../../../../../etc/passwd\""]])],
      want=["c.toml", "static.stiffness_table"], lacks=["root:"],
-     xfail="config.rs joins [static] stiffness_table to the config folder without refusing `..` or absolute paths")
+     )
 case("table-config-nonexistent", "table", ["geometry", "--config", "c.toml"],
      files=[dict(path="c.toml", frm="configs/nasa-28t.toml", replace=[["face_slices = 1", "face_slices = 1\nstiffness_table = \"nope.csv\""]])],
      want=["nope.csv"])
@@ -186,7 +186,7 @@ def relief(name, content=None, want=("r.toml",), spec=None, xfail=None, timeout=
 
 R = 'name = "r"\n[pinion]\n'
 relief("relief-amount-over-zero-length", R + 'amount = "12 um"\nlength = "0 mm"\n', want=["r.toml", "pinion.length"],
-       xfail="relief with amount > 0 over zero length is silently dropped (load_relief_file, src/analysis.rs / src/geometry/relief.rs)")
+       )
 relief("relief-deeper-than-tooth", R + 'amount = "5 mm"\nlength = "3 mm"\n', want=["r.toml", "pinion.amount"])
 relief("relief-amount-negative", R + 'amount = "-12 um"\nlength = "3 mm"\n', want=["r.toml", "pinion.amount"])
 relief("relief-amount-nan", R + 'amount = "nan um"\nlength = "3 mm"\n', want=["r.toml", "pinion.amount"])
@@ -353,7 +353,7 @@ def cli(name, args, want, xfail=None, timeout=20, exit=2, files=(), writes=()):
     case(name, "cli", args, want=want, xfail=xfail, timeout=timeout, exit=exit, files=files, writes=writes)
 
 cli("cli-speed-negative-space", SIM + ["--speed", "-5rpm"], ["--speed"],
-    xfail="clap takes `-5rpm` for a flag: `unexpected argument '-5'` (src/args.rs needs allow_negative_numbers / allow_hyphen_values)")
+)
 cli("cli-speed-negative-equals", SIM + ["--speed=-5rpm"], ["--speed"])
 cli("cli-speed-1e9", SIM + ["--speed", "1e9rpm"], ["--speed"])
 cli("cli-speed-zero", SIM + ["--speed", "0rpm"], ["--speed"])
@@ -375,7 +375,7 @@ cli("cli-steps-zero", ["simulate", "--config", C, "--steps-per-cycle", "0"], ["-
 cli("cli-steps-times-cycles", ["simulate", "--config", C, "--steps-per-cycle", "1000000", "--cycles", "100000"], ["--steps-per-cycle", "--cycles"], timeout=15)
 cli("cli-cycles-zero", SIM + ["--cycles", "0"], ["--cycles"])
 cli("cli-cycles-1", SIM + ["--cycles", "1"], ["--cycles"],
-    xfail="the message names the internal `settings.output_cycles`, not `--cycles` (src/args.rs / src/dynamics)")
+)
 cli("cli-cycles-huge", SIM + ["--cycles", "1000000000"], ["--cycles"], timeout=15)
 cli("cli-cycles-not-a-number", SIM + ["--cycles", "two"], ["--cycles"])
 cli("cli-export-cycles-huge", SIM + ["--export-measurement", "exp", "--export-cycles", "1000000000"], ["--export-cycles"], timeout=15)
@@ -400,14 +400,13 @@ cli("cli-friction-sensitivity-mu-5", ["friction-sensitivity", "--config", C, "--
 cli("cli-friction-sensitivity-mu-repeat", ["friction-sensitivity", "--config", C, "--mu", "0.02,0.02"], ["--mu"])
 
 # --out against the inputs
-OUT_FLAG = "the refusal names the path, not the flag (`refusing to write c.toml: …`); src/report/guard.rs or main.rs should add `--out`"
 def outc(name, args, files, want, xfail=None, timeout=20):
     # the same input twice: the guard contract (refused, nothing written, inputs intact; the
     # message names the path) must pass; the flag in the message is a known failure
     flag = [w for w in want if w.startswith("--")]
     rest = [w for w in want if not w.startswith("--")]
     case(name, "out", args, files=files, want=["refusing", *rest], xfail=xfail, timeout=timeout)
-    case(name + "-names-flag", "out", args, files=files, want=want, xfail=xfail or OUT_FLAG, timeout=timeout)
+    case(name + "-names-flag", "out", args, files=files, want=want, xfail=xfail, timeout=timeout)
 CF = [dict(path="c.toml", frm="configs/nasa-28t.toml")]
 ST = ["static", "--config", "c.toml", "--torque", "400lbin", "--relief", "none"]
 outc("out-equals-config", ST + ["--out", "c.toml"], CF, ["--out", "c.toml"])
@@ -467,15 +466,8 @@ XFAIL = {
     "config-duplicate-table": "TOML errors name `(document)`, not the table (src/config.rs)",
     "config-syntax-unclosed-string": "TOML syntax errors name `(document)`, not the key (src/config.rs)",
     "config-syntax-bare-value": "TOML syntax errors name `(document)`, not the key (src/config.rs)",
-    "config-is-a-fifo": "Config::load reads a named pipe and blocks forever (src/config.rs: regular files only)",
     "cli-torque-zero-static": "static --torque 0Nm accepted (src/main.rs / args.rs: torque must be > 0 as in [operating])",
-    "cli-geometry-speed-1e9": "geometry --speed is not checked against the pitch-line-velocity limit (src/main.rs)",
-    "cli-steps-zero": "the message names the internal `settings.steps_per_cycle`, not `--steps-per-cycle` (src/args.rs)",
-    "cli-cycles-zero": "the message names the internal `settings.output_cycles`, not `--cycles` (src/args.rs)",
-    "cli-cycles-huge": "the message names the internal `settings.output_cycles`, not `--cycles` (src/args.rs)",
     "cli-steps-times-cycles": "the step-count limit is reported as a speed error on `operating.speed_rad_s`, naming neither --steps-per-cycle nor --cycles (src/dynamics / args.rs)",
-    "cli-export-cycles-huge": "the message names `export.cycles`, not `--export-cycles` (src/main.rs should add the flag)",
-    "cli-effect-bogus": "the message names the effect, not `--effect` (src/main.rs should add the flag)",
 }
 for c in cases:
     if c["name"] in XFAIL:
