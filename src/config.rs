@@ -269,6 +269,21 @@ fn toml_field(path: &str, message: &str) -> String {
     }
 }
 
+/// Physical ranges of the config's material, lubricant and friction values (SI). Wide on
+/// purpose: they catch typing and unit errors, not unusual designs.
+/// Engineering materials from polymers to tungsten carbide (≈ 900…15600 kg/m³).
+const DENSITY_KG_M3: (f64, f64) = (500.0, 25_000.0);
+/// Face widths of real spur gears (fine-pitch gears to mill gears of ≈ 1 m).
+const FACE_WIDTH_M: (f64, f64) = (1e-4, 2.0);
+/// Dynamic viscosity of lubricants at operating temperature (0.1 cP … 10⁴ cP).
+const VISCOSITY_PA_S: (f64, f64) = (1e-4, 10.0);
+/// Composite surface roughness, superfinished (1 nm) to rough-machined (100 µm).
+const ROUGHNESS_M: (f64, f64) = (1e-9, 1e-4);
+/// Oil temperature, pour point of synthetic oils to thermal breakdown (°C).
+const OIL_TEMPERATURE_C: (f64, f64) = (-60.0, 250.0);
+/// φ of friction model IV (seed eq. 13): a transition over 0.1 µm … 10 cm of roll.
+const PHI_PER_M: (f64, f64) = (10.0, 1e7);
+
 /// Reads the fields of one input file: errors name the file and the dotted field.
 pub(crate) struct Ctx<'a> {
     pub(crate) file: &'a Path,
@@ -301,6 +316,16 @@ impl Ctx<'_> {
             Ok(x)
         } else {
             Err(self.err(field, format!("must be > 0, got {v:?}")))
+        }
+    }
+    /// A quantity that must lie in the physical range [lo, hi] (SI, `unit` names it).
+    pub(crate) fn within(&self, field: &str, v: &str, dim: Dimension, (lo, hi): (f64, f64), unit: &str) -> Result<f64> {
+        let x = self.q(field, v, dim)?;
+        if x >= lo && x <= hi {
+            Ok(x)
+        } else {
+            let n = |x: f64| if x == 0.0 || (1e-3..1e6).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") };
+            Err(self.err(field, format!("must be within {}…{} {unit}, got {v:?}", n(lo), n(hi))))
         }
     }
     pub(crate) fn ratio(&self, field: &str, v: f64, lo: f64, hi: f64) -> Result<f64> {
@@ -345,6 +370,8 @@ impl Config {
         let statics = static_settings(&c, raw.statics.as_ref(), path)?;
         let operating = operating(&c, raw.operating.as_ref())?;
         check_operating_range(&c, raw.operating.as_ref(), &operating, &pair)?;
+        let v_max = pair.operating_limits().max_speed_rad_s;
+        pair.check_operating(peak, v_max).map_err(|(_, m)| c.err("relief.peak_torque", m))?;
         rig.support_warnings = support_warnings(&rig, &pair, operating.speed_rad_s);
         Ok(Config {
             path: path.to_path_buf(),
@@ -395,7 +422,7 @@ fn pair_spec(c: &Ctx<'_>, raw: &RawConfig) -> Result<PairSpec> {
     let material = Material {
         youngs_modulus_pa: c.pos("material.youngs_modulus", &mat.youngs_modulus, Dimension::Pressure)?,
         poisson: c.ratio("material.poisson", mat.poisson, 0.01, 0.49)?,
-        density_kg_m3: c.pos("material.density", &mat.density, Dimension::Density)?,
+        density_kg_m3: c.within("material.density", &mat.density, Dimension::Density, DENSITY_KG_M3, "kg/m³")?,
     };
     let rho_coef = c.ratio("pair.cutter_tip_radius_coefficient", raw.pair.cutter_tip_radius_coefficient, 0.0, 0.45)?;
     Ok(PairSpec {
@@ -403,7 +430,7 @@ fn pair_spec(c: &Ctx<'_>, raw: &RawConfig) -> Result<PairSpec> {
         module_m: module,
         pressure_angle_rad: c.pos("pair.pressure_angle", &raw.pair.pressure_angle, Dimension::Angle)?,
         center_distance_m: raw.pair.center_distance.as_ref().map(|s| c.pos("pair.center_distance", s, Dimension::Length)).transpose()?,
-        face_width_m: c.pos("pair.face_width", &raw.pair.face_width, Dimension::Length)?,
+        face_width_m: c.within("pair.face_width", &raw.pair.face_width, Dimension::Length, FACE_WIDTH_M, "m")?,
         cutter_tip_radius_m: rho_coef * module,
         pinion: gear_spec(c, "pinion", &raw.pinion, &material)?,
         gear: gear_spec(c, "gear", &raw.gear, &material)?,
@@ -579,13 +606,15 @@ fn lubricant(c: &Ctx<'_>, l: Option<&RawLubricant>) -> Result<(Option<Lubricant>
     let lubricant = l
         .map(|l| -> Result<Lubricant> {
             Ok(Lubricant {
-                viscosity_Pa_s: c.pos("lubricant.viscosity", &l.viscosity, Dimension::Viscosity)?,
-                roughness_m: c.pos("lubricant.roughness", &l.roughness, Dimension::Length)?,
+                viscosity_Pa_s: c.within("lubricant.viscosity", &l.viscosity, Dimension::Viscosity, VISCOSITY_PA_S, "Pa·s")?,
+                roughness_m: c.within("lubricant.roughness", &l.roughness, Dimension::Length, ROUGHNESS_M, "m")?,
             })
         })
         .transpose()?;
-    let oil_temperature_c =
-        l.and_then(|l| l.temperature.as_ref()).map(|t| c.q("lubricant.temperature", t, Dimension::Temperature)).transpose()?;
+    let oil_temperature_c = l
+        .and_then(|l| l.temperature.as_ref())
+        .map(|t| c.within("lubricant.temperature", t, Dimension::Temperature, OIL_TEMPERATURE_C, "°C"))
+        .transpose()?;
     Ok((lubricant, oil_temperature_c))
 }
 
@@ -598,7 +627,7 @@ fn friction(c: &Ctx<'_>, f: Option<&RawFriction>) -> Result<FrictionDefaults> {
                 c.err("friction.model", format!("unknown model {:?}; allowed: {}", f.model, FRICTION_MODEL_NAMES.join(", ")))
             })?,
             mu: c.ratio("friction.mu", f.mu.unwrap_or(0.04), 0.0, 0.5)?,
-            phi_per_m: f.phi.as_ref().map_or(Ok(5e3), |p| c.pos("friction.phi", p, Dimension::InverseLength))?,
+            phi_per_m: f.phi.as_ref().map_or(Ok(5e3), |p| c.within("friction.phi", p, Dimension::InverseLength, PHI_PER_M, "1/m"))?,
         },
     })
 }
