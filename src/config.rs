@@ -370,8 +370,7 @@ impl Config {
         let statics = static_settings(&c, raw.statics.as_ref(), path)?;
         let operating = operating(&c, raw.operating.as_ref())?;
         check_operating_range(&c, raw.operating.as_ref(), &operating, &pair)?;
-        let v_max = pair.operating_limits().max_speed_rad_s;
-        pair.check_operating(peak, v_max).map_err(|(_, m)| c.err("relief.peak_torque", m))?;
+        pair.check_torque(peak).map_err(|m| c.err("relief.peak_torque", m))?;
         rig.support_warnings = support_warnings(&rig, &pair, operating.speed_rad_s);
         Ok(Config {
             path: path.to_path_buf(),
@@ -687,16 +686,15 @@ fn operating(c: &Ctx<'_>, op: Option<&RawOperating>) -> Result<Operating> {
 /// ([`GearPair::check_operating`]).
 fn check_operating_range(c: &Ctx<'_>, raw: Option<&RawOperating>, op: &Operating, pair: &GearPair) -> Result<()> {
     let Some(raw) = raw else { return Ok(()) };
-    let v_max = pair.operating_limits().max_speed_rad_s;
-    let check = |field: &str, t: f64, w: f64| pair.check_operating(t, w).map_err(|(_, m)| c.err(field, m));
+    let torque = |field: &str, t: f64| pair.check_torque(t).map_err(|m| c.err(field, m));
     if raw.torque.is_some() {
-        check("operating.torque", op.torque_nm, v_max)?;
+        torque("operating.torque", op.torque_nm)?;
     }
     if raw.speed.is_some() {
-        check("operating.speed", 0.0, op.speed_rad_s)?;
+        pair.check_speed(op.speed_rad_s).map_err(|m| c.err("operating.speed", m))?;
     }
     if raw.torque_range.is_some() {
-        op.torque_range_nm.iter().try_for_each(|&t| check("operating.torque_range", t, v_max))?;
+        op.torque_range_nm.iter().try_for_each(|&t| torque("operating.torque_range", t))?;
     }
     Ok(())
 }

@@ -100,12 +100,11 @@ fn quantity(flag: &str, v: &str, d: Dimension) -> Result<f64> {
 
 /// Refuse torques or speeds outside the pair's physical range, naming the flag.
 fn check_operating(pair: &gearopt::geometry::GearPair, torques: &[f64], speeds: &[f64], flags: (&str, &str)) -> Result<()> {
-    let v_max = pair.operating_limits().max_speed_rad_s;
     for &t in torques {
-        pair.check_operating(t, v_max).map_err(|(_, m)| anyhow::anyhow!("{}: {m}", flags.0))?;
+        pair.check_torque(t).map_err(|m| anyhow::anyhow!("{}: {m}", flags.0))?;
     }
     for &w in speeds {
-        pair.check_operating(0.0, w).map_err(|(_, m)| anyhow::anyhow!("{}: {m}", flags.1))?;
+        pair.check_speed(w).map_err(|m| anyhow::anyhow!("{}: {m}", flags.1))?;
     }
     Ok(())
 }

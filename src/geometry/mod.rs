@@ -431,27 +431,37 @@ impl GearPair {
     /// `Err(message)` when a pinion torque (N·m) or speed (rad/s) lies outside
     /// [`GearPair::operating_limits`]; the message gives the value, the cause and the range.
     pub fn check_operating(&self, torque_nm: f64, speed_rad_s: f64) -> std::result::Result<(), (&'static str, String)> {
-        let lim = self.operating_limits();
-        if !(torque_nm.is_finite() && torque_nm >= 0.0 && torque_nm <= lim.max_torque_nm) {
-            let p = self.pitch_hertz_pressure_pa(torque_nm) / 1e9;
-            return Err(("torque", format!(
-                "{torque_nm} N·m is outside 0…{:.1} N·m: it gives a pitch-point Hertz pressure of {p:.3} GPa, above the {:.1} GPa at which this elastic model stops meaning anything",
-                lim.max_torque_nm,
-                MAX_HERTZ_PRESSURE_PA / 1e9
-            )));
+        self.check_torque(torque_nm).map_err(|m| ("torque", m))?;
+        self.check_speed(speed_rad_s).map_err(|m| ("speed", m))
+    }
+
+    /// `Err(message)` when a pinion torque (N·m) is negative, non-finite or above
+    /// [`OperatingLimits::max_torque_nm`].
+    pub fn check_torque(&self, torque_nm: f64) -> std::result::Result<(), String> {
+        let max = self.operating_limits().max_torque_nm;
+        if torque_nm.is_finite() && torque_nm >= 0.0 && torque_nm <= max {
+            return Ok(());
         }
-        if !(speed_rad_s.is_finite() && speed_rad_s > 0.0 && speed_rad_s <= lim.max_speed_rad_s) {
-            let v = speed_rad_s * self.pinion.pitch_radius_m;
-            return Err((
-                "speed",
-                format!(
-                    "{} rpm is outside (0, {:.0}] rpm: its pitch-line velocity {v:.1} m/s exceeds {MAX_PITCH_LINE_VELOCITY_M_S} m/s",
-                    crate::units::rad_s_to_rpm(speed_rad_s),
-                    crate::units::rad_s_to_rpm(lim.max_speed_rad_s)
-                ),
-            ));
+        let p = self.pitch_hertz_pressure_pa(torque_nm) / 1e9;
+        Err(format!(
+            "{torque_nm} N·m is outside 0…{max:.1} N·m: it gives a pitch-point Hertz pressure of {p:.3} GPa, above the {:.1} GPa at which this elastic model stops meaning anything",
+            MAX_HERTZ_PRESSURE_PA / 1e9
+        ))
+    }
+
+    /// `Err(message)` when a pinion speed (rad/s) is not > 0, non-finite or above
+    /// [`OperatingLimits::max_speed_rad_s`].
+    pub fn check_speed(&self, speed_rad_s: f64) -> std::result::Result<(), String> {
+        let max = self.operating_limits().max_speed_rad_s;
+        if speed_rad_s.is_finite() && speed_rad_s > 0.0 && speed_rad_s <= max {
+            return Ok(());
         }
-        Ok(())
+        let v = speed_rad_s * self.pinion.pitch_radius_m;
+        Err(format!(
+            "{} rpm is outside (0, {:.0}] rpm: its pitch-line velocity {v:.1} m/s exceeds {MAX_PITCH_LINE_VELOCITY_M_S} m/s",
+            crate::units::rad_s_to_rpm(speed_rad_s),
+            crate::units::rad_s_to_rpm(max)
+        ))
     }
 }
 

@@ -578,12 +578,11 @@ impl ObjectiveSpec {
                 ),
             ));
         }
-        let v_max = pair.operating_limits().max_speed_rad_s;
         for (i, &t) in self.torques_nm.iter().enumerate() {
-            pair.check_operating(t, v_max).map_err(|(_, m)| self.error(&format!("load.torques[{i}]"), m))?;
+            pair.check_torque(t).map_err(|m| self.error(&format!("load.torques[{i}]"), m))?;
         }
         for (i, &w) in self.speeds_rad_s.iter().enumerate() {
-            pair.check_operating(0.0, w).map_err(|(_, m)| self.error(&format!("load.speeds[{i}]"), m))?;
+            pair.check_speed(w).map_err(|m| self.error(&format!("load.speeds[{i}]"), m))?;
         }
         Ok(())
     }

@@ -32,12 +32,14 @@ pub fn run(problem: &Problem, grid: &OperatingGrid, analysis: Analysis, progress
     for d in &grid.designs {
         d.validate(problem.pair())?;
     }
-    let check_speeds = if analysis == Analysis::Dynamic { grid.speeds_rad_s.as_slice() } else { &[] };
+    let out_of_range = |field: &str, message: String| Error::OutOfRange { field: field.to_string(), message };
     for &t in &grid.torques_nm {
-        problem.check_operating(t, problem.pair().operating_limits().max_speed_rad_s)?;
+        problem.pair().check_torque(t).map_err(|m| out_of_range("torque", m))?;
     }
-    for &s in check_speeds {
-        problem.check_operating(0.0, s)?;
+    if analysis == Analysis::Dynamic {
+        for &w in &grid.speeds_rad_s {
+            problem.pair().check_speed(w).map_err(|m| out_of_range("speed", m))?;
+        }
     }
     let (nd, nt) = (grid.designs.len(), grid.torques_nm.len());
     let dynamic = analysis == Analysis::Dynamic;
