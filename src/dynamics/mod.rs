@@ -458,7 +458,7 @@ fn simulate_n<const N: usize, const Y: usize, const NN: usize>(
     p: &Params,
 ) -> DynamicSolution {
     let settings = &plant.settings;
-    if let Some(st) = zero_mode_status(p) {
+    if let Some(st) = zero_mode_status(plant, p) {
         return Base { p, op: *op, settings, n_steps: 0, pass_cycles: 1, out_cycles: settings.output_cycles }.failed(
             st,
             SolveMethod::Monodromy,
@@ -545,7 +545,7 @@ fn simulate_excited_n<const N: usize, const Y: usize, const NN: usize>(
 ) -> DynamicSolution {
     let settings = &plant.settings;
     let cycles = ke.cycles;
-    if let Some(st) = zero_mode_status(p) {
+    if let Some(st) = zero_mode_status(plant, p) {
         let out_cycles = settings.output_cycles.div_ceil(cycles).max(1) * cycles;
         return Base { p, op: *op, settings, n_steps: 0, pass_cycles: cycles, out_cycles }.failed(st, SolveMethod::Monodromy, 0, f64::NAN);
     }
@@ -616,11 +616,16 @@ fn simulate_excited_n<const N: usize, const Y: usize, const NN: usize>(
 }
 
 /// [`SteadyStatus::ZeroFrequencyMode`] when the lowest mode of the mean-stiffness system is
-/// at ω ≤ 1e-6 ω_max ([`Params::lowest_mode`]).
-fn zero_mode_status(p: &Params) -> Option<SteadyStatus> {
-    let (mode, f, f_max) = p.lowest_mode.clone()?;
-    let resolved = f > 1e-6 * f_max; // false for NaN
-    (!resolved).then_some(SteadyStatus::ZeroFrequencyMode { mode, frequency_hz: f })
+/// at ω ≤ 1e-6 ω_max ([`Params::mode_range_hz`]).
+fn zero_mode_status(plant: &Plant, p: &Params) -> Option<SteadyStatus> {
+    let (f, f_max) = p.mode_range_hz?;
+    if f > 1e-6 * f_max {
+        return None; // resolved (false for NaN)
+    }
+    // the failure path names the mode: the full modal analysis, as `gearopt modes` gives it
+    let modes = modal::natural_modes(&plant.pair, &plant.rig, p.k_mean);
+    let lowest = modes.into_iter().min_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz))?;
+    Some(SteadyStatus::ZeroFrequencyMode { mode: lowest.name, frequency_hz: lowest.frequency_hz })
 }
 
 /// Shared data for building a [`DynamicSolution`].
@@ -809,14 +814,13 @@ impl Base<'_> {
         if out.dte.len() != n_pass {
             return self.failed(SteadyStatus::NonFinite, method, iterations, max_multiplier);
         }
-        out.tile(cycles);
-        let time_s: Vec<f64> = (0..total).map(|j| j as f64 * dt).collect();
         let finite = out.dte.iter().chain(&out.bpy).chain(&out.bgy).all(|v| v.is_finite()) && periodic_residual.is_finite();
         if !finite {
             status = SteadyStatus::NonFinite;
         }
         let friction_power_w = pass.q[1] * scale / t_pass;
         let mbar = pass.q[0] * scale / t_pass;
+        // statistics of one steady-state period (the output repeats it `cycles` times)
         let st = |x: &Vec<f64>| SignalStats::of(x, n);
         let metrics = DynamicMetrics {
             dte: st(&out.dte),
@@ -830,6 +834,8 @@ impl Base<'_> {
             friction_power_w,
             mesh_efficiency: 1.0 - friction_power_w / (p.torque * p.omega_p),
         };
+        out.tile(cycles);
+        let time_s: Vec<f64> = (0..total).map(|j| j as f64 * dt).collect();
         DynamicSolution {
             status,
             formulation,

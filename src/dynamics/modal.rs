@@ -111,14 +111,19 @@ impl Block {
         }
     }
 
-    /// (ω² ascending, physical shapes q as columns); None for a non-finite or non-positive input.
-    fn solve(&self) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    /// The mass-normalised stiffness M^-1/2 K M^-1/2; None for a non-finite or non-positive input.
+    fn normalised(&self) -> Option<DMatrix<f64>> {
         let n = self.mass.len();
         if !self.mass.iter().all(|m| m.is_finite() && *m > 0.0) || !self.k.iter().all(|v| v.is_finite()) {
             return None;
         }
-        let a = DMatrix::from_fn(n, n, |i, j| self.k[(i, j)] / (self.mass[i] * self.mass[j]).sqrt());
-        let eig = SymmetricEigen::new(a);
+        Some(DMatrix::from_fn(n, n, |i, j| self.k[(i, j)] / (self.mass[i] * self.mass[j]).sqrt()))
+    }
+
+    /// (ω² ascending, physical shapes q as columns); None for a non-finite or non-positive input.
+    fn solve(&self) -> Option<(Vec<f64>, DMatrix<f64>)> {
+        let n = self.mass.len();
+        let eig = SymmetricEigen::new(self.normalised()?);
         let mut idx: Vec<usize> = (0..n).collect();
         idx.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         let vals = idx.iter().map(|&i| eig.eigenvalues[i]).collect();
@@ -245,6 +250,15 @@ pub fn natural_modes(pair: &GearPair, rig: &Rig, k_mean: f64) -> Vec<Mode> {
         .into_iter()
         .map(|m| Mode { name: m.name, frequency_hz: m.frequency_Hz, mesh_energy_fraction: m.mesh_energy_fraction })
         .collect()
+}
+
+/// The natural frequencies (Hz) of [`natural_modes`], in no particular order, without
+/// shapes or names: eigenvalues only (nalgebra `symmetric_eigenvalues`), for the solver's
+/// per-run checks (the time resolution and the zero-frequency status).
+pub(crate) fn natural_frequencies_hz(pair: &GearPair, rig: &Rig, k_mean: f64) -> Vec<f64> {
+    let (_, blocks) = blocks(pair, rig, k_mean);
+    let omega2 = blocks.iter().filter_map(|b| b.normalised()).flat_map(|a| a.symmetric_eigenvalues().iter().copied().collect::<Vec<_>>());
+    omega2.map(|w2| w2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect()
 }
 
 /// Mesh orders drawn and listed by [`ModesReport`] (f = k z_p n/60, k = 1, 2, 3).

@@ -56,8 +56,9 @@ pub(crate) struct Params {
     pub samples_per_cycle: usize,
     /// Housing DOFs of both gears, if modelled.
     pub housing: Option<HousingParams>,
-    /// (name, frequency, highest frequency) of the lowest mode of the mean-stiffness system (Hz).
-    pub lowest_mode: Option<(String, f64, f64)>,
+    /// (lowest, highest) natural frequency of the mean-stiffness system (Hz); None when
+    /// no mode can be computed.
+    pub mode_range_hz: Option<(f64, f64)>,
 }
 
 /// Housing masses, mount stiffnesses and dampers, each ordered
@@ -211,7 +212,7 @@ fn samples_per_cycle(pair: &GearPair, rig: &crate::config::Rig, k_mesh: f64, per
     if settings.samples_per_mode_period == 0 {
         return base;
     }
-    let f_max = super::modal::natural_modes(pair, rig, k_mesh).iter().map(|m| m.frequency_hz).fold(0.0, f64::max);
+    let f_max = super::modal::natural_frequencies_hz(pair, rig, k_mesh).into_iter().fold(0.0, f64::max);
     let needed = settings.samples_per_mode_period as f64 * f_max * period;
     if !(needed.is_finite() && needed > base as f64) {
         return base;
@@ -237,11 +238,11 @@ fn omega_bound(k: [f64; 4], m: [f64; 4], me: f64, k2: f64, housing: Option<&Hous
     trace.max(tpy).max(tgy).sqrt()
 }
 
-/// (name, frequency, highest frequency) of the lowest natural mode at mesh stiffness `k` (Hz).
-fn lowest_mode(pair: &GearPair, rig: &crate::config::Rig, k: f64) -> Option<(String, f64, f64)> {
-    let modes = super::modal::natural_modes(pair, rig, k);
-    let f_max = modes.iter().map(|m| m.frequency_hz).fold(0.0, f64::max);
-    modes.into_iter().min_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz)).map(|m| (m.name, m.frequency_hz, f_max))
+/// (lowest, highest) natural frequency at mesh stiffness `k` (Hz); None without modes.
+fn mode_range(pair: &GearPair, rig: &crate::config::Rig, k: f64) -> Option<(f64, f64)> {
+    let f = super::modal::natural_frequencies_hz(pair, rig, k);
+    let lo = f.iter().copied().min_by(f64::total_cmp)?;
+    Some((lo, f.iter().copied().fold(0.0, f64::max)))
 }
 
 impl Params {
@@ -352,7 +353,7 @@ impl Params {
             tol: settings.tolerances,
             samples_per_cycle,
             housing,
-            lowest_mode: lowest_mode(pair, rig, k_mean),
+            mode_range_hz: mode_range(pair, rig, k_mean),
         })
     }
 
@@ -461,7 +462,8 @@ fn interp3(mesh: &MeshStiffnessProfile, s: f64) -> [f64; 3] {
         return cols.map(|c| c[n - 1]);
     }
     let w = u - j as f64;
-    cols.map(|c| c[j] * (1.0 - w) + c[j + 1] * w)
+    let lerp = |c: &[f64]| c[j] * (1.0 - w) + c[j + 1] * w;
+    [lerp(cols[0]), lerp(cols[1]), lerp(cols[2])]
 }
 
 /// Mesh coefficients of one pair at one stage time.
