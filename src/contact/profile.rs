@@ -39,7 +39,7 @@ impl MeshStiffnessProfile {
         }
         let h = if n > 1 { self.s_m[1] - self.s_m[0] } else { 1.0 };
         let u = s / h;
-        let j = (u.floor() as usize).min(n - 1);
+        let j = (u as usize).min(n - 1); // u ≥ 0: truncation is the floor
         if j + 1 >= n {
             return values[n - 1];
         }

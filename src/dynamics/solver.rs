@@ -168,15 +168,20 @@ pub(crate) fn oloa_support_force<const Y: usize>(p: &Params, g: usize, y: &[f64;
 /// The end stage of a step is reused as the start of the next one when both steps have
 /// the same contact flags and pitch sides (no jump at the boundary).
 pub(crate) fn stages(co: &Coefs, steps: &[Step]) -> Vec<[Stage; 3]> {
-    let mut out: Vec<[Stage; 3]> = Vec::with_capacity(steps.len());
-    for (j, s) in steps.iter().enumerate() {
-        let start = match (j.checked_sub(1).map(|i| &steps[i]), out.last()) {
-            (Some(prev), Some(last)) if prev.contact == s.contact && prev.side == s.side => last[2],
-            _ => co.stage(s, s.t0),
-        };
-        out.push([start, co.stage(s, s.t0 + 0.5 * s.h), co.stage(s, s.t0 + s.h)]);
-    }
-    out
+    let mut prev: Option<(&Step, Stage)> = None;
+    // an exact-size map collects in place (no per-step copy of the three stages)
+    steps
+        .iter()
+        .map(|s| {
+            let start = match &prev {
+                Some((ps, end)) if ps.contact == s.contact && ps.side == s.side => *end,
+                _ => co.stage(s, s.t0),
+            };
+            let end = co.stage(s, s.t0 + s.h);
+            prev = Some((s, end));
+            [start, co.stage(s, s.t0 + 0.5 * s.h), end]
+        })
+        .collect()
 }
 
 /// The stages of `st` with the damping of `co`'s formulation (c_i = ρ_c k_c for separation).

@@ -302,11 +302,8 @@ impl Params {
         // Largest Σk over the period on the profile grid (both stiffness columns, for either formulation).
         let mut k2: f64 = 0.0;
         for &s in mesh.s_m.iter().filter(|&&s| s <= lambda) {
-            for col in [&mesh.k_eff_n_per_m, &mesh.k_contact_n_per_m] {
-                let a = mesh.interp(col, s);
-                let b = mesh.interp(col, s + lambda);
-                k2 = k2.max(a + b);
-            }
+            let (a, b) = (interp_k(mesh, s), interp_k(mesh, s + lambda));
+            k2 = k2.max(a[0] + b[0]).max(a[1] + b[1]);
         }
         let housing = HousingParams::of(rig)?;
         let omega_max = omega_bound([kpx, kpy, kgx, kgy], [mpx, mpy, mgx, mgy], me, k2, housing.as_ref());
@@ -449,6 +446,25 @@ pub(crate) fn build_steps(p: &Params, n_out: usize, max_omega_h: f64) -> Vec<Ste
     steps
 }
 
+/// (k_eff, k_c) at s with one index computation: [`MeshStiffnessProfile::interp`] of both
+/// columns, value for value (0 outside [0, Z]).
+fn interp_k(mesh: &MeshStiffnessProfile, s: f64) -> [f64; 2] {
+    let n = mesh.s_m.len();
+    if n == 0 || s < 0.0 || s > mesh.path_length_m {
+        return [0.0; 2];
+    }
+    let h = if n > 1 { mesh.s_m[1] - mesh.s_m[0] } else { 1.0 };
+    let u = s / h;
+    let j = (u as usize).min(n - 1); // u ≥ 0: truncation is the floor
+    let cols = [&mesh.k_eff_n_per_m, &mesh.k_contact_n_per_m];
+    if j + 1 >= n {
+        return cols.map(|c| c[n - 1]);
+    }
+    let w = u - j as f64;
+    let lerp = |c: &[f64]| c[j] * (1.0 - w) + c[j + 1] * w;
+    [lerp(cols[0]), lerp(cols[1])]
+}
+
 /// (k_eff, k_c, e) at s ∈ [0, Z] with one index computation; the same piecewise-linear
 /// interpolation as [`MeshStiffnessProfile::interp`] (uniform grid from 0, constant beyond
 /// the last grid point).
@@ -456,7 +472,8 @@ fn interp3(mesh: &MeshStiffnessProfile, s: f64) -> [f64; 3] {
     let n = mesh.s_m.len();
     let h = mesh.s_m[1] - mesh.s_m[0];
     let u = s / h;
-    let j = (u.floor().max(0.0) as usize).min(n - 1);
+    // `as` saturates: the floor for u ≥ 0, 0 for u < 0 and NaN (as floor().max(0.0) gives)
+    let j = (u as usize).min(n - 1);
     let cols = [&mesh.k_eff_n_per_m, &mesh.k_contact_n_per_m, &mesh.separation_m];
     if j + 1 >= n {
         return cols.map(|c| c[n - 1]);
