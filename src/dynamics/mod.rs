@@ -102,7 +102,7 @@ use friction::{FrictionError, FrictionModel};
 pub use power::{power_balance, PowerBalance};
 use serde::{Deserialize, Serialize};
 use solver::{LinearStart, Pass};
-use system::{build_steps, Coefs, Params};
+use system::Params;
 
 /// Normal-load formulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -467,38 +467,35 @@ fn simulate_n<const N: usize, const Y: usize, const NN: usize>(
         );
     }
     let n_out = p.samples_per_cycle;
-    let steps = build_steps(p, n_out, settings.max_omega_h);
-    let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
-    let lin = Coefs { p, mesh, friction, formulation: Formulation::Linear, load_dependent };
-    let st_lin = solver::stages(&lin, &steps);
-    let (phi, part) = solver::monodromy::<N, NN>(p, &steps, &st_lin);
-    let base = Base { p, op: *op, settings, n_steps: steps.len(), pass_cycles: 1, out_cycles: settings.output_cycles };
-    let (z_unit, mult) = match solver::linear_start(&phi, &part, p.tol.condition_limit) {
-        LinearStart::Ok { z0, max_multiplier } => (z0, max_multiplier),
-        LinearStart::Resonant { condition } => {
-            return base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, f64::NAN);
+    let lp = match solver::LinearPeriod::<N>::new::<NN>(p, mesh, friction, settings.max_omega_h) {
+        Ok(lp) => lp,
+        Err((status, n_steps)) => {
+            return Base { p, op: *op, settings, n_steps, pass_cycles: 1, out_cycles: settings.output_cycles }.failed(
+                status,
+                SolveMethod::Monodromy,
+                0,
+                f64::NAN,
+            )
         }
     };
-    let pass = solver::output_pass::<N, Y>(&lin, &steps, &st_lin, &z_unit, 1.0, n_out);
+    let (steps, lin, z_unit, mult) = (&lp.steps, &lp.lin, lp.z_unit, lp.mult);
+    let base = Base { p, op: *op, settings, n_steps: steps.len(), pass_cycles: 1, out_cycles: settings.output_cycles };
+    let pass = solver::output_pass::<N, Y>(lin, steps, &lp.st, &z_unit, 1.0, n_out);
     let mbar1 = pass.q[0] / p.period;
     let a0 = p.w * p.inv_me / (1.0 + p.rbg * p.rbg_over_jg * mbar1);
     if !(a0.is_finite() && a0 > 0.0) {
         return base.failed(SteadyStatus::NonFinite, SolveMethod::Monodromy, 0, mult);
     }
     match settings.formulation {
-        Formulation::Linear => {
-            let status = if mult >= 1.0 { SteadyStatus::Unstable { max_multiplier: mult } } else { SteadyStatus::Converged };
-            base.assemble(&pass, &z_unit, a0, status, SolveMethod::Monodromy, 0, mult, Formulation::Linear)
-        }
+        Formulation::Linear => base.assemble(&pass, &z_unit, a0, lp.status(), SolveMethod::Monodromy, 0, mult, Formulation::Linear),
         Formulation::Separation => {
-            let sep = Coefs { formulation: Formulation::Separation, ..lin };
-            let st_sep = solver::with_formulation(&sep, &st_lin);
+            let (sep, st_sep) = lp.separation();
             let z_lin = z_unit.map(|v| v * a0);
-            let sh = solver::shoot(&sep, &steps, &st_sep, z_lin, a0);
+            let sh = solver::shoot(&sep, steps, &st_sep, z_lin, a0);
             if matches!(sh.status, SteadyStatus::NoPeriodicSolution { .. } | SteadyStatus::NonFinite) {
                 return base.failed(sh.status, sh.method, sh.iterations, sh.max_multiplier);
             }
-            let pass = solver::output_pass::<N, Y>(&sep, &steps, &st_sep, &sh.z0, sh.a0, n_out);
+            let pass = solver::output_pass::<N, Y>(&sep, steps, &st_sep, &sh.z0, sh.a0, n_out);
             base.assemble(&pass, &sh.z0, 1.0, sh.status, sh.method, sh.iterations, sh.max_multiplier, Formulation::Separation)
         }
     }
@@ -551,26 +548,27 @@ fn simulate_excited_n<const N: usize, const Y: usize, const NN: usize>(
     }
     let out_cycles = settings.output_cycles.div_ceil(cycles).max(1) * cycles;
     let n_out = p.samples_per_cycle;
-    let steps = build_steps(p, n_out, settings.max_omega_h);
-    ke.bind(&steps);
-    let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
-    let lin = Coefs { p, mesh, friction, formulation: Formulation::Linear, load_dependent };
-    let st_lin = solver::stages(&lin, &steps);
-    let (phi, part) = solver::monodromy::<N, NN>(p, &steps, &st_lin);
-    let base = Base { p, op: *op, settings, n_steps: steps.len(), pass_cycles: cycles, out_cycles };
     // a₀-driven part: mesh-periodic, the unexcited solution per unit a₀
-    let (z_unit, mult) = match solver::linear_start(&phi, &part, p.tol.condition_limit) {
-        LinearStart::Ok { z0, max_multiplier } => (z0, max_multiplier),
-        LinearStart::Resonant { condition } => {
-            return base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, f64::NAN);
+    let lp = match solver::LinearPeriod::<N>::new::<NN>(p, mesh, friction, settings.max_omega_h) {
+        Ok(lp) => lp,
+        Err((status, n_steps)) => {
+            return Base { p, op: *op, settings, n_steps, pass_cycles: cycles, out_cycles }.failed(
+                status,
+                SolveMethod::Monodromy,
+                0,
+                f64::NAN,
+            )
         }
     };
-    let (_, mbar1) = solver::period_map(&lin, &steps, &st_lin, &z_unit, 1.0);
+    let (steps, lin, st_lin, phi, z_unit, mult) = (&lp.steps, &lp.lin, &lp.st, lp.phi, lp.z_unit, lp.mult);
+    ke.bind(steps);
+    let base = Base { p, op: *op, settings, n_steps: steps.len(), pass_cycles: cycles, out_cycles };
+    let (_, mbar1) = solver::period_map(lin, steps, st_lin, &z_unit, 1.0);
     // ε-driven part (a₀ = 0), periodic over the P cycles: Φ_rev = Φ_mesh^P
     let (z_eps, mbar_eps) = if ke.zero {
         ([0.0; N], 0.0)
     } else {
-        let (q, _) = solver::excited_map(&lin, &steps, &st_lin, &ke, &[0.0; N], 0.0);
+        let (q, _) = solver::excited_map(lin, steps, st_lin, &ke, &[0.0; N], 0.0);
         let mut phi_rev = phi;
         for _ in 1..cycles {
             phi_rev = phi * phi_rev;
@@ -582,7 +580,7 @@ fn simulate_excited_n<const N: usize, const Y: usize, const NN: usize>(
                 return base.failed(SteadyStatus::Resonant { condition }, SolveMethod::Monodromy, 0, mult);
             }
         };
-        let (_, m) = solver::excited_map(&lin, &steps, &st_lin, &ke, &z0, 0.0);
+        let (_, m) = solver::excited_map(lin, steps, st_lin, &ke, &z0, 0.0);
         (z0, m)
     };
     // torque balance over the period: a₀ = W/m_e − (r_bg²/J_g)(a₀ M̄₁ + M̄_ε)
@@ -597,19 +595,17 @@ fn simulate_excited_n<const N: usize, const Y: usize, const NN: usize>(
     }
     match settings.formulation {
         Formulation::Linear => {
-            let status = if mult >= 1.0 { SteadyStatus::Unstable { max_multiplier: mult } } else { SteadyStatus::Converged };
-            let pass = solver::output_pass_ex::<N, Y>(&lin, &steps, &st_lin, &ke, &z_lin, a0, n_out);
-            base.assemble(&pass, &z_lin, 1.0, status, SolveMethod::Monodromy, 0, mult, Formulation::Linear)
+            let pass = solver::output_pass_ex::<N, Y>(lin, steps, st_lin, &ke, &z_lin, a0, n_out);
+            base.assemble(&pass, &z_lin, 1.0, lp.status(), SolveMethod::Monodromy, 0, mult, Formulation::Linear)
         }
         Formulation::Separation => {
-            let sep = Coefs { formulation: Formulation::Separation, ..lin };
-            let st_sep = solver::with_formulation(&sep, &st_lin);
-            let map = |z: &[f64; N], a: f64| solver::excited_map(&sep, &steps, &st_sep, &ke, z, a);
+            let (sep, st_sep) = lp.separation();
+            let map = |z: &[f64; N], a: f64| solver::excited_map(&sep, steps, &st_sep, &ke, z, a);
             let sh = solver::shoot_map(p, &map, z_lin, a0, (p.tol.integration_periods / cycles).max(100));
             if matches!(sh.status, SteadyStatus::NoPeriodicSolution { .. } | SteadyStatus::NonFinite) {
                 return base.failed(sh.status, sh.method, sh.iterations, sh.max_multiplier);
             }
-            let pass = solver::output_pass_ex::<N, Y>(&sep, &steps, &st_sep, &ke, &sh.z0, sh.a0, n_out);
+            let pass = solver::output_pass_ex::<N, Y>(&sep, steps, &st_sep, &ke, &sh.z0, sh.a0, n_out);
             base.assemble(&pass, &sh.z0, 1.0, sh.status, sh.method, sh.iterations, sh.max_multiplier, Formulation::Separation)
         }
     }

@@ -19,8 +19,8 @@
 //! bearing and housing damper (ṙ its relative rate), P_fv = ⟨ΣF_i (X_pi θ̇_p − X_gi θ̇_g) −
 //! ΣF_i (ẏ_p − ẏ_g)⟩ the friction power of the vibratory sliding. The rigid-body part is
 //! T_p Ω_p − T_g Ω_g = ⟨ΣF_i v_si⟩ (T_g from the friction-torque quadrature, §6).
-use super::solver::{self, LinearStart};
-use super::system::{build_steps, Coefs, Params, Stage};
+use super::solver;
+use super::system::{Coefs, Params, Stage};
 use super::{DynamicsError, Formulation, OperatingPoint, Plant, SteadyStatus};
 use crate::contact::MeshStiffnessProfile;
 use crate::dynamics::friction::FrictionModel;
@@ -103,41 +103,34 @@ fn balance_n<const N: usize, const Y: usize, const NN: usize>(
     mesh: &MeshStiffnessProfile,
     p: &Params,
 ) -> PowerBalance {
-    let steps = build_steps(p, p.samples_per_cycle, plant.settings.max_omega_h);
-    let load_dependent = matches!(friction, FrictionModel::BenedictKelley { .. } | FrictionModel::XuKahraman { .. });
-    let lin = Coefs { p, mesh, friction, formulation: Formulation::Linear, load_dependent };
-    let st_lin = solver::stages(&lin, &steps);
-    let (phi, part) = solver::monodromy::<N, NN>(p, &steps, &st_lin);
-    let (z_unit, mult) = match solver::linear_start(&phi, &part, p.tol.condition_limit) {
-        LinearStart::Ok { z0, max_multiplier } => (z0, max_multiplier),
-        LinearStart::Resonant { condition } => return failed(SteadyStatus::Resonant { condition }),
+    let lp = match solver::LinearPeriod::<N>::new::<NN>(p, mesh, friction, plant.settings.max_omega_h) {
+        Ok(lp) => lp,
+        Err((status, _)) => return failed(status),
     };
-    let pass = solver::output_pass::<N, Y>(&lin, &steps, &st_lin, &z_unit, 1.0, p.samples_per_cycle);
+    let (steps, z_unit) = (&lp.steps, lp.z_unit);
+    let pass = solver::output_pass::<N, Y>(&lp.lin, steps, &lp.st, &z_unit, 1.0, p.samples_per_cycle);
     let a0 = p.w * p.inv_me / (1.0 + p.rbg * p.rbg_over_jg * pass.q[0] / p.period);
     if !(a0.is_finite() && a0 > 0.0) {
         return failed(SteadyStatus::NonFinite);
     }
+    let linear_status = lp.status();
     let (co, st, z0, a0, status) = match plant.settings.formulation {
-        Formulation::Linear => {
-            let status = if mult >= 1.0 { SteadyStatus::Unstable { max_multiplier: mult } } else { SteadyStatus::Converged };
-            (lin, st_lin, z_unit.map(|v| v * a0), a0, status)
-        }
+        Formulation::Linear => (lp.lin, lp.st, z_unit.map(|v| v * a0), a0, linear_status),
         Formulation::Separation => {
-            let sep = Coefs { formulation: Formulation::Separation, ..lin };
-            let st_sep = solver::with_formulation(&sep, &st_lin);
-            let sh = solver::shoot(&sep, &steps, &st_sep, z_unit.map(|v| v * a0), a0);
+            let (sep, st_sep) = lp.separation();
+            let sh = solver::shoot(&sep, steps, &st_sep, z_unit.map(|v| v * a0), a0);
             if matches!(sh.status, SteadyStatus::NoPeriodicSolution { .. } | SteadyStatus::NonFinite) {
                 return failed(sh.status);
             }
             (sep, st_sep, sh.z0, sh.a0, sh.status)
         }
     };
-    let pass = solver::output_pass::<N, Y>(&co, &steps, &st, &z0, a0, p.samples_per_cycle);
+    let pass = solver::output_pass::<N, Y>(&co, steps, &st, &z0, a0, p.samples_per_cycle);
     let (yp, phis) = pass.end.1;
     let (Some(y0p), Some(y0g)) = (periodic_start(&phis[0], yp[0]), periodic_start(&phis[1], yp[1])) else {
         return failed(SteadyStatus::Resonant { condition: f64::INFINITY });
     };
-    let run = Run { co: &co, steps: &steps, st: &st, a0 };
+    let run = Run { co: &co, steps, st: &st, a0 };
     // ⟨w⟩ from a first pass from w = 0, then the pass with ⟨w⟩ = 0 (⟨θ̇⟩ = 0).
     let w_mean = run.quadratures::<N, Y>(&z0, [y0p, y0g], 0.0)[Q_W];
     let q = run.quadratures::<N, Y>(&z0, [y0p, y0g], -w_mean);

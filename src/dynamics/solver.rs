@@ -290,6 +290,57 @@ pub(crate) fn monodromy_paths_agree(p: &Params, steps: &[Step], st: &[[Stage; 3]
     a.as_slice() == c.as_slice() && b.as_slice() == d.as_slice()
 }
 
+/// The linear formulation over one mesh period, per unit forcing a₀ = 1 (docs/model.md,
+/// "Solution"): the RK4 steps, the stage coefficients, the monodromy Φ(T) and the periodic
+/// start z_unit = (I − Φ)⁻¹ p(T) with its largest Floquet multiplier. Every steady state
+/// (plain, excited, power balance) starts here.
+pub(crate) struct LinearPeriod<'a, const N: usize> {
+    pub steps: Vec<Step>,
+    pub lin: Coefs<'a>,
+    pub st: Vec<[Stage; 3]>,
+    pub phi: SMatrix<f64, N, N>,
+    pub z_unit: [f64; N],
+    pub mult: f64,
+}
+
+impl<'a, const N: usize> LinearPeriod<'a, N> {
+    /// Steps, stages and monodromy of `p` with `mesh` and `friction`; Err((status, number
+    /// of steps)) when I − Φ is singular or ill-conditioned ([`SteadyStatus::Resonant`]).
+    pub fn new<const NN: usize>(
+        p: &'a Params,
+        mesh: &'a crate::contact::MeshStiffnessProfile,
+        friction: &'a crate::dynamics::friction::FrictionModel,
+        max_omega_h: f64,
+    ) -> Result<Self, (SteadyStatus, usize)> {
+        use crate::dynamics::friction::FrictionModel as F;
+        let steps = super::system::build_steps(p, p.samples_per_cycle, max_omega_h);
+        let load_dependent = matches!(friction, F::BenedictKelley { .. } | F::XuKahraman { .. });
+        let lin = Coefs { p, mesh, friction, formulation: super::Formulation::Linear, load_dependent };
+        let st = stages(&lin, &steps);
+        let (phi, part) = monodromy::<N, NN>(p, &steps, &st);
+        match linear_start(&phi, &part, p.tol.condition_limit) {
+            LinearStart::Ok { z0, max_multiplier } => Ok(LinearPeriod { steps, lin, st, phi, z_unit: z0, mult: max_multiplier }),
+            LinearStart::Resonant { condition } => Err((SteadyStatus::Resonant { condition }, steps.len())),
+        }
+    }
+
+    /// Status of the linear periodic solution: unstable when a Floquet multiplier is ≥ 1.
+    pub fn status(&self) -> SteadyStatus {
+        if self.mult >= 1.0 {
+            SteadyStatus::Unstable { max_multiplier: self.mult }
+        } else {
+            SteadyStatus::Converged
+        }
+    }
+
+    /// The coefficients and stages of the separation formulation on the same steps.
+    pub fn separation(&self) -> (Coefs<'a>, Vec<[Stage; 3]>) {
+        let sep = Coefs { formulation: super::Formulation::Separation, ..self.lin };
+        let st = with_formulation(&sep, &self.st);
+        (sep, st)
+    }
+}
+
 /// Sums of the pair forces needed by the equations of motion.
 pub(crate) struct Sums {
     pub sn: f64,
