@@ -191,7 +191,7 @@ fn static_cli_writes_figures_and_json_keys() {
         assert!(d["optimal_torque_Nm"].is_number());
     }
     assert!(v["mesh_period_s"].as_f64().unwrap() > 0.0);
-    for f in ["fig05-harris-map-long", "fig06-ste-pp-vs-torque", "fig07-single-pair-stiffness", "fig08-mesh-stiffness"] {
+    for f in ["fig05-ste-at-loads-long", "fig06-ste-pp-vs-torque", "fig07-single-pair-stiffness", "fig08-mesh-stiffness"] {
         for ext in ["svg", "png"] {
             let p = out.join(format!("{f}.{ext}"));
             assert!(std::fs::metadata(&p).map(|m| m.len() > 1000).unwrap_or(false), "{}", p.display());

@@ -80,14 +80,15 @@ pub fn write_static_figures(
         fig8 = fig8.with_panel(p);
     }
     files.extend(crate::report::save_figure(&Figure::Grid(fig8), &dir.join("fig08-mesh-stiffness"), (1200, 900))?);
-    // Fig. 5: Harris map (STE over two cycles at several loads) of each design.
+    // Fig. 5: STE(t) over two cycles at several loads of each design (the Harris map proper,
+    // p-p STE against torque, is Fig. 6).
     for d in designs {
         let mut p = LinePlot::new(format!("static transmission error, {} relief (seed Fig. 5)", d.name), "t/t_c", "STE (µm)");
         for sol in d.at_loads {
             let (t, e) = two_cycles(sol, &sol.ste_m, base_pitch_m);
             p = p.with_series(Series::line(format!("{:.0} lb-in", lbin(sol.torque_nm)), t, e.iter().map(|v| v * 1e6).collect()));
         }
-        files.extend(save_figure_default(&Figure::Line(p), &dir.join(format!("fig05-harris-map-{}", d.name)))?);
+        files.extend(save_figure_default(&Figure::Line(p), &dir.join(format!("fig05-ste-at-loads-{}", d.name)))?);
     }
     Ok(files)
 }

@@ -324,11 +324,11 @@ fn friction_figures(pg: Page, res: &Results) -> Page {
     )
 }
 
-/// Figs. 5–8: the Harris maps, p-p STE vs torque, and the single-pair and combined stiffness.
+/// Figs. 5–8: STE(t) at five loads, the Harris map (p-p STE vs torque), and the single-pair and combined stiffness.
 fn static_figures(mut pg: Page, res: &Results) -> Page {
     for s in &res.statics {
         let v = |x: f64| at(&s.torques_nm, x).map_or(f64::NAN, |i| uin(s.ste_pp_m[i]));
-        pg = pg.figure(&format!("fig05-harris-map-{}", s.name), &format!("Fig. 5 ({}): p-p STE {:.0} / {:.0} / {:.0} µin at 100 / 550 / 900 lb-in (curves: STE(t) at 100, 300, 550, 700, 900 lb-in).", label(&s.name), v(100.0), v(550.0), v(900.0)));
+        pg = pg.figure(&format!("fig05-ste-at-loads-{}", s.name), &format!("Fig. 5 ({}): p-p STE {:.0} / {:.0} / {:.0} µin at 100 / 550 / 900 lb-in (curves: STE(t) at 100, 300, 550, 700, 900 lb-in).", label(&s.name), v(100.0), v(550.0), v(900.0)));
     }
     let opt: Vec<String> = res
         .statics

@@ -47,11 +47,6 @@ impl PxRect {
     pub fn contains(&self, x: f64, y: f64) -> bool {
         x >= self.x0 as f64 && x <= self.x1 as f64 && y >= self.y0 as f64 && y <= self.y1 as f64
     }
-    pub fn overlap(&self, o: &PxRect) -> i64 {
-        let w = (self.x1.min(o.x1) - self.x0.max(o.x0)).max(0) as i64;
-        let h = (self.y1.min(o.y1) - self.y0.max(o.y0)).max(0) as i64;
-        w * h
-    }
 }
 
 /// Font sizes for one panel, scaled to its pixel size.
@@ -290,10 +285,33 @@ pub(crate) fn stroke<DB: DrawingBackend>(
         return Ok(());
     }
     let scale: Vec<f64> = style.pattern().iter().map(|p| p * width.max(1) as f64 * 1.5).collect();
-    for piece in dash(pl, &scale) {
-        root.draw(&PathElement::new(piece, color.stroke_width(width))).map_err(de)?;
+    for run in split_sharp(pl) {
+        for piece in dash(run, &scale) {
+            root.draw(&PathElement::new(piece, color.stroke_width(width))).map_err(de)?;
+        }
     }
     Ok(())
+}
+
+/// The runs of a polyline between its sharp vertices (a turn of more than 120°), each
+/// vertex in both runs: plotters' bitmap backend joins thick segments with unlimited
+/// miters, so a near-reversal (a p-p spike, a decimated pixel column) would draw a spike
+/// far outside the plot area.
+fn split_sharp(pl: &[(i32, i32)]) -> Vec<&[(i32, i32)]> {
+    let mut runs = Vec::new();
+    let mut start = 0;
+    for i in 1..pl.len().saturating_sub(1) {
+        let (a, b, c) = (pl[i - 1], pl[i], pl[i + 1]);
+        let (u, v) = (((b.0 - a.0) as f64, (b.1 - a.1) as f64), ((c.0 - b.0) as f64, (c.1 - b.1) as f64));
+        let dot = u.0 * v.0 + u.1 * v.1;
+        let norm = (u.0.hypot(u.1) * v.0.hypot(v.1)).max(f64::MIN_POSITIVE);
+        if dot / norm < -0.5 {
+            runs.push(&pl[start..=i]);
+            start = i;
+        }
+    }
+    runs.push(&pl[start..]);
+    runs
 }
 
 /// Draw marker shape `shape % 4` (circle, square, triangle, diamond) at `p`.
@@ -468,49 +486,41 @@ pub(crate) struct LegendEntry {
     pub marker: Option<usize>,
 }
 
-/// Draw a legend box inside `plot`, in the corner that hides the fewest
-/// `obstacles` points and `avoid` rectangles.
-pub(crate) fn draw_legend<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    plot: PxRect,
-    entries: &[LegendEntry],
-    size: f64,
-    obstacles: &[(i32, i32)],
-    avoid: &[PxRect],
-) -> DResult<()> {
+/// Width and height (px) of the legend box of `entries` at font `size`.
+pub(crate) fn legend_size<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, entries: &[LegendEntry], size: f64) -> DResult<(i32, i32)> {
     if entries.is_empty() {
-        return Ok(());
+        return Ok((0, 0));
     }
     let (_, th) = text_size(root, "Ag", size)?;
-    let row = th + 6;
-    let sample = 30;
     let mut tw = 0;
     for e in entries {
         tw = tw.max(text_size(root, &e.label, size)?.0);
     }
-    let (w, h) = (sample + 8 + tw + 20, row * entries.len() as i32 + 10);
-    let m = 8;
-    let candidates = [
-        PxRect::new(plot.x1 - m - w, plot.y0 + m, plot.x1 - m, plot.y0 + m + h),
-        PxRect::new(plot.x0 + m, plot.y0 + m, plot.x0 + m + w, plot.y0 + m + h),
-        PxRect::new(plot.x1 - m - w, plot.y1 - m - h, plot.x1 - m, plot.y1 - m),
-        PxRect::new(plot.x0 + m, plot.y1 - m - h, plot.x0 + m + w, plot.y1 - m),
-    ];
-    let mut best = (i64::MAX, 0usize);
-    for (i, c) in candidates.iter().enumerate() {
-        let grown = PxRect::new(c.x0 - 4, c.y0 - 4, c.x1 + 4, c.y1 + 4);
-        let mut score: i64 = obstacles.iter().filter(|p| grown.contains(p.0 as f64, p.1 as f64)).count() as i64 * 10;
-        score += avoid.iter().map(|a| a.overlap(&grown)).sum::<i64>();
-        if score < best.0 {
-            best = (score, i);
-        }
+    Ok((LEGEND_SAMPLE + 8 + tw + 20, (th + 6) * entries.len() as i32 + 10))
+}
+
+/// Length of the line sample in a legend row (px).
+const LEGEND_SAMPLE: i32 = 30;
+
+/// Draw the legend box of `entries` with its top-left corner at `at`, outside the plot
+/// area (the caller reserves the room with [`legend_size`]), so it never hides data.
+pub(crate) fn draw_legend<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    at: (i32, i32),
+    entries: &[LegendEntry],
+    size: f64,
+) -> DResult<()> {
+    if entries.is_empty() {
+        return Ok(());
     }
-    let b = candidates[best.1];
-    fill_rect(root, b, RGBColor(255, 255, 255).mix(0.88))?;
+    let (w, h) = legend_size(root, entries, size)?;
+    let row = text_size(root, "Ag", size)?.1 + 6;
+    let b = PxRect::new(at.0, at.1, at.0 + w, at.1 + h);
+    fill_rect(root, b, RGBColor(255, 255, 255).mix(1.0))?;
     stroke_rect(root, b, RGBColor(0xbb, 0xbb, 0xbb), 1)?;
     for (i, e) in entries.iter().enumerate() {
         let cy = b.y0 + 5 + row * i as i32 + row / 2;
-        let (sx0, sx1) = (b.x0 + 8, b.x0 + 8 + sample);
+        let (sx0, sx1) = (b.x0 + 8, b.x0 + 8 + LEGEND_SAMPLE);
         if e.style != LineStyle::NoLine {
             stroke(root, &[(sx0, cy), (sx1, cy)], e.style, e.color, 2)?;
         }
@@ -540,6 +550,17 @@ mod tests {
         assert_eq!(out[0], vec![(0.0, 5.0), (5.0, 5.0)]);
         assert_eq!(out[1], vec![(5.0, 5.0), (10.0, 5.0)]);
         assert!(clip_polyline(&[(20.0, 20.0), (30.0, 30.0)], &r).is_empty());
+    }
+
+    #[test]
+    fn sharp_turns_split_the_stroke() {
+        // a spike up and back down: the reversal at (1, -100) splits the run there
+        let pl = [(0, 0), (1, -100), (2, 0), (3, 0)];
+        let runs = split_sharp(&pl);
+        assert_eq!(runs, vec![&pl[0..2], &pl[1..4]]);
+        // a gentle bend (90°) stays one run
+        let bend = [(0, 0), (10, 0), (10, 10)];
+        assert_eq!(split_sharp(&bend), vec![&bend[..]]);
     }
 
     #[test]

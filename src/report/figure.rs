@@ -181,6 +181,9 @@ fn cleaned(s: &Series, log_y: bool) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Gap between the plot area and the legend (px).
+const LEGEND_GAP: i32 = 16;
+
 /// Draw a line plot inside `outer` of `root`.
 pub(crate) fn draw_line_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, outer: PxRect, p: &LinePlot) -> DResult<()> {
     let fonts = Fonts::for_size(outer.w(), outer.h());
@@ -198,12 +201,23 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, 
     let note = p.note.as_deref();
     let nh = note_height(root, note, fonts.note)?;
     let axes = AxesSpec { title: &p.title, x_label: &p.x_label, y_label: &p.y_label, xa: &xa, ya: &ya };
-    let lay = layout_axes(root, outer, &fonts, &axes, nh, 0)?;
+    // the legend goes right of the plot area, in room reserved here: it never hides data
+    let entries: Vec<LegendEntry> = p
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.label.is_empty())
+        .map(|(i, s)| {
+            let ci = s.color.unwrap_or(i);
+            LegendEntry { label: s.label.clone(), color: rgb(palette_color(ci)), style: s.style, marker: s.markers.then_some(ci) }
+        })
+        .collect();
+    let (legend_w, _) = legend_size(root, &entries, fonts.legend)?;
+    let lay = layout_axes(root, outer, &fonts, &axes, nh, if entries.is_empty() { 0 } else { legend_w + LEGEND_GAP })?;
     let plot = lay.plot;
     draw_axes(root, outer, &lay, &fonts, &axes, true)?;
 
     // Vertical markers (behind the data).
-    let mut avoid = Vec::new();
     let (_, lh) = text_size(root, "Ag", fonts.legend)?;
     for (i, (x, label)) in p.vlines.iter().enumerate() {
         if !xa.contains(*x) {
@@ -223,13 +237,10 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, 
             };
             fill_rect(root, r, RGBColor(255, 255, 255).mix(0.8))?;
             text(root, label, (tx, y), fonts.legend, &GREY_TEXT, h, VPos::Top, false)?;
-            avoid.push(r);
         }
     }
 
     // Series.
-    let mut obstacles: Vec<(i32, i32)> = Vec::new();
-    let mut entries = Vec::new();
     let mut any = false;
     let lw = 2;
     for (i, (s, pts)) in p.series.iter().zip(&data).enumerate() {
@@ -239,20 +250,7 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, 
             pts.iter().map(|&(x, y)| if x.is_finite() { (px(&xa, &plot, x), py(&ya, &plot, y)) } else { (f64::NAN, f64::NAN) }).collect();
         if s.style != LineStyle::NoLine {
             for pl in clip_polyline(&pix, &plot) {
-                let d = decimate(&pl);
-                stroke(root, &d, s.style, color, lw)?;
-                obstacles.extend(d.iter());
-                // Sample long straight runs so the legend avoids them too.
-                for w in d.windows(2) {
-                    let n = ((w[1].0 - w[0].0).abs().max((w[1].1 - w[0].1).abs()) / 12) as usize;
-                    for k in 1..n {
-                        let t = k as f64 / n as f64;
-                        obstacles.push((
-                            (w[0].0 as f64 + (w[1].0 - w[0].0) as f64 * t) as i32,
-                            (w[0].1 as f64 + (w[1].1 - w[0].1) as f64 * t) as i32,
-                        ));
-                    }
-                }
+                stroke(root, &decimate(&pl), s.style, color, lw)?;
             }
         }
         let visible: Vec<(i32, i32)> =
@@ -264,17 +262,13 @@ pub(crate) fn draw_line_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, 
             for q in visible.iter().step_by(stride) {
                 marker(root, *q, ci, 3, color)?;
             }
-            obstacles.extend(visible.iter().step_by(stride));
-        }
-        if !s.label.is_empty() {
-            entries.push(LegendEntry { label: s.label.clone(), color, style: s.style, marker: s.markers.then_some(ci) });
         }
     }
     if !any {
         let msg = if data.iter().flatten().any(|q| q.0.is_finite()) { "no data in range" } else { "no data" };
         no_data(root, plot, fonts.label, msg)?;
     }
-    draw_legend(root, plot, &entries, fonts.legend, &obstacles, &avoid)?;
+    draw_legend(root, (plot.x1 + LEGEND_GAP, plot.y0), &entries, fonts.legend)?;
     if let Some(n) = note {
         draw_note(root, outer, plot.x0, n, fonts.note)?;
     }
