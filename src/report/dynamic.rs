@@ -201,21 +201,60 @@ pub fn write_sweep_figures(
     Ok(files)
 }
 
-/// p-p DTE vs speed of every design of `study` at its middle torque (`sweep-speed-dte`);
-/// nothing for a single-speed study.
+/// (file stem, title, y label, value of the metrics) of a speed figure.
+type SpeedFigure<'a> = (&'a str, &'a str, &'a str, &'a dyn Fn(&DynamicMetrics) -> f64);
+
+/// Torques drawn as separate curves against speed; more give a torque × speed map only.
+const MAX_SPEED_CURVES: usize = 10;
+
+/// The speed figures of a multi-speed study (nothing for a single speed), from converged
+/// points only (a point without a stable steady state is a gap): `sweep-speed-dte` and
+/// `sweep-speed-bearing-oloa`, one panel per design with one curve per torque (up to
+/// [`MAX_SPEED_CURVES`] torques), and `sweep-speed-map-{design}`, p-p DTE over torque ×
+/// speed, when there are several torques.
 pub fn write_speed_figure(dir: &Path, study: &Study) -> Result<Vec<PathBuf>, ReportError> {
     if study.speeds_rad_s.len() < 2 {
         return Ok(vec![]);
     }
-    let t = study.torques_nm.len() / 2;
-    let mut p = LinePlot::new(format!("p-p DTE vs speed at {:.1} N·m", study.torques_nm[t]), "pinion speed (rpm)", "p-p DTE (µm)");
-    for (d, design) in study.designs.iter().enumerate() {
-        let pts = study.speed_curve(d, t);
-        let x = pts.iter().map(|p| p.speed_rpm).collect();
-        let y = pts.iter().map(|p| p.metrics.dte.pp * 1e6).collect();
-        p = p.with_series(Series::line(design.name.clone(), x, y).with_color(d));
+    let rpm: Vec<f64> = study.speeds_rad_s.iter().map(|&w| rad_s_to_rpm(w)).collect();
+    let value = |d: usize, t: usize, f: &dyn Fn(&DynamicMetrics) -> f64| -> Vec<f64> {
+        study.speed_curve(d, t).iter().map(|p| f(&p.converged_metrics())).collect()
+    };
+    let mut files = Vec::new();
+    let figures: [SpeedFigure; 2] = [
+        ("sweep-speed-dte", "p-p DTE vs speed", "p-p DTE (µm)", &|m| m.dte.pp * 1e6),
+        ("sweep-speed-bearing-oloa", "p-p pinion OLOA bearing force F_pby vs speed", "p-p F_pby (N)", &|m| m.bearing_pinion_oloa.pp),
+    ];
+    if study.torques_nm.len() <= MAX_SPEED_CURVES {
+        for (stem, title, y_label, f) in figures {
+            let mut g = Grid::new(format!("{title}, one curve per pinion torque"), 2.min(study.designs.len()));
+            for (d, design) in study.designs.iter().enumerate() {
+                let mut p = LinePlot::new(design.name.clone(), "pinion speed (rpm)", y_label);
+                for (t, &tq) in study.torques_nm.iter().enumerate() {
+                    p = p.with_series(Series::line(format!("{tq:.1} N·m"), rpm.clone(), value(d, t, f)).with_color(t));
+                }
+                g = g.with_panel(p);
+            }
+            let rows = study.designs.len().div_ceil(2) as u32;
+            files.extend(save_figure(&Figure::Grid(g), &dir.join(stem), (1200, 120 + 420 * rows))?);
+        }
     }
-    save_figure(&Figure::Line(p), &dir.join("sweep-speed-dte"), (900, 600))
+    if study.torques_nm.len() >= 2 {
+        for (d, design) in study.designs.iter().enumerate() {
+            let z: Vec<Vec<f64>> = (0..study.torques_nm.len()).map(|t| value(d, t, &|m| m.dte.pp * 1e6)).collect();
+            let map = crate::report::HeatMap::new(
+                format!("p-p DTE over torque and speed, {} design", design.name),
+                "pinion speed (rpm)",
+                "pinion torque (N·m)",
+                "p-p DTE (µm)",
+                rpm.clone(),
+                study.torques_nm.clone(),
+                z,
+            );
+            files.extend(save_figure(&Figure::Heat(map), &dir.join(format!("sweep-speed-map-{}", design.name)), (900, 600))?);
+        }
+    }
+    Ok(files)
 }
 
 impl Study {
