@@ -260,13 +260,14 @@ pub fn write_speed_figure(dir: &Path, study: &Study) -> Result<Vec<PathBuf>, Rep
 impl Study {
     /// The sweep figures of the study: Figs. 11–16 and p-p DTE vs torque at each of the
     /// first three speeds (stems suffixed with the speed, e.g. `fig14-bearing-oloa-pp-4875rpm`),
-    /// and p-p DTE vs speed when there are several speeds. SI axes.
+    /// and the speed figures when there are several speeds. SI axes; a point without a
+    /// stable steady state is a gap, not a value.
     pub fn write_figures(&self, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
         let mut files = Vec::new();
         let names: Vec<&str> = self.designs.iter().map(|d| d.name.as_str()).collect();
         for s in 0..self.speeds_rad_s.len().min(3) {
             let metrics: Vec<Vec<DynamicMetrics>> =
-                (0..names.len()).map(|d| self.torque_curve(d, s).iter().map(|p| p.metrics.clone()).collect()).collect();
+                (0..names.len()).map(|d| self.torque_curve(d, s).iter().map(|p| p.converged_metrics()).collect()).collect();
             let curves: Vec<SweepCurve> = names.iter().zip(&metrics).map(|(n, m)| SweepCurve { name: n, metrics: m }).collect();
             let rpm = rad_s_to_rpm(self.speeds_rad_s[s]);
             let context = format!("{rpm:.0} rpm, {} friction", self.friction.name());
