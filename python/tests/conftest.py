@@ -1,0 +1,50 @@
+"""Shared fixtures: the repository root and the CLI binary whose outputs the tests compare with."""
+import json
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+CONFIG = str(ROOT / "configs" / "nasa-28t.toml")
+
+
+def _cli_path() -> pathlib.Path:
+    env = os.environ.get("GEAROPT_CLI")
+    if env:
+        return pathlib.Path(env)
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    return target / "release" / "gearopt"
+
+
+@pytest.fixture(scope="session")
+def cli():
+    """Runs the gearopt binary (GEAROPT_CLI, else $CARGO_TARGET_DIR/release/gearopt):
+    cli(args) → (returncode, stdout, stderr)."""
+    path = _cli_path()
+    assert path.is_file(), f"the gearopt CLI is needed to compare with: build it (cargo build --release) or set GEAROPT_CLI; not found: {path}"
+
+    def run(*args: str):
+        p = subprocess.run([str(path), *args], capture_output=True, text=True, cwd=ROOT, timeout=600)
+        return p.returncode, p.stdout, p.stderr
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def cli_json(cli):
+    """cli_json(args) → the parsed JSON of a successful `--json` run."""
+    def run(*args: str):
+        rc, out, err = cli(*args, "--json")
+        assert rc == 0, err
+        return json.loads(out)
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def pair():
+    import gearopt
+
+    return gearopt.Pair.from_config(CONFIG)
