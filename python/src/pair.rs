@@ -190,4 +190,29 @@ impl NativePair {
         let opts = DynOpts { friction, mu, phi_per_m, formulation, steps_per_cycle, cycles };
         self.run_study(py, grid, &opts)
     }
+
+    /// The points `start..stop` (grid order) of the study of [`NativePair::study`]: the
+    /// chunk of a distributed study (`gearopt.dask`).
+    #[pyo3(signature = (designs, torques_nm, speeds_rad_s, start, stop, friction=None, mu=None, phi_per_m=None, formulation="linear".to_string(), steps_per_cycle=None, cycles=2))]
+    #[allow(clippy::too_many_arguments)]
+    fn study_chunk(
+        &self,
+        py: Python<'_>,
+        designs: &str,
+        torques_nm: Vec<f64>,
+        speeds_rad_s: Vec<f64>,
+        start: usize,
+        stop: usize,
+        friction: Option<String>,
+        mu: Option<f64>,
+        phi_per_m: Option<f64>,
+        formulation: String,
+        steps_per_cycle: Option<usize>,
+        cycles: usize,
+    ) -> PyResult<(String, String)> {
+        // the whole grid is validated as the whole study validates it
+        let grid = OperatingGrid::new(designs_from_json(designs)?, torques_nm, speeds_rad_s).map_err(py_err)?;
+        let opts = DynOpts { friction, mu, phi_per_m, formulation, steps_per_cycle, cycles };
+        crate::study::study_chunk(self, py, grid, (start, stop), &opts)
+    }
 }

@@ -1,7 +1,7 @@
 //! Chunks of a study (for `gearopt.dask`), seeded tolerance draws, time series, and the
 //! whole-job drivers `optimize` and `diagnose`.
 
-use crate::pair::{designs_from_json, to_json, DynOpts, NativePair};
+use crate::pair::{to_json, DynOpts, NativePair};
 use crate::{arg_err, py_err};
 use gearopt::dynamics::DynamicSolution;
 use gearopt::geometry::relief::{ReliefDesign, ToothRelief};
@@ -26,47 +26,31 @@ fn blocks(nd: usize, nt: usize, ns: usize, start: usize, stop: usize) -> Vec<(us
     out
 }
 
-#[pymethods]
-impl NativePair {
-    /// The points `start..stop` (flat grid order: design-major, then torque, then speed)
-    /// of the study `designs` × torques × speeds: (CSV header, JSON rows). Every point is
-    /// computed as in the whole study (the static solution per design and torque, the
-    /// steady state per point), so concatenated chunks equal the whole study bit for bit.
-    #[pyo3(signature = (designs, torques_nm, speeds_rad_s, start, stop, friction=None, mu=None, phi_per_m=None, formulation="linear".to_string(), steps_per_cycle=None, cycles=2))]
-    #[allow(clippy::too_many_arguments)]
-    fn study_chunk(
-        &self,
-        py: Python<'_>,
-        designs: &str,
-        torques_nm: Vec<f64>,
-        speeds_rad_s: Vec<f64>,
-        start: usize,
-        stop: usize,
-        friction: Option<String>,
-        mu: Option<f64>,
-        phi_per_m: Option<f64>,
-        formulation: String,
-        steps_per_cycle: Option<usize>,
-        cycles: usize,
-    ) -> PyResult<(String, String)> {
-        let designs = designs_from_json(designs)?;
-        // validate the whole grid as the whole study does
-        OperatingGrid::new(designs.clone(), torques_nm.clone(), speeds_rad_s.clone()).map_err(py_err)?;
-        let (nd, nt, ns) = (designs.len(), torques_nm.len(), speeds_rad_s.len());
-        if start > stop || stop > nd * nt * ns {
-            return Err(arg_err("chunk", format!("start..stop must lie within 0..{}, got {start}..{stop}", nd * nt * ns)));
-        }
-        let opts = DynOpts { friction, mu, phi_per_m, formulation, steps_per_cycle, cycles };
-        let (mut header, mut rows) = (String::new(), Vec::new());
-        for (d, t, s0, s1) in blocks(nd, nt, ns, start, stop) {
-            let grid = OperatingGrid::new(vec![designs[d].clone()], vec![torques_nm[t]], speeds_rad_s[s0..s1].to_vec()).map_err(py_err)?;
-            let (h, r) = self.run_study(py, grid, &opts)?;
-            let r: serde_json::Value = serde_json::from_str(&r).map_err(|e| arg_err("result", e))?;
-            rows.extend(r.as_array().cloned().unwrap_or_default());
-            header = h;
-        }
-        Ok((header, to_json(&rows)?))
+/// The points `start..stop` (flat grid order: design-major, then torque, then speed)
+/// of the study `designs` × torques × speeds: (CSV header, JSON rows). Every point is
+/// computed as in the whole study (the static solution per design and torque, the
+/// steady state per point), so concatenated chunks equal the whole study bit for bit.
+pub(crate) fn study_chunk(
+    pair: &NativePair,
+    py: Python<'_>,
+    grid: OperatingGrid,
+    (start, stop): (usize, usize),
+    opts: &DynOpts,
+) -> PyResult<(String, String)> {
+    let (nd, nt, ns) = (grid.designs.len(), grid.torques_nm.len(), grid.speeds_rad_s.len());
+    if start > stop || stop > nd * nt * ns {
+        return Err(arg_err("chunk", format!("start..stop must lie within 0..{}, got {start}..{stop}", nd * nt * ns)));
     }
+    let (mut header, mut rows) = (String::new(), Vec::new());
+    for (d, t, s0, s1) in blocks(nd, nt, ns, start, stop) {
+        let block = OperatingGrid::new(vec![grid.designs[d].clone()], vec![grid.torques_nm[t]], grid.speeds_rad_s[s0..s1].to_vec())
+            .map_err(py_err)?;
+        let (h, r) = pair.run_study(py, block, opts)?;
+        let r: serde_json::Value = serde_json::from_str(&r).map_err(|e| arg_err("result", e))?;
+        rows.extend(r.as_array().cloned().unwrap_or_default());
+        header = h;
+    }
+    Ok((header, to_json(&rows)?))
 }
 
 /// One tolerance draw of a tooth relief: amount and length each shifted by a uniform
