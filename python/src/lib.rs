@@ -14,7 +14,12 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-create_exception!(_native, GearoptError, PyValueError, "An error of the gearopt library (bad input: the message names the file or field and the allowed range).");
+create_exception!(
+    _native,
+    GearoptError,
+    PyValueError,
+    "An error of the gearopt library (bad input: the message names the file or field and the allowed range)."
+);
 
 /// The error and its causes joined by ": ", leaving out a cause whose text the message
 /// already ends with (the CLI's `chain_text`, src/main.rs).

@@ -156,7 +156,7 @@ impl NativePair {
         steps_per_cycle: Option<usize>,
         cycles: usize,
     ) -> PyResult<(String, Bound<'py, PyDict>)> {
-        if !(torque_nm > 0.0) {
+        if !(torque_nm.is_finite() && torque_nm > 0.0) {
             return Err(arg_err("torque", format!("must be > 0, got {torque_nm}")));
         }
         self.check(&[torque_nm], &[speed_rad_s], ("torque", "speed"))?;

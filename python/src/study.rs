@@ -68,7 +68,14 @@ fn draw_tooth(r: Option<ToothRelief>, rng: &mut ChaCha8Rng, amount_tol_m: f64, l
 /// in ±`amount_tolerance_m` / ±`length_tolerance_m` (amounts kept ≥ 0); a gear without
 /// relief stays without. Names are `{design}#{i}`.
 #[pyfunction]
-pub(crate) fn tolerance_designs(design: &str, amount_tolerance_m: f64, length_tolerance_m: f64, seed: u64, start: u64, stop: u64) -> PyResult<String> {
+pub(crate) fn tolerance_designs(
+    design: &str,
+    amount_tolerance_m: f64,
+    length_tolerance_m: f64,
+    seed: u64,
+    start: u64,
+    stop: u64,
+) -> PyResult<String> {
     let base: ReliefDesign = serde_json::from_str(design).map_err(|e| arg_err("relief", e))?;
     for (name, v) in [("amount_tolerance", amount_tolerance_m), ("length_tolerance", length_tolerance_m)] {
         if !(v.is_finite() && v >= 0.0) {
@@ -127,7 +134,14 @@ pub(crate) fn series<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'
 /// `gearopt optimize --json`: the summary as JSON (with `out`, the report folder too).
 #[pyfunction]
 #[pyo3(signature = (config, objective, out=None, force=false, stiffness_table=None))]
-pub(crate) fn optimize(py: Python<'_>, config: PathBuf, objective: PathBuf, out: Option<PathBuf>, force: bool, stiffness_table: Option<PathBuf>) -> PyResult<String> {
+pub(crate) fn optimize(
+    py: Python<'_>,
+    config: PathBuf,
+    objective: PathBuf,
+    out: Option<PathBuf>,
+    force: bool,
+    stiffness_table: Option<PathBuf>,
+) -> PyResult<String> {
     let job = gearopt::optimize::OptimizeJob { config, stiffness_table, objective, out, force };
     let summary = py.allow_threads(|| gearopt::optimize::run_job(&job, &())).map_err(py_err)?;
     to_json(&summary)
@@ -136,10 +150,16 @@ pub(crate) fn optimize(py: Python<'_>, config: PathBuf, objective: PathBuf, out:
 /// `gearopt diagnose --json`: the diagnosis summary as JSON.
 #[pyfunction]
 #[pyo3(signature = (dataset, config=None, out=None, force=false, stiffness_table=None))]
-pub(crate) fn diagnose(py: Python<'_>, dataset: PathBuf, config: Option<PathBuf>, out: Option<PathBuf>, force: bool, stiffness_table: Option<PathBuf>) -> PyResult<String> {
+pub(crate) fn diagnose(
+    py: Python<'_>,
+    dataset: PathBuf,
+    config: Option<PathBuf>,
+    out: Option<PathBuf>,
+    force: bool,
+    stiffness_table: Option<PathBuf>,
+) -> PyResult<String> {
     let opts = gearopt::diagnose::DiagnoseOptions { stiffness_table, ..Default::default() };
-    let summary = py
-        .allow_threads(|| gearopt::diagnose::diagnose_with(&dataset, config.as_deref(), out.as_deref(), force, &opts))
-        .map_err(py_err)?;
+    let summary =
+        py.allow_threads(|| gearopt::diagnose::diagnose_with(&dataset, config.as_deref(), out.as_deref(), force, &opts)).map_err(py_err)?;
     to_json(&summary)
 }

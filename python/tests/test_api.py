@@ -180,3 +180,26 @@ def test_gil_released(pair):
     inside = [t for t in ticks if t0 + 0.2 * (t1 - t0) < t < t1 - 0.2 * (t1 - t0)]
     # with the GIL held the main thread would not run at all in the middle of the call
     assert len(inside) > 1000
+
+
+def test_optimize_readme_main_job_equals_cli(cli_json):
+    """The README's main job (objective J = 1.136438 after 437 evaluations), to the last digit."""
+    objective = str(ROOT / "objectives" / "balanced.toml")
+    expected = cli_json("optimize", "--config", CONFIG, "--objective", objective)
+    got = gearopt.optimize(CONFIG, objective)
+    same(got, expected)
+    assert round(got["objective"], 6) == 1.136438 and got["evaluations"] == 437
+
+
+def test_diagnose_equals_cli_json(cli, cli_json, tmp_path):
+    ds = tmp_path / "ms"
+    rc, _, err = cli("simulate", "--config", CONFIG, "--relief", "medium", "--torque", "400lbin", "--speed", "4875rpm",
+                     "--export-measurement", str(ds), "--noise", "0.01", "--seed", "3")
+    assert rc == 0, err
+    expected = cli_json("diagnose", str(ds), "--config", CONFIG)
+    got = gearopt.diagnose(ds, config=CONFIG)
+    assert got.pop("elapsed_s") > 0 and expected.pop("elapsed_s") > 0  # wall time, the one difference
+    same(got, expected)
+    assert got["named_effects"], "the relieved measurement against the model names an effect"
+    with pytest.raises(gearopt.GearoptError, match="dataset"):
+        gearopt.diagnose(tmp_path / "no-such-set", config=CONFIG)

@@ -91,3 +91,11 @@ def test_tolerance_draws_are_seeded_and_within_the_band(pair, local_tolerance):
 def test_bad_chunk_size_raises(client, pair):
     with pytest.raises(gearopt.GearoptError, match="chunk_size"):
         gd.sweep(client, pair, "all", chunk_size=0, **GRID)
+
+
+def test_two_worker_processes_equal_local(pair, local_sweep, local_tolerance):
+    """The issue's set-up: a LocalCluster of 2 worker processes (the pair pickled as its source)."""
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  env={"RAYON_NUM_THREADS": "1"}) as cluster, distributed.Client(cluster) as c:
+        bitwise_equal(gd.sweep(c, pair, "all", chunk_size=6, **GRID), local_sweep)
+        bitwise_equal(gd.tolerance(c, pair, "medium", draws=200, chunk_size=25, **TOL), local_tolerance)
