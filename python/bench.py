@@ -33,7 +33,8 @@ def best(f, n=3):
 
 
 def overhead():
-    cli = os.environ.get("GEAROPT_CLI", str(ROOT / "target" / "release" / "gearopt"))
+    target = os.environ.get("CARGO_TARGET_DIR", str(ROOT / "target"))
+    cli = os.environ.get("GEAROPT_CLI", os.path.join(target, "release", "gearopt"))
     with tempfile.TemporaryDirectory() as d:
         args = [cli, "sweep", "--config", CONFIG, "--relief", "all", "--torque-range", TR, "--speed", "4875rpm",
                 "--out", os.path.join(d, "sw"), "--force", "--json"]
