@@ -50,6 +50,17 @@ def test_simulate_equals_cli_json_and_series(pair, cli, cli_json, tmp_path):
     assert np.ptp(series["f_bearing_oloa_N"]) == pytest.approx(metrics["bearing_oloa_pp_N"], rel=1e-12)
 
 
+def test_simulate_options_equal_cli(pair, cli_json):
+    """Friction law, φ with its unit, formulation, exact steps and cycles map as the CLI's flags."""
+    expected = cli_json("simulate", "--config", CONFIG, "--relief", "long", "--torque", "45Nm", "--speed", "3000rpm",
+                        "--friction", "smooth", "--mu", "0.05", "--phi", "5000 1/m", "--formulation", "separation",
+                        "--steps-per-cycle", "512", "--cycles", "3")
+    metrics, series = pair.simulate("long", torque_Nm="45Nm", speed_rpm="3000rpm", friction="smooth", mu=0.05,
+                                    phi="5000 1/m", formulation="separation", steps_per_cycle=512, cycles=3)
+    same(metrics, expected)
+    assert metrics["friction_model"] == expected["friction_model"] and len(series["time_s"]) == 3 * 512
+
+
 def test_simulate_numbers_are_si(pair):
     """A plain number is N·m and rpm: the same point as the unit strings."""
     a, _ = pair.simulate("none", torque_Nm=50.0, speed_rpm=3000.0)
