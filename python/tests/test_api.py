@@ -177,7 +177,7 @@ def test_gil_released(pair):
 
     def work():
         span["t0"] = time.perf_counter()
-        pair.sweep("all", torque_range="100lbin:500lbin:100lbin", speed="4875rpm")
+        pair.sweep("all", torque_range="100lbin:900lbin:50lbin", speed_range="3000rpm:6000rpm:1500rpm")
         span["t1"] = time.perf_counter()
 
     th = threading.Thread(target=work)
@@ -187,7 +187,7 @@ def test_gil_released(pair):
         ticks.append(time.perf_counter())
     th.join()
     t0, t1 = span["t0"], span["t1"]
-    assert t1 - t0 > 0.05, "the sweep was too short to tell"
+    assert t1 - t0 > 0.1, "the sweep (204 points) was too short to tell"
     inside = [t for t in ticks if t0 + 0.2 * (t1 - t0) < t < t1 - 0.2 * (t1 - t0)]
     # with the GIL held the main thread would not run at all in the middle of the call
     assert len(inside) > 1000
