@@ -47,7 +47,7 @@ def speedup():
     grid = dict(torque_range="10lbin:1000lbin:10lbin", speed_range="1000rpm:13375rpm:500rpm")  # 4 × 100 × 25
     times = {}
     for n in (1, 2):
-        with distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+        with distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                       env={"RAYON_NUM_THREADS": "1"}) as cl, distributed.Client(cl) as c:
             c.run(lambda: gearopt.Pair.from_config(CONFIG).name)  # warm the workers' imports
             t = time.perf_counter()

@@ -37,15 +37,19 @@ Torques = Union[Quantity, Sequence[Quantity]]
 FRICTION_MODELS: List[str] = list(_native.friction_names())
 
 
+_SI_UNIT = {"torque": "Nm", "speed": "rpm", "length": "m", "inverse_length": "1/m", "force": "N", "stiffness": "N/m"}
+
+
 def quantity(value: Quantity, dimension: str, name: str) -> float:
-    """``value`` in SI: a string with its unit is parsed by the library (``"400 lbin"``);
-    a number is N·m (torque), rpm (speed, converted to rad/s), m (length) or 1/m."""
+    """``value`` in SI, converted by the library's units module as on the command line:
+    a string carries its unit (``"400 lbin"``); a number is N·m (torque), rpm (speed,
+    returned in rad/s), m (length), 1/m (φ)."""
     if isinstance(value, str):
         return _native.parse_quantity(value, dimension, name)
     if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
         raise GearoptError(f"{name}: expected a number or a string with a unit, got {value!r}")
-    v = float(value)
-    return v * np.pi / 30.0 if dimension == "speed" else v
+    # repr round-trips the float exactly; the library applies its own conversion factor
+    return _native.parse_quantity(f"{float(value)!r} {_SI_UNIT[dimension]}", dimension, name)
 
 
 def _values(value: Union[Quantity, Sequence[Quantity]], dimension: str, name: str) -> List[float]:

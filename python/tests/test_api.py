@@ -63,10 +63,12 @@ def test_simulate_options_equal_cli(pair, cli_json):
 
 def test_simulate_numbers_are_si(pair):
     """A plain number is N·m and rpm: the same point as the unit strings."""
-    a, _ = pair.simulate("none", torque_Nm=50.0, speed_rpm=3000.0)
-    b, _ = pair.simulate("none", torque_Nm="50 Nm", speed_rpm="3000 rpm")
+    a, _ = pair.simulate("none", torque_Nm=50.5, speed_rpm=4875.0)  # (4875·π)/30 ≠ 4875·(π/30) in f64: the library’s factor is used
+    b, _ = pair.simulate("none", torque_Nm="50.5 Nm", speed_rpm="4875 rpm")
     same(a, b)
-    assert a["speed_rad_s"] == pytest.approx(3000 * math.pi / 30, rel=1e-15)
+    assert a["speed_rad_s"] == pytest.approx(4875 * math.pi / 30, rel=1e-15)
+    with pytest.raises(gearopt.GearoptError, match="speed"):
+        pair.simulate("none", torque_Nm=50.0, speed_rpm=float("nan"))
 
 
 def test_sweep_equals_cli_json_and_csv_columns(pair, cli, tmp_path):

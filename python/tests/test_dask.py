@@ -30,7 +30,7 @@ def bitwise_equal(a: pd.DataFrame, b: pd.DataFrame):
 @pytest.fixture(scope="module", params=[1, 2], ids=["1-worker", "2-workers"])
 def client(request):
     with distributed.LocalCluster(n_workers=request.param, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster, distributed.Client(cluster) as c:
+                                  dashboard_address=":0") as cluster, distributed.Client(cluster) as c:
         yield c
 
 
@@ -95,7 +95,7 @@ def test_bad_chunk_size_raises(client, pair):
 
 def test_two_worker_processes_equal_local(pair, local_sweep, local_tolerance):
     """The issue's set-up: a LocalCluster of 2 worker processes (the pair pickled as its source)."""
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                                   env={"RAYON_NUM_THREADS": "1"}) as cluster, distributed.Client(cluster) as c:
         bitwise_equal(gd.sweep(c, pair, "all", chunk_size=6, **GRID), local_sweep)
         bitwise_equal(gd.tolerance(c, pair, "medium", draws=200, chunk_size=25, **TOL), local_tolerance)
