@@ -302,20 +302,32 @@ fn friction_sensitivity(a: FrictionSensitivityArgs) -> Result<()> {
     a.out.iter().try_for_each(|dir| emit(&format!("report: {}\n", dir.join("index.html").display())))
 }
 
+/// Exit code of `diagnose` when an unexplained residual remains (README, "Diagnose").
+const EXIT_UNEXPLAINED: i32 = 4;
+
 fn diagnose(a: DiagnoseArgs) -> Result<()> {
     let opts = gearopt::diagnose::DiagnoseOptions { stiffness_table: a.stiffness_table, ..Default::default() };
-    let summary = gearopt::diagnose::diagnose_with(&a.dataset, a.config.as_deref(), a.out.as_deref(), a.force, &opts)?;
+    let bar = Bar::new(!a.json, "{spinner} diagnose {bar:40} {pos}/{len} fits {elapsed_precise}");
+    let summary = gearopt::diagnose::diagnose_with_progress(&a.dataset, a.config.as_deref(), a.out.as_deref(), a.force, &opts, &bar)?;
     // The measurement reader's warnings (ignored columns, keys, …) reach the console too.
     summary.warnings.iter().for_each(|w| eprintln!("warning: {w}"));
     if a.json {
-        return emit_json(&summary);
+        emit_json(&summary)?;
+    } else {
+        let v = serde_json::to_value(&summary)?;
+        let law = summary.friction_law.as_ref().map_or(String::new(), |l| {
+            format!("friction law: {}{}\n", l.chosen, l.runner_up.as_ref().map_or(String::new(), |r| format!(" (runner-up {r}, ΔBIC {:.1})", l.runner_up_delta_bic.unwrap_or(f64::NAN))))
+        });
+        emit(&format!(
+            "{}\nnamed effects: {}\nparameters: {}\n{law}gap before {} → after {}\n{}\n",
+            summary.calibration.text, v["named_effects"], v["parameters"], v["gap_before"], v["gap_after"], summary.unexplained.text
+        ))?;
+        a.out.iter().try_for_each(|dir| emit(&format!("report: {}\n", dir.join("index.html").display())))?;
     }
-    let v = serde_json::to_value(&summary)?;
-    emit(&format!(
-        "named effects: {}\nparameters: {}\ngap before {} → after {}\n",
-        v["named_effects"], v["parameters"], v["gap_before"], v["gap_after"]
-    ))?;
-    a.out.iter().try_for_each(|dir| emit(&format!("report: {}\n", dir.join("index.html").display())))
+    if summary.unexplained.remains {
+        std::process::exit(EXIT_UNEXPLAINED);
+    }
+    Ok(())
 }
 
 fn paper(a: PaperArgs) -> Result<()> {

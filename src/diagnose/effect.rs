@@ -116,7 +116,9 @@ impl Effect {
     /// The fitted (numeric) parameters as `(name, value)` in SI units.
     pub fn parameters(&self) -> Vec<(String, f64)> {
         match self {
-            Effect::SlidingFriction { mu, .. } => vec![("mu".into(), *mu)],
+            // μ_avg is a parameter of the Coulomb and smooth laws only; the others ignore it
+            Effect::SlidingFriction { model, mu } if matches!(model.as_str(), "coulomb" | "smooth") => vec![("mu".into(), *mu)],
+            Effect::SlidingFriction { .. } => vec![],
             Effect::TipRelief { amount_m, length_m, .. } => vec![("amount_m".into(), *amount_m), ("length_m".into(), *length_m)],
             Effect::SpacingError { deviations_m } => {
                 let rms = (deviations_m.iter().map(|d| d * d).sum::<f64>() / deviations_m.len().max(1) as f64).sqrt();

@@ -38,6 +38,9 @@ pub mod effect;
 pub mod excitation;
 pub mod export;
 pub mod fit;
+pub mod gof;
+pub mod interval;
+pub mod law;
 pub mod linear;
 pub mod report;
 
@@ -48,6 +51,7 @@ pub use export::{export_measurement, ExportOptions};
 use crate::analysis::PairModel;
 use crate::config::Config;
 use crate::measure::{self, Channel, Dataset, MeasureError};
+use crate::study::Progress;
 use crate::units::rpm_to_rad_s;
 use compare::{RunData, RunFit};
 use fit::{Evaluation, Fitted, Problem};
@@ -225,9 +229,83 @@ pub struct ChannelGap {
     pub shaft_orders: Vec<(f64, f64)>,
 }
 
+/// Band of the mesh-stiffness calibration scale within which it counts as a calibration
+/// of the nominal stiffness (±10 %, the scatter of ISO 6336-1 single-pair stiffness
+/// against FE and measurement, ISO 6336-1:2019 §9); outside it the stiffness model itself
+/// differs from the data's and the scale is reported as a model-form discrepancy.
+pub const STIFFNESS_BAND: (f64, f64) = (0.9, 1.1);
+
+/// A calibrated nominal value outside its band: a model-form discrepancy.
+#[derive(Debug, Clone, Serialize)]
+pub struct Discrepancy {
+    /// Which nominal (`mesh_stiffness`).
+    pub name: String,
+    /// Its calibrated value (a scale of the nominal).
+    pub value: f64,
+    /// The band of a calibration.
+    pub band: (f64, f64),
+    /// In words.
+    pub text: String,
+}
+
+/// The calibration of the nominal model (`summary.json` key `calibration`, first): the
+/// mesh-stiffness scale κ, its band and the discrepancies outside it. A DC offset per
+/// channel is also removed (per channel in the comparison, not listed).
+#[derive(Debug, Clone, Serialize)]
+pub struct CalibrationReport {
+    /// Scale of the single-pair (compliance) mesh stiffness (1 without calibration).
+    pub mesh_stiffness_scale: f64,
+    /// Whether κ was fitted.
+    pub fitted: bool,
+    /// Band of a calibration ([`STIFFNESS_BAND`]).
+    pub band: (f64, f64),
+    /// Calibrated nominals outside their band (model-form discrepancies).
+    pub discrepancies: Vec<Discrepancy>,
+    /// In words (the first line of the report).
+    pub text: String,
+}
+
+impl CalibrationReport {
+    /// The report of a fitted (or fixed) calibration.
+    pub fn new(c: &Calibration, fitted: bool) -> CalibrationReport {
+        let k = c.mesh_stiffness_scale;
+        let (lo, hi) = STIFFNESS_BAND;
+        let mut discrepancies = Vec::new();
+        if fitted && !(lo..=hi).contains(&k) {
+            discrepancies.push(Discrepancy {
+                name: "mesh_stiffness".into(),
+                value: k,
+                band: STIFFNESS_BAND,
+                text: format!(
+                    "model-form discrepancy mesh_stiffness: the data need {:.3}× the model's mesh stiffness ({:+.0} %), outside the calibration band {lo}…{hi}: the stiffness model differs from the data's",
+                    k,
+                    100.0 * (k - 1.0)
+                ),
+            });
+        }
+        let text = if !fitted {
+            "calibration: none (mesh-stiffness scale fixed at 1)".to_string()
+        } else if let Some(d) = discrepancies.first() {
+            format!("calibration: mesh-stiffness scale {k:.4} — {}", d.text)
+        } else {
+            format!("calibration: mesh-stiffness scale {k:.4} (within the band {lo}…{hi}); a DC offset per channel")
+        };
+        CalibrationReport { mesh_stiffness_scale: k, fitted, band: STIFFNESS_BAND, discrepancies, text }
+    }
+}
+
 /// Summary of a diagnosis (`summary.json`, `--json`).
 #[derive(Debug, Clone, Serialize)]
 pub struct DiagnosisSummary {
+    /// Calibration (reported first; a scale outside its band is a model-form discrepancy).
+    pub calibration: CalibrationReport,
+    /// Goodness of fit of the final model against the noise, and where a residual that
+    /// remains is (`unexplained.remains`: the binary exits with code 4).
+    pub unexplained: gof::Unexplained,
+    /// The friction law, when sliding friction is named.
+    pub friction_law: Option<law::FrictionLawReport>,
+    /// 95 % intervals by effect name (profile likelihood, inflated when the fit is poor).
+    pub intervals: serde_json::Map<String, serde_json::Value>,
     /// Dataset name.
     pub dataset: String,
     /// Config used.
@@ -244,8 +322,6 @@ pub struct DiagnosisSummary {
     pub gap_calibrated: f64,
     /// Overall gap of the final model.
     pub gap_after: f64,
-    /// Calibration (reported as such, not an effect).
-    pub calibration: Calibration,
     /// Per run and channel.
     pub per_channel: Vec<ChannelGap>,
     /// All candidates of all rounds.
@@ -427,6 +503,7 @@ struct Search<'p, 'a> {
     named: Vec<NamedEffect>,
     candidates: Vec<CandidateResult>,
     evidence: Vec<String>,
+    progress: &'p dyn Progress,
 }
 
 impl Search<'_, '_> {
@@ -445,12 +522,15 @@ impl Search<'_, '_> {
     fn round(&mut self, round: usize) -> bool {
         use rayon::prelude::*;
         let (opts, problem) = (self.opts, self.problem);
-        if self.current.gap <= opts.explained_gap {
-            self.evidence.push(format!(
-                "round {round}: the overall gap {:.4} is within the explained level {:.3} (noise and model-form tolerance): no further effect needed",
-                self.current.gap, opts.explained_gap
-            ));
-            return false;
+        if let Ok(e) = problem.evaluate(&self.current.variant, false) {
+            if gof::at_noise_level(problem.runs, &e, self.k_used) {
+                let (c, _, dof, limit) = gof::statistics(problem.runs, &e, self.k_used);
+                self.evidence.push(format!(
+                    "round {round}: the residual is at the noise level (χ²/ν = {:.2} ≤ {limit:.2}): no further effect needed",
+                    c / dof as f64
+                ));
+                return false;
+            }
         }
         let remaining: Vec<CandidateRef> = self.kinds.iter().copied().filter(|k| !self.named.iter().any(|n| n.name == k.name())).collect();
         if remaining.is_empty() {
@@ -458,7 +538,14 @@ impl Search<'_, '_> {
         }
         let base = &self.current.variant;
         let fits: Vec<(CandidateRef, Option<Fitted>)> =
-            remaining.par_iter().map(|&k| (k, fit::fit_candidate(problem, base, k, opts.calibrate, self.k_used, opts.max_iters))).collect();
+            remaining
+                .par_iter()
+                .map(|&k| {
+                    let f = fit::fit_candidate(problem, base, k, opts.calibrate, self.k_used, opts.max_iters);
+                    self.progress.advance();
+                    (k, f)
+                })
+                .collect();
         let failed: Vec<&str> = fits.iter().filter(|(_, f)| f.is_none()).map(|(k, _)| k.name()).collect();
         if !failed.is_empty() {
             self.evidence.push(format!("round {round}: {} could not be fitted (a simulation failed)", failed.join(", ")));
@@ -480,7 +567,7 @@ impl Search<'_, '_> {
                 let top = rejected.iter().min_by(|a, b| a.1.bic.total_cmp(&b.1.bic));
                 self.evidence.push(match top {
                     Some((k, t)) => format!(
-                        "round {round}: no candidate lowers the BIC by > {:.1} and the gap by ≥ {:.0} % (best {}: ΔBIC {:.1}, gap {:.4} → {:.4}): no further effect needed",
+                        "round {round}: no candidate lowers the BIC by > {:.1} and the gap by ≥ {:.0} % (best {}: ΔBIC {:.1}, gap {:.4} → {:.4}): the search ends",
                         opts.bic_margin, 100.0 * opts.min_gap_reduction, k.name(), cur_bic - t.bic, self.current.gap, t.gap
                     ),
                     None => format!("round {round}: no candidate could be fitted"),
@@ -560,25 +647,136 @@ fn prepare_runs(ds: &Dataset, model: &PairModel, revolution: bool) -> Result<Vec
 
 /// The diagnosis of a dataset in memory (no file written).
 pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions) -> Result<Diagnosis, DiagnoseError> {
+    diagnose_dataset_with(ds, model, opts, &())
+}
+
+/// The candidate whose fit is the named effect `n` (the chosen friction law for
+/// `sliding_friction`).
+fn candidate_of(n: &NamedEffect) -> Option<&'static dyn Candidate> {
+    if let Effect::SlidingFriction { model, .. } = &n.effect {
+        return law::LAWS.iter().find(|l| l.law == model).map(|l| l as &'static dyn Candidate);
+    }
+    candidate::ALL.iter().copied().find(|c| c.name() == n.name)
+}
+
+/// The friction law by BIC, when sliding friction is named: the named effect becomes the
+/// chosen law's fit.
+fn choose_friction_law(problem: &Problem<'_>, opts: &DiagnoseOptions, st: &mut Outcome) -> Option<law::FrictionLawReport> {
+    let i = st.named.iter().position(|n| n.name == "sliding_friction")?;
+    let k_fric = st.named[i].parameters.len();
+    let (rep, fitted) = law::select(problem, &st.current.variant, st.k_used - k_fric, opts.calibrate, opts.max_iters)?;
+    let effect = fitted.effect.clone()?;
+    st.evidence.push(format!(
+        "friction law by BIC: {}{}",
+        rep.chosen,
+        match (&rep.runner_up, rep.runner_up_delta_bic) {
+            (Some(r), Some(d)) => format!(" (runner-up {r}, ΔBIC {d:.1})"),
+            _ => String::new(),
+        }
+    ));
+    st.k_used = st.k_used - k_fric + effect.parameters().len();
+    st.named[i].parameters = effect.parameters().into_iter().map(|(name, value)| ParameterEstimate { name, value, std_error: None }).collect();
+    st.named[i].effect = effect;
+    st.named[i].gap_after = fitted.gap;
+    st.current = fitted;
+    Some(rep)
+}
+
+/// The 95 % intervals of every named effect (one after the other, each on top of the
+/// others); the polished parameters replace the search's.
+fn effect_intervals(problem: &Problem<'_>, opts: &DiagnoseOptions, st: &mut Outcome, progress: &dyn Progress) -> serde_json::Map<String, serde_json::Value> {
+    let mut out = serde_json::Map::new();
+    for i in 0..st.named.len() {
+        let Some(cand) = candidate_of(&st.named[i]) else { continue };
+        if cand.fitted_params(&st.current.variant).is_none() {
+            continue;
+        }
+        let res = interval::intervals(problem, &st.current.variant, cand, opts.calibrate, st.k_used);
+        progress.advance();
+        let Some((v, iv)) = res else {
+            st.evidence.push(format!("{}: no interval (the χ² is not convex at the fit: not identifiable from these data)", st.named[i].name));
+            continue;
+        };
+        let Ok(e) = problem.evaluate(&v, false) else { continue };
+        if let Some(eff) = v.effects.iter().find(|x| x.name() == st.named[i].name) {
+            st.named[i].effect = eff.clone();
+        }
+        for (p, x) in st.named[i].parameters.iter_mut().zip(&iv) {
+            p.value = x.value;
+            p.std_error = Some(x.std);
+        }
+        let m: serde_json::Map<String, serde_json::Value> = iv.iter().map(|x| (x.parameter.clone(), serde_json::json!(x))).collect();
+        out.insert(st.named[i].name.clone(), serde_json::Value::Object(m));
+        st.current = Fitted { variant: v, chi2: e.chi2, gap: e.gap, ..st.current.clone() };
+    }
+    out
+}
+
+/// The state after the search.
+struct Outcome {
+    current: Fitted,
+    named: Vec<NamedEffect>,
+    k_used: usize,
+    evidence: Vec<String>,
+}
+
+/// [`diagnose_dataset`] reporting progress (one unit per model fit) to `progress`.
+pub fn diagnose_dataset_with(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions, progress: &dyn Progress) -> Result<Diagnosis, DiagnoseError> {
     let started = std::time::Instant::now();
     check_options(opts)?;
     let mut evidence = Vec::new();
     let (kinds, revolution) = testable_candidates(ds, model, opts, &mut evidence);
+    progress.start(4 + (opts.max_effects * kinds.len()) as u64);
     let runs = prepare_runs(ds, model, revolution)?;
     let mut problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: vec![] };
     let nominal = ModelVariant::nominal();
     let baseline = problem.evaluate(&nominal, true)?;
     problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
     let problem = problem;
-    let current = calibrated(&problem, &nominal, &baseline, opts)?;
-    let calibrated_eval = problem.evaluate(&current.variant, false)?;
-    let k_used = usize::from(opts.calibrate);
-    let search = Search { problem: &problem, opts, kinds, current, k_used, named: Vec::new(), candidates: Vec::new(), evidence }.run();
-    let Search { current, named, candidates, mut evidence, .. } = search;
-    let final_eval = problem.evaluate(&current.variant, true)?;
+    let cal = calibrated(&problem, &nominal, &baseline, opts)?;
+    progress.advance();
+    let calibrated_eval = problem.evaluate(&cal.variant, false)?;
+    let calibration = CalibrationReport::new(&cal.variant.calibration, opts.calibrate);
+    evidence.insert(0, calibration.text.clone());
+    let k_cal = usize::from(opts.calibrate);
+    let search =
+        Search { problem: &problem, opts, kinds, current: cal.clone(), k_used: k_cal, named: Vec::new(), candidates: Vec::new(), evidence, progress }
+            .run();
+    let Search { current, named, candidates, evidence, k_used, .. } = search;
+    let mut st = Outcome { current, named, k_used, evidence };
+    let friction_law = choose_friction_law(&problem, opts, &mut st);
+    progress.advance();
+    let intervals = effect_intervals(&problem, opts, &mut st, progress);
+    let mut final_eval = problem.evaluate(&st.current.variant, true)?;
+    let mut unexplained = gof::assess(&runs, &final_eval, st.k_used, opts.explained_gap);
+    let (friction_law, intervals) = if unexplained.remains && !st.named.is_empty() {
+        // never pin an unexplained residual on the closest candidates: back to the calibrated model
+        let partial: Vec<(String, f64)> = st.named.iter().map(|n| (n.name.clone(), n.gap_after)).collect();
+        st.evidence.push(format!(
+            "{} reduce the residual (gap {:.4} → {:.4}) but leave it unexplained: not named",
+            partial.iter().map(|p| p.0.as_str()).collect::<Vec<_>>().join(" and "),
+            calibrated_eval.gap,
+            final_eval.gap
+        ));
+        st.named.clear();
+        st.current = cal.clone();
+        final_eval = problem.evaluate(&cal.variant, true)?;
+        unexplained = gof::assess(&runs, &final_eval, k_cal, opts.explained_gap);
+        unexplained.partial_fits = partial;
+        (None, serde_json::Map::new())
+    } else {
+        (friction_law, intervals)
+    };
+    progress.finish();
+    let Outcome { current, named, mut evidence, .. } = st;
+    evidence.push(unexplained.text.clone());
     let per_channel = report::channel_gaps(&runs, &baseline, &calibrated_eval, &final_eval, model);
     evidence.extend(report::evidence_lines(&runs, &baseline, &per_channel));
     let summary = DiagnosisSummary {
+        calibration: CalibrationReport::new(&current.variant.calibration, opts.calibrate),
+        unexplained,
+        friction_law,
+        intervals,
         dataset: ds.name.clone(),
         config: model.config.path.clone(),
         named_effects: named.iter().map(|n| n.name.clone()).collect(),
@@ -587,7 +785,6 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
         gap_before: baseline.gap,
         gap_calibrated: calibrated_eval.gap,
         gap_after: final_eval.gap,
-        calibration: current.variant.calibration,
         per_channel,
         candidates,
         phases_cycles: baseline.fits.iter().map(|f: &RunFit| f.phase_cycles).collect(),
@@ -615,6 +812,18 @@ pub fn diagnose_with(
     force: bool,
     opts: &DiagnoseOptions,
 ) -> Result<DiagnosisSummary, DiagnoseError> {
+    diagnose_with_progress(dataset, config, out, force, opts, &())
+}
+
+/// [`diagnose_with`] reporting progress (one unit per model fit) to `progress`.
+pub fn diagnose_with_progress(
+    dataset: &Path,
+    config: Option<&Path>,
+    out: Option<&Path>,
+    force: bool,
+    opts: &DiagnoseOptions,
+    progress: &dyn Progress,
+) -> Result<DiagnosisSummary, DiagnoseError> {
     let (ds, model) = load_dataset(dataset, config)?;
     let model = match &opts.stiffness_table {
         Some(t) => PairModel::new(model.config.clone(), Some(t))?,
@@ -625,7 +834,7 @@ pub fn diagnose_with(
             return Err(crate::report::ReportError::AlreadyExists { path: o.to_path_buf() }.into());
         }
     }
-    let d = diagnose_dataset(&ds, &model, opts)?;
+    let d = diagnose_dataset_with(&ds, &model, opts, progress)?;
     let mut summary = d.summary.clone();
     if let Some(o) = out {
         summary.files = report::write_report(&d, &model, o, force)?;

@@ -90,7 +90,7 @@ pub fn cycle_parts(model: &PairModel, residual_bins: &[f64], phase: f64) -> Vec<
 
 /// Residual bins on one mesh cycle: in revolution mode the revolution-synchronous bins are
 /// averaged over the z_p cycles (mesh harmonics and cycle parts refer to the mesh cycle).
-fn mesh_folded(r: &RunData, v: &[f64]) -> Vec<f64> {
+pub fn mesh_folded(r: &RunData, v: &[f64]) -> Vec<f64> {
     let bpc = r.bins_per_cycle.max(1);
     if !r.revolution || v.len() != bpc * r.teeth as usize {
         return v.to_vec();
@@ -193,13 +193,56 @@ fn joined<T>(items: &[T], f: impl Fn(&T) -> String) -> String {
     items.iter().map(f).collect::<Vec<_>>().join("; ")
 }
 
+/// The calibration (first: a scale outside its band is a model-form discrepancy).
+fn calibration_section(page: Page, s: &DiagnosisSummary) -> Page {
+    let mut page = page.heading(2, "Calibration").paragraph(s.calibration.text.clone());
+    for d in &s.calibration.discrepancies {
+        page = page.paragraph(format!("**Model-form discrepancy `{}`: {:.4}** (band {}…{}).", d.name, d.value, d.band.0, d.band.1));
+    }
+    page
+}
+
+/// The goodness of fit, the friction law and the intervals.
+fn fit_section(page: Page, s: &DiagnosisSummary) -> Page {
+    let u = &s.unexplained;
+    let mut page = page.heading(2, "Goodness of fit").paragraph(u.text.clone());
+    if !u.partial_fits.is_empty() {
+        page = page.paragraph(format!(
+            "Not named (they reduce the residual but leave it unexplained): {}.",
+            joined(&u.partial_fits, |(n, g)| format!("{n} (gap {})", fmt(*g)))
+        ));
+    }
+    if let Some(l) = &s.friction_law {
+        let rows = l
+            .laws
+            .iter()
+            .map(|f| vec![f.law.clone(), joined(&f.parameters, |(n, v)| format!("{n}={}", fmt(*v))), fmt(f.mesh_stiffness_scale), fmt(f.bic), fmt(f.delta_bic)])
+            .collect();
+        page = page
+            .heading(2, "Friction law")
+            .paragraph(format!("Chosen by BIC: {}.", l.chosen))
+            .table(header(&["law", "parameters (SI)", "κ", "BIC", "ΔBIC"]), rows);
+    }
+    let mut rows = Vec::new();
+    for (effect, m) in &s.intervals {
+        for (p, v) in m.as_object().into_iter().flatten() {
+            let g = |k: &str| v.get(k).and_then(|x| x.as_f64()).map_or("n/a".into(), fmt);
+            rows.push(vec![effect.clone(), p.clone(), g("value"), g("lo"), g("hi"), g("inflation")]);
+        }
+    }
+    if !rows.is_empty() {
+        page = page.heading(2, "95 % intervals").table(header(&["effect", "parameter (SI)", "value", "low", "high", "inflation"]), rows);
+    }
+    page
+}
+
 /// The named effects with their parameters, and the calibration.
 fn result_section(page: Page, s: &DiagnosisSummary) -> Page {
     let mut page = page.heading(2, "Result");
-    if s.named_effects.is_empty() {
-        page = page.paragraph(
-            "No effect is needed: the calibrated nominal model explains the data within the noise and the model-form tolerance.",
-        );
+    if s.named_effects.is_empty() && s.unexplained.remains {
+        page = page.paragraph("No effect is named: an unexplained residual remains (see Goodness of fit).");
+    } else if s.named_effects.is_empty() {
+        page = page.paragraph("No effect is needed: the calibrated nominal model explains the data (see Goodness of fit).");
     } else {
         page = page.paragraph(format!("Named effect(s): {}.", s.named_effects.join(", ")));
     }
@@ -215,10 +258,11 @@ fn result_section(page: Page, s: &DiagnosisSummary) -> Page {
     if !rows.is_empty() {
         page = page.table(header(&["effect", "parameter (SI)", "value", "std. uncertainty", "BIC decrease"]), rows);
     }
-    page.paragraph(format!(
+    let page = page.paragraph(format!(
         "Calibration (not an effect): mesh-stiffness scale {:.4}; a DC offset per channel. Overall gap: nominal {:.4}, calibrated {:.4}, final {:.4}.",
         s.calibration.mesh_stiffness_scale, s.gap_before, s.gap_calibrated, s.gap_after
-    ))
+    ));
+    fit_section(page, s)
 }
 
 /// The gap per run and channel, the evidence and the localisation of the residual.
@@ -371,7 +415,7 @@ pub fn write_report(d: &Diagnosis, _model: &PairModel, out: &Path, force: bool) 
     let mut files: Vec<PathBuf> = Vec::new();
     let s = &d.summary;
     let page = Page::new(format!("Diagnosis of {}", s.dataset));
-    let page = candidates_section(gap_section(result_section(page, s), s), s);
+    let page = candidates_section(gap_section(result_section(calibration_section(page, s), s), s), s);
     let page = run_figures(page.heading(2, "Figures"), d, &dir, &mut files)?;
     let page = gap_figure(page, s, &dir, &mut files)?;
     let (md, html) = page.save(&dir)?;

@@ -1,0 +1,137 @@
+//! Which friction law, once sliding friction is named (`summary.json` key `friction_law`).
+//!
+//! The laws of the seed (He et al. 2007, eqs. 10–13; ../shared/spec/friction-models.md)
+//! are refitted one by one on top of the final model without its friction, each jointly
+//! with the mesh-stiffness calibration: Coulomb (μ), smooth (μ, with the config's
+//! regularising factor φ), Benedict–Kelley and Xu–Kahraman (no free parameter: μ follows
+//! from the config's lubricant and the contact kinematics). They are ranked by
+//! BIC = χ² + k ln n (k counts every fitted parameter of the model); the chosen law
+//! replaces the friction of the search, and the runner-up is given with its ΔBIC
+//! (> 10: very strong evidence for the chosen law, Kass & Raftery 1995, J. Am. Stat.
+//! Assoc. 90: 773–795; < 2: the data do not distinguish the two).
+
+use super::candidate::{Candidate, SlidingFriction};
+use super::effect::{Effect, ModelVariant};
+use super::fit::{fit_candidate, Fitted, Problem};
+use crate::analysis::PairModel;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// One friction law as a candidate (named `sliding_friction`).
+#[derive(Debug, Clone, Copy)]
+pub struct LawCandidate {
+    /// Law name (as in `--friction`).
+    pub law: &'static str,
+    /// Whether μ_avg is fitted (Coulomb, smooth) or follows from the lubricant.
+    pub fits_mu: bool,
+}
+
+/// The laws compared.
+pub static LAWS: [LawCandidate; 4] = [
+    LawCandidate { law: "coulomb", fits_mu: true },
+    LawCandidate { law: "smooth", fits_mu: true },
+    LawCandidate { law: "benedict-kelley", fits_mu: false },
+    LawCandidate { law: "xu-kahraman", fits_mu: false },
+];
+
+impl Candidate for LawCandidate {
+    fn name(&self) -> &'static str {
+        "sliding_friction"
+    }
+    fn bounds(&self, model: &PairModel, base: &ModelVariant) -> Vec<(f64, f64)> {
+        if self.fits_mu {
+            SlidingFriction.bounds(model, base)
+        } else {
+            vec![]
+        }
+    }
+    fn starts(&self, problem: &Problem<'_>, base: &ModelVariant, bounds: &[(f64, f64)]) -> Vec<Vec<f64>> {
+        if self.fits_mu {
+            SlidingFriction.starts(problem, base, bounds)
+        } else {
+            vec![vec![]]
+        }
+    }
+    fn effect(&self, p: &[f64]) -> Effect {
+        Effect::SlidingFriction { model: self.law.into(), mu: p.first().copied().unwrap_or(0.0) }
+    }
+    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>> {
+        if self.fits_mu {
+            SlidingFriction.fitted_params(v)
+        } else {
+            None
+        }
+    }
+}
+
+/// One law's fit.
+#[derive(Debug, Clone, Serialize)]
+pub struct LawFit {
+    /// Law name.
+    pub law: String,
+    /// Fitted parameters (SI), with the fixed φ of the smooth law.
+    pub parameters: Vec<(String, f64)>,
+    /// Calibrated mesh-stiffness scale with it.
+    pub mesh_stiffness_scale: f64,
+    /// χ² of the fit.
+    pub chi2: f64,
+    /// BIC.
+    pub bic: f64,
+    /// BIC − BIC of the chosen law (≥ 0).
+    pub delta_bic: f64,
+}
+
+/// The law comparison (`friction_law`).
+#[derive(Debug, Clone, Serialize)]
+pub struct FrictionLawReport {
+    /// The chosen law (lowest BIC).
+    pub chosen: String,
+    /// Its parameters (SI).
+    pub parameters: Vec<(String, f64)>,
+    /// The runner-up.
+    pub runner_up: Option<String>,
+    /// BIC(runner-up) − BIC(chosen).
+    pub runner_up_delta_bic: Option<f64>,
+    /// Every law that could be fitted, best first.
+    pub laws: Vec<LawFit>,
+}
+
+/// Compares the laws on top of `v` without its friction (`k_base` parameters in it,
+/// calibration included). `None` when no law can be fitted.
+pub fn select(problem: &Problem<'_>, v: &ModelVariant, k_base: usize, calibrate: bool, iters: u64) -> Option<(FrictionLawReport, Fitted)> {
+    let base = ModelVariant { calibration: v.calibration, effects: v.effects.iter().filter(|e| e.name() != "sliding_friction").cloned().collect() };
+    let phi = problem.model.config.friction.phi_per_m;
+    let fits: Vec<(LawCandidate, Fitted)> = LAWS
+        .par_iter()
+        .filter_map(|l| fit_candidate(problem, &base, l, calibrate, k_base, iters).map(|f| (*l, f)))
+        .collect();
+    let best = fits.iter().map(|(_, f)| f.bic).fold(f64::INFINITY, f64::min);
+    let mut laws: Vec<(LawFit, Fitted)> = fits
+        .into_iter()
+        .map(|(l, f)| {
+            let mut parameters = f.effect.as_ref().map(|e| e.parameters()).unwrap_or_default();
+            if l.law == "smooth" {
+                parameters.push(("phi_per_m".into(), phi));
+            }
+            let lf = LawFit {
+                law: l.law.into(),
+                parameters,
+                mesh_stiffness_scale: f.variant.calibration.mesh_stiffness_scale,
+                chi2: f.chi2,
+                bic: f.bic,
+                delta_bic: f.bic - best,
+            };
+            (lf, f)
+        })
+        .collect();
+    laws.sort_by(|a, b| a.0.bic.total_cmp(&b.0.bic));
+    let (first, fitted) = laws.first().cloned()?;
+    let report = FrictionLawReport {
+        chosen: first.law.clone(),
+        parameters: first.parameters.clone(),
+        runner_up: laws.get(1).map(|l| l.0.law.clone()),
+        runner_up_delta_bic: laws.get(1).map(|l| l.0.delta_bic),
+        laws: laws.into_iter().map(|l| l.0).collect(),
+    };
+    Some((report, fitted))
+}

@@ -1,0 +1,50 @@
+//! The goodness-of-fit stop rule (issue 13, item 1).
+//!
+//! * An effect outside every candidate — a profile-slope deviation of the pinion addendum
+//!   (a linear relief of the pinion only, from the pitch point to the tip; the
+//!   `tip_relief` candidate is the same relief on both gears and shorter than the
+//!   addendum) — is not pinned on the closest candidate: the result is "unexplained
+//!   residual remains", no effect is named, and the residual is located in the DTE at the
+//!   low mesh harmonics, far above the noise.
+//! * Data at the noise level (noise only) stop at once with "no further effect needed".
+mod diagnose_support;
+use diagnose_support::*;
+use gearopt::diagnose::gof::FitStatus;
+use gearopt::diagnose::{Effect, GearSide, ModelVariant};
+
+#[test]
+fn profile_slope_is_an_unexplained_residual_not_a_named_effect() {
+    let model = nasa();
+    let p = model.pair();
+    let addendum_roll = p.path_length_m - p.s_p();
+    let v = ModelVariant::nominal().with(Effect::TipRelief { amount_m: 12e-6, length_m: addendum_roll, side: GearSide::Pinion });
+    let d = run(&model, &ops(), &v, 1313);
+    let u = &d.summary.unexplained;
+    println!("named {:?}; {}", d.summary.named_effects, u.text);
+    for e in &d.summary.evidence {
+        println!("  {e}");
+    }
+    assert!(d.summary.named_effects.is_empty(), "named {:?}", d.summary.named_effects);
+    assert_eq!(u.status, FitStatus::Unexplained);
+    assert!(u.remains);
+    assert!(u.residual_over_noise > 3.0, "{}", u.residual_over_noise);
+    // located: the DTE carries the largest misfit, at the first mesh harmonics
+    assert_eq!(u.channels[0].channel, "dte_m", "{:?}", u.channels);
+    assert!(u.mesh_harmonics[0].order <= 3.0 && u.mesh_harmonics[0].over_noise > 10.0, "{:?}", u.mesh_harmonics);
+    assert_eq!(u.operating_points.len(), 3);
+    assert!(d.summary.friction_law.is_none() && d.summary.intervals.is_empty());
+}
+
+#[test]
+fn noise_only_stops_at_the_noise_level() {
+    let model = nasa();
+    let d = run(&model, &ops(), &ModelVariant::nominal(), 4242);
+    let u = &d.summary.unexplained;
+    println!("{}", u.text);
+    assert!(d.summary.named_effects.is_empty());
+    assert_eq!(u.status, FitStatus::Explained, "{}", u.text);
+    assert!(!u.remains);
+    assert!(u.reduced_chi2 > 0.7 && u.reduced_chi2 <= u.reduced_chi2_limit, "χ²/ν {}", u.reduced_chi2);
+    // the search ended at round 1 without fitting a candidate
+    assert!(d.summary.candidates.is_empty(), "{} candidates fitted", d.summary.candidates.len());
+}
