@@ -1,6 +1,8 @@
 //! Diagnosis benchmark: a 6-run set (3 torques × 2 speeds, DTE + pinion bearing forces,
 //! 32 mesh cycles at 100 kHz, 2 % noise, hidden Coulomb friction μ = 0.05), full workflow
 //! (baseline, calibration, five candidates, second round). Target ≤ 60 s wall.
+//! And the two 3-run example sets of tests/data/measurements (independent model), the
+//! whole `diagnose` as the binary runs it (issue 13 target: ≤ 5 s each on 2 cores).
 //! Needs `[[bench]] name = "diagnose" harness = false` in Cargo.toml.
 
 #[path = "../tests/diagnose_support/mod.rs"]
@@ -26,4 +28,20 @@ fn diagnose_6_runs(bencher: divan::Bencher) {
     let ds = export_dataset(&model, &six_runs(), &[Effect::SlidingFriction { model: "coulomb".into(), mu: 0.05 }], &o).expect("export");
     let opts = DiagnoseOptions::default();
     bencher.bench_local(|| diagnose_dataset(&ds, &model, &opts).expect("diagnose"));
+}
+
+fn example(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/measurements").join(name)
+}
+
+#[divan::bench(sample_count = 3)]
+fn diagnose_example_baseline(bencher: divan::Bencher) {
+    let dir = example("example-baseline");
+    bencher.bench_local(|| gearopt::diagnose::diagnose(&dir, None, None, false).expect("diagnose"));
+}
+
+#[divan::bench(sample_count = 3)]
+fn diagnose_example_friction(bencher: divan::Bencher) {
+    let dir = example("example-friction");
+    bencher.bench_local(|| gearopt::diagnose::diagnose(&dir, None, None, false).expect("diagnose"));
 }

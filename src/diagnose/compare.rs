@@ -59,6 +59,10 @@ pub struct ChannelData {
     pub avg: Vec<f64>,
     /// Noise σ (robust second-difference estimate).
     pub sigma: f64,
+    /// Noise σ of the goodness-of-fit test ([`super::gof`]): the same estimate on the
+    /// residual of the calibrated nominal model (phase-sorted), so that the curvature of a
+    /// sharp signal between phase neighbours does not count as noise (`sigma` until set).
+    pub noise_sigma: f64,
     /// RMS of the measured synchronous average about its mean.
     pub rms_avg: f64,
     /// Physical scale (W for forces, W/k̄ for lengths) used to pool channels.
@@ -226,7 +230,7 @@ impl RunData {
                     .collect()
             };
             let sigma = if is_tooth(ch) { sigma } else { phase_sorted_sigma(&t, &y, fold) };
-            channels.push(ChannelData { channel: ch, t, y, bin, nbins, count, avg, sigma, rms_avg, scale, harmonics });
+            channels.push(ChannelData { channel: ch, t, y, bin, nbins, count, avg, sigma, noise_sigma: sigma, rms_avg, scale, harmonics });
         }
         RunData {
             file: run.file.clone(),

@@ -8,11 +8,13 @@
 //! model that explains the data leaves χ²_noise = Σ r_b² n_b / σ² distributed as χ² with
 //! ν = bins − (one DC offset per channel) − (one mesh phase per run) − (fitted parameters)
 //! degrees of freedom. The residual is **at the noise level** when
-//! χ²_noise/ν ≤ 1 + z √(2/ν + v_σ), z = [`Z_NOISE`] (one-sided p ≈ 0.001), with v_σ the
+//! χ²_noise/ν ≤ max(1 + z √(2/ν + v_σ), [`MIN_LIMIT`]), z = [`Z_NOISE`] (one-sided p ≈ 0.001), with v_σ the
 //! relative variance of σ̂² (≈ 9/N per channel of N samples, weighted by the channel's
 //! share of the bins; the efficiency of a median-absolute-deviation estimate, Rousseeuw &
-//! Croux 1993, J. Am. Stat. Assoc. 88: 1273–1283). Only then is "no further effect needed"
-//! said.
+//! Croux 1993, J. Am. Stat. Assoc. 88: 1273–1283). σ is estimated on the residual of the
+//! calibrated nominal model ([`set_noise_from_residual`]; on the raw data the curvature of
+//! sharp bearing-force signals between phase neighbours inflates it by up to 1.9×). Only
+//! then is "no further effect needed" said.
 //!
 //! Otherwise the residual is **within the model-form tolerance** when the misfit with the
 //! tolerance ε of [`super::DiagnoseOptions::model_tolerance`] (the χ² of the fit, σ²/n_b +
@@ -29,6 +31,11 @@ use serde::Serialize;
 
 /// z of the one-sided χ² test (p ≈ 0.001 for a normal approximation).
 pub const Z_NOISE: f64 = 3.0;
+/// Smallest limit of χ²/ν: a residual RMS within 25 % of the noise RMS counts as noise,
+/// because the mesh phase of each run and the calibration are themselves estimated from
+/// the noisy data (measured: noise-only exports of gearopt, 3 runs × 3 channels, 16
+/// cycles, give χ²/ν = 1.37–1.52 against σ from the residual).
+pub const MIN_LIMIT: f64 = 1.25 * 1.25;
 
 /// Outcome of the goodness-of-fit test.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -104,9 +111,32 @@ pub struct Unexplained {
     pub text: String,
 }
 
+/// Sets the noise σ of the test from the residual samples of `e` (an evaluation that kept
+/// them, normally the calibrated nominal model): robust second differences of the residual
+/// sorted by the phase of the channel's fold (one-tooth channels: in time order). Kept
+/// when the residual is not available or the estimate is not finite and positive.
+pub fn set_noise_from_residual(runs: &mut [RunData], e: &Evaluation) {
+    for (r, f) in runs.iter_mut().zip(&e.fits) {
+        let fold = if r.revolution { r.mesh_period_s * r.teeth as f64 } else { r.mesh_period_s };
+        for (cd, cf) in r.channels.iter_mut().zip(&f.channels) {
+            if cf.residual_samples.len() != cd.t.len() {
+                continue;
+            }
+            let s = if is_tooth(cd.channel) {
+                super::compare::noise_sigma(&cf.residual_samples)
+            } else {
+                super::compare::phase_sorted_sigma(&cd.t, &cf.residual_samples, fold)
+            };
+            if s.is_finite() && s > 0.0 {
+                cd.noise_sigma = s;
+            }
+        }
+    }
+}
+
 /// χ²_noise of one channel fit: Σ r_b² n_b / σ² over the used bins.
 fn channel_chi2(cd: &super::compare::ChannelData, residual: &[f64]) -> (f64, usize) {
-    let s2 = (cd.sigma * cd.sigma).max(f64::MIN_POSITIVE);
+    let s2 = (cd.noise_sigma * cd.noise_sigma).max(f64::MIN_POSITIVE);
     let mut c = 0.0;
     let mut n = 0;
     for (&r, &cnt) in residual.iter().zip(&cd.count) {
@@ -136,7 +166,7 @@ pub fn statistics(runs: &[RunData], e: &Evaluation, k_params: usize) -> (f64, f6
         let w = n as f64 / bins.max(1) as f64;
         v_sigma += w * w * 9.0 / samples.max(1) as f64;
     }
-    let limit = 1.0 + Z_NOISE * (2.0 / dof as f64 + v_sigma).sqrt();
+    let limit = (1.0 + Z_NOISE * (2.0 / dof as f64 + v_sigma).sqrt()).max(MIN_LIMIT);
     (chi2, e.chi2, dof, limit)
 }
 
@@ -179,7 +209,7 @@ fn mesh_lines(runs: &[RunData], e: &Evaluation) -> Vec<OrderLine> {
             }
             let folded = super::report::mesh_folded(r, &cf.residual_bins);
             let b = folded.len() as f64;
-            let noise = (cd.sigma * (2.0 * b / cd.y.len().max(1) as f64).sqrt()).max(f64::MIN_POSITIVE);
+            let noise = (cd.noise_sigma * (2.0 * b / cd.y.len().max(1) as f64).sqrt()).max(f64::MIN_POSITIVE);
             for (h, a) in bin_harmonics(&folded).into_iter().enumerate() {
                 if best.len() <= h {
                     best.resize(h + 1, 0.0);
@@ -203,7 +233,7 @@ fn shaft_lines(runs: &[RunData], e: &Evaluation) -> Vec<OrderLine> {
             if cf.residual_samples.len() != cd.t.len() {
                 continue;
             }
-            let noise = (2.0 * cd.sigma / (cd.y.len().max(1) as f64).sqrt()).max(f64::MIN_POSITIVE);
+            let noise = (2.0 * cd.noise_sigma / (cd.y.len().max(1) as f64).sqrt()).max(f64::MIN_POSITIVE);
             for (k, a) in shaft_orders(r, &cd.t, &cf.residual_samples) {
                 match v.iter_mut().find(|l| l.order == k) {
                     Some(l) => l.over_noise = l.over_noise.max(a / noise),

@@ -175,7 +175,7 @@ fn profile_end(o: &Objective<'_, '_>, q0: &[f64], f0: f64, u: &[f64], t0: f64, t
             t = next;
             break;
         }
-        t = next.clamp(t / 4.0, 4.0 * t);
+        t = t.signum() * next.abs().clamp(t.abs() / 4.0, 4.0 * t.abs());
     }
     at(t)[i]
 }

@@ -98,12 +98,24 @@ pub struct FrictionLawReport {
 
 /// Compares the laws on top of `v` without its friction (`k_base` parameters in it,
 /// calibration included). `None` when no law can be fitted.
-pub fn select(problem: &Problem<'_>, v: &ModelVariant, k_base: usize, calibrate: bool, iters: u64) -> Option<(FrictionLawReport, Fitted)> {
+///
+/// `current` is the search's fit (its law is not refitted).
+pub fn select(problem: &Problem<'_>, current: &Fitted, k_base: usize, calibrate: bool, iters: u64) -> Option<(FrictionLawReport, Fitted)> {
+    let v = &current.variant;
+    let law_of_current = v.effects.iter().find_map(|e| match e {
+        Effect::SlidingFriction { model, .. } => Some(model.clone()),
+        _ => None,
+    });
     let base = ModelVariant { calibration: v.calibration, effects: v.effects.iter().filter(|e| e.name() != "sliding_friction").cloned().collect() };
     let phi = problem.model.config.friction.phi_per_m;
     let fits: Vec<(LawCandidate, Fitted)> = LAWS
         .par_iter()
-        .filter_map(|l| fit_candidate(problem, &base, l, calibrate, k_base, iters).map(|f| (*l, f)))
+        .filter_map(|l| {
+            if law_of_current.as_deref() == Some(l.law) {
+                return Some((*l, current.clone()));
+            }
+            fit_candidate(problem, &base, l, calibrate, k_base, iters).map(|f| (*l, f))
+        })
         .collect();
     let best = fits.iter().map(|(_, f)| f.bic).fold(f64::INFINITY, f64::min);
     let mut laws: Vec<(LawFit, Fitted)> = fits

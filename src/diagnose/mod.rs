@@ -559,10 +559,16 @@ impl Search<'_, '_> {
         let (ok, rejected): (Vec<_>, Vec<_>) =
             fits.into_iter().filter(|(_, f)| f.bic.is_finite()).partition(|(_, f)| cur_bic - f.bic > opts.bic_margin && f.gap <= gap_limit);
         match ok.into_iter().min_by(|a, b| a.1.bic.total_cmp(&b.1.bic)) {
-            Some((kind, best)) => {
-                self.accept(round, kind, best);
-                true
-            }
+            Some((kind, best)) => match self.distinguishable(&best) {
+                Ok(()) => {
+                    self.accept(round, kind, best);
+                    true
+                }
+                Err(why) => {
+                    self.evidence.push(format!("round {round}: {} not named: {why}; the search ends", kind.name()));
+                    false
+                }
+            },
             None => {
                 let top = rejected.iter().min_by(|a, b| a.1.bic.total_cmp(&b.1.bic));
                 self.evidence.push(match top {
@@ -574,6 +580,26 @@ impl Search<'_, '_> {
                 });
                 false
             }
+        }
+    }
+
+    /// An effect is told apart from the model-form differences when the part of the gap
+    /// it explains, √(gap² − gap_after²), is at least the model-form tolerance ε, or when
+    /// it leaves the residual at the noise level; else it is as large as the differences
+    /// between two implementations of the same model (a 0.1 µm "relief" on the
+    /// independent example set).
+    fn distinguishable(&self, f: &Fitted) -> Result<(), String> {
+        let explained = (self.current.gap.powi(2) - f.gap.powi(2)).max(0.0).sqrt();
+        if explained >= self.opts.model_tolerance {
+            return Ok(());
+        }
+        let k = self.k_used + f.effect.as_ref().map_or(0, |e| e.parameters().len());
+        match self.problem.evaluate(&f.variant, false) {
+            Ok(e) if gof::at_noise_level(self.problem.runs, &e, k) => Ok(()),
+            _ => Err(format!(
+                "it explains a gap of {explained:.4} (gap {:.4} → {:.4}), less than the model-form tolerance ε = {:.3}, and leaves the residual above the noise",
+                self.current.gap, f.gap, self.opts.model_tolerance
+            )),
         }
     }
 
@@ -664,7 +690,7 @@ fn candidate_of(n: &NamedEffect) -> Option<&'static dyn Candidate> {
 fn choose_friction_law(problem: &Problem<'_>, opts: &DiagnoseOptions, st: &mut Outcome) -> Option<law::FrictionLawReport> {
     let i = st.named.iter().position(|n| n.name == "sliding_friction")?;
     let k_fric = st.named[i].parameters.len();
-    let (rep, fitted) = law::select(problem, &st.current.variant, st.k_used - k_fric, opts.calibrate, opts.max_iters)?;
+    let (rep, fitted) = law::select(problem, &st.current, st.k_used - k_fric, opts.calibrate, opts.max_iters)?;
     let effect = fitted.effect.clone()?;
     st.evidence.push(format!(
         "friction law by BIC: {}{}",
@@ -727,15 +753,19 @@ pub fn diagnose_dataset_with(ds: &Dataset, model: &PairModel, opts: &DiagnoseOpt
     let mut evidence = Vec::new();
     let (kinds, revolution) = testable_candidates(ds, model, opts, &mut evidence);
     progress.start(4 + (opts.max_effects * kinds.len()) as u64);
-    let runs = prepare_runs(ds, model, revolution)?;
-    let mut problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: vec![] };
-    let nominal = ModelVariant::nominal();
-    let baseline = problem.evaluate(&nominal, true)?;
-    problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
-    let problem = problem;
-    let cal = calibrated(&problem, &nominal, &baseline, opts)?;
+    let mut runs = prepare_runs(ds, model, revolution)?;
+    let (baseline, cal, calibrated_eval, entry_hints) = {
+        let mut problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: vec![] };
+        let nominal = ModelVariant::nominal();
+        let baseline = problem.evaluate(&nominal, true)?;
+        problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
+        let cal = calibrated(&problem, &nominal, &baseline, opts)?;
+        let calibrated_eval = problem.evaluate(&cal.variant, true)?;
+        (baseline, cal, calibrated_eval, problem.entry_hints)
+    };
     progress.advance();
-    let calibrated_eval = problem.evaluate(&cal.variant, false)?;
+    gof::set_noise_from_residual(&mut runs, &calibrated_eval);
+    let problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints };
     let calibration = CalibrationReport::new(&cal.variant.calibration, opts.calibrate);
     evidence.insert(0, calibration.text.clone());
     let k_cal = usize::from(opts.calibrate);
