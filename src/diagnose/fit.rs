@@ -223,9 +223,13 @@ fn nelder_mead_fit(cost: Cost<'_, '_>, starts: &[Vec<f64>], k_eff: usize, iters:
     let kappa0 = cost.base.calibration.mesh_stiffness_scale;
     let kappa0 = if kappa0.is_finite() { kappa0.clamp(KAPPA.0 + 1e-3, KAPPA.1 - 1e-3) } else { 1.0 };
     // start the calibration both at its current value and at the nominal 1 (the
-    // calibration alone may have drifted to mimic the effect)
-    let kappas: Vec<f64> =
-        if cost.calibrate && cost.candidate.is_some() && (kappa0 - 1.0).abs() > 0.02 { vec![kappa0, 1.0] } else { vec![kappa0] };
+    // calibration alone may have drifted to mimic the effect); on top of a named effect
+    // the calibration was refitted with it, so its current value is the only start
+    let kappas: Vec<f64> = if cost.calibrate && cost.candidate.is_some() && cost.base.effects.is_empty() && (kappa0 - 1.0).abs() > 0.02 {
+        vec![kappa0, 1.0]
+    } else {
+        vec![kappa0]
+    };
     let starts: Vec<(&Vec<f64>, f64)> = starts.iter().flat_map(|p| kappas.iter().map(move |&k| (p, k))).collect();
     let results: Vec<(Vec<f64>, u64)> = starts
         .par_iter()

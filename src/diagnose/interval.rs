@@ -153,24 +153,33 @@ fn polish(o: &Objective<'_, '_>, q: &[f64], f0: f64, g: &[f64], inv: &nalgebra::
     (q.to_vec(), f0)
 }
 
-/// One end of the profile interval of parameter `i` (sign `dir`), from `q0` along the
-/// ridge direction `u` (u_i = 1).
-fn profile_end(o: &Objective<'_, '_>, q0: &[f64], f0: f64, u: &[f64], t0: f64, target: f64, b: &[(f64, f64)], i: usize) -> f64 {
+/// The fit the profile starts from: the parameters, their χ², bounds and the Δχ² of the
+/// interval's ends.
+struct Centre<'a> {
+    q: &'a [f64],
+    f: f64,
+    bounds: &'a [(f64, f64)],
+    target: f64,
+}
+
+/// One end of the profile interval of parameter `i`, from the centre along the ridge
+/// direction `u` (u_i = 1), starting at the quadratic end `t0` (its sign gives the side).
+fn profile_end(o: &Objective<'_, '_>, c: &Centre<'_>, u: &[f64], t0: f64, i: usize) -> f64 {
     let mut t = t0;
     let at = |t: f64| {
-        let mut p: Vec<f64> = q0.iter().zip(u).map(|(x, ui)| x + t * ui).collect();
-        clamp_to(&mut p, b);
+        let mut p: Vec<f64> = c.q.iter().zip(u).map(|(x, ui)| x + t * ui).collect();
+        clamp_to(&mut p, c.bounds);
         p
     };
     for _ in 0..PROFILE_STEPS {
         let p = at(t);
-        let Some((c, _)) = o.eval(&p) else { break };
-        let dc = c - f0;
+        let Some((chi2, _)) = o.eval(&p) else { break };
+        let dc = chi2 - c.f;
         if !(dc.is_finite() && dc > 0.0) {
             t *= 2.0;
             continue;
         }
-        let next = t * (target / dc).sqrt();
+        let next = t * (c.target / dc).sqrt();
         if ((next - t) / t).abs() < 0.05 {
             t = next;
             break;
@@ -207,8 +216,9 @@ pub fn intervals(problem: &Problem<'_>, v: &ModelVariant, candidate: &dyn Candid
         .map(|i| {
             let u: Vec<f64> = (0..q.len()).map(|j| inv[(j, i)] / inv[(i, i)]).collect();
             let half = (2.0 * target * inv[(i, i)]).sqrt();
-            let hi = profile_end(&o, &q, fmin, &u, half, target, &b, i);
-            let lo = profile_end(&o, &q, fmin, &u, -half, target, &b, i);
+            let c = Centre { q: &q, f: fmin, bounds: &b, target };
+            let hi = profile_end(&o, &c, &u, half, i);
+            let lo = profile_end(&o, &c, &u, -half, i);
             (i, lo.min(q[i]), hi.max(q[i]))
         })
         .collect();

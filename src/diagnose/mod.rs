@@ -21,7 +21,11 @@
 //!    residual of the synchronous average against the noise of the average plus a
 //!    model-form tolerance ε ([`DiagnoseOptions::model_tolerance`]), so that small
 //!    model-form differences are not evidence. Then the next effect is searched on top,
-//!    until nothing improves the criterion.
+//!    until nothing improves the criterion or the residual is at the noise level
+//!    ([`gof`]: a χ²/ν test against the noise σ estimated from the residual; only then
+//!    "no further effect needed"). An effect is not named when the part of the gap it
+//!    explains is below the model-form tolerance ε and it leaves the residual above the
+//!    noise.
 //!    `spacing_error` and `eccentricity` (once-per-revolution content) are fitted by linear
 //!    least squares on the responses to unit excitations ([`linear::fit_excitation`]), then
 //!    evaluated by the full simulation. They are tested only when every record spans at
@@ -30,7 +34,17 @@
 //!    bins per cycle) with a search over the revolution phase (which of the z_p cycles the
 //!    record starts in, [`compare::revolution_offset`]). They are in the default candidate
 //!    list; with records shorter than a revolution they are dropped and the evidence says so.
-//! 4. **Report** ([`report`]): `report.md`, `index.html`, `summary.json`, SVG + PNG figures.
+//! 4. **Friction law** ([`law`]): when sliding friction is named, the seed's laws are
+//!    compared by BIC; the chosen one replaces the search's Coulomb fit.
+//! 5. **Intervals** ([`interval`]): 95 % profile-likelihood intervals of every named
+//!    parameter, inflated by the Birge ratio when the fit is poor.
+//! 6. **Goodness of fit** ([`gof`]): explained (noise level), within the model-form
+//!    tolerance, or **unexplained residual remains** (located by channel, operating
+//!    point, mesh harmonic and shaft order). Effects found on the way to an unexplained
+//!    residual are listed as partial fits, not named. The calibration is reported first
+//!    ([`CalibrationReport`]; a mesh-stiffness scale outside [`STIFFNESS_BAND`] is the
+//!    model-form discrepancy `mesh_stiffness`).
+//! 7. **Report** ([`report`]): `report.md`, `index.html`, `summary.json`, SVG + PNG figures.
 
 pub mod candidate;
 pub mod compare;
@@ -129,8 +143,10 @@ pub struct DiagnoseOptions {
     pub max_iters: u64,
     /// Fit the mesh-stiffness calibration.
     pub calibrate: bool,
-    /// Overall gap below which the data count as explained (noise plus model-form
-    /// differences between implementations): no further effect is searched.
+    /// Overall gap at or below which a residual above the noise still counts as within
+    /// the model-form tolerance (differences between implementations of the model): the
+    /// result is then not "unexplained" ([`gof`]). The search itself stops only at the
+    /// noise level.
     pub explained_gap: f64,
     /// Relative reduction of the overall gap an effect must bring (effect size).
     pub min_gap_reduction: f64,
@@ -765,17 +781,27 @@ pub fn diagnose_dataset_with(ds: &Dataset, model: &PairModel, opts: &DiagnoseOpt
     };
     progress.advance();
     gof::set_noise_from_residual(&mut runs, &calibrated_eval);
-    let problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints };
     let calibration = CalibrationReport::new(&cal.variant.calibration, opts.calibrate);
     evidence.insert(0, calibration.text.clone());
     let k_cal = usize::from(opts.calibrate);
-    let search =
-        Search { problem: &problem, opts, kinds, current: cal.clone(), k_used: k_cal, named: Vec::new(), candidates: Vec::new(), evidence, progress }
+    let (mut st, candidates, friction_law, named_eval) = {
+        let problem =
+            Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: entry_hints.clone() };
+        let search = Search { problem: &problem, opts, kinds, current: cal.clone(), k_used: k_cal, named: Vec::new(), candidates: Vec::new(), evidence, progress }
             .run();
-    let Search { current, named, candidates, evidence, k_used, .. } = search;
-    let mut st = Outcome { current, named, k_used, evidence };
-    let friction_law = choose_friction_law(&problem, opts, &mut st);
-    progress.advance();
+        let Search { current, named, candidates, evidence, k_used, .. } = search;
+        let mut st = Outcome { current, named, k_used, evidence };
+        let friction_law = choose_friction_law(&problem, opts, &mut st);
+        progress.advance();
+        let named_eval = if st.named.is_empty() { None } else { Some(problem.evaluate(&st.current.variant, true)?) };
+        (st, candidates, friction_law, named_eval)
+    };
+    // with named effects, the noise of the intervals and of the test is re-estimated on
+    // their residual (an unmodelled sharp effect inflates the estimate on the calibrated one)
+    if let Some(e) = &named_eval {
+        gof::set_noise_from_residual(&mut runs, e);
+    }
+    let problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints };
     let intervals = effect_intervals(&problem, opts, &mut st, progress);
     let mut final_eval = problem.evaluate(&st.current.variant, true)?;
     let mut unexplained = gof::assess(&runs, &final_eval, st.k_used, opts.explained_gap);
