@@ -316,7 +316,13 @@ fn diagnose(a: DiagnoseArgs) -> Result<()> {
     } else {
         let v = serde_json::to_value(&summary)?;
         let law = summary.friction_law.as_ref().map_or(String::new(), |l| {
-            format!("friction law: {}{}\n", l.chosen, l.runner_up.as_ref().map_or(String::new(), |r| format!(" (runner-up {r}, ΔBIC {:.1})", l.runner_up_delta_bic.unwrap_or(f64::NAN))))
+            format!(
+                "friction law: {}{}\n",
+                l.chosen,
+                l.runner_up
+                    .as_ref()
+                    .map_or(String::new(), |r| format!(" (runner-up {r}, ΔBIC {:.1})", l.runner_up_delta_bic.unwrap_or(f64::NAN)))
+            )
         });
         emit(&format!(
             "{}\nnamed effects: {}\nparameters: {}\n{law}gap before {} → after {}\n{}\n",

@@ -104,7 +104,9 @@ pub fn parse_list<S: AsRef<str>>(field: &str, names: &[S]) -> Result<Vec<Candida
 /// True when the variant has sliding friction (the OLOA side is then observable).
 pub fn has_friction(v: &ModelVariant) -> bool {
     // the laws other than Coulomb and smooth take μ from the lubricant (their `mu` is ignored)
-    v.effects.iter().any(|e| matches!(e, Effect::SlidingFriction { model, mu } if *mu > 0.0 || !matches!(model.as_str(), "coulomb" | "smooth" | "none")))
+    v.effects.iter().any(
+        |e| matches!(e, Effect::SlidingFriction { model, mu } if *mu > 0.0 || !matches!(model.as_str(), "coulomb" | "smooth" | "none")),
+    )
 }
 
 /// The effect called `name` in `v`.

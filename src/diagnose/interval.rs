@@ -193,7 +193,13 @@ fn profile_end(o: &Objective<'_, '_>, c: &Centre<'_>, u: &[f64], t0: f64, i: usi
 /// (`k_params` fitted parameters in all). `None` when a derivative point cannot be
 /// simulated or the Hessian is not positive definite (the parameters are then not
 /// identifiable from these data).
-pub fn intervals(problem: &Problem<'_>, v: &ModelVariant, candidate: &dyn Candidate, calibrate: bool, k_params: usize) -> Option<(ModelVariant, Vec<Interval>)> {
+pub fn intervals(
+    problem: &Problem<'_>,
+    v: &ModelVariant,
+    candidate: &dyn Candidate,
+    calibrate: bool,
+    k_params: usize,
+) -> Option<(ModelVariant, Vec<Interval>)> {
     let p = candidate.fitted_params(v)?;
     let o = Objective { problem, v, candidate, calibrate, k_params };
     let mut q = p.clone();

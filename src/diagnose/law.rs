@@ -106,7 +106,10 @@ pub fn select(problem: &Problem<'_>, current: &Fitted, k_base: usize, calibrate:
         Effect::SlidingFriction { model, .. } => Some(model.clone()),
         _ => None,
     });
-    let base = ModelVariant { calibration: v.calibration, effects: v.effects.iter().filter(|e| e.name() != "sliding_friction").cloned().collect() };
+    let base = ModelVariant {
+        calibration: v.calibration,
+        effects: v.effects.iter().filter(|e| e.name() != "sliding_friction").cloned().collect(),
+    };
     let phi = problem.model.config.friction.phi_per_m;
     let fits: Vec<(LawCandidate, Fitted)> = LAWS
         .par_iter()

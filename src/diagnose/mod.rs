@@ -553,15 +553,14 @@ impl Search<'_, '_> {
             return false;
         }
         let base = &self.current.variant;
-        let fits: Vec<(CandidateRef, Option<Fitted>)> =
-            remaining
-                .par_iter()
-                .map(|&k| {
-                    let f = fit::fit_candidate(problem, base, k, opts.calibrate, self.k_used, opts.max_iters);
-                    self.progress.advance();
-                    (k, f)
-                })
-                .collect();
+        let fits: Vec<(CandidateRef, Option<Fitted>)> = remaining
+            .par_iter()
+            .map(|&k| {
+                let f = fit::fit_candidate(problem, base, k, opts.calibrate, self.k_used, opts.max_iters);
+                self.progress.advance();
+                (k, f)
+            })
+            .collect();
         let failed: Vec<&str> = fits.iter().filter(|(_, f)| f.is_none()).map(|(k, _)| k.name()).collect();
         if !failed.is_empty() {
             self.evidence.push(format!("round {round}: {} could not be fitted (a simulation failed)", failed.join(", ")));
@@ -717,7 +716,8 @@ fn choose_friction_law(problem: &Problem<'_>, opts: &DiagnoseOptions, st: &mut O
         }
     ));
     st.k_used = st.k_used - k_fric + effect.parameters().len();
-    st.named[i].parameters = effect.parameters().into_iter().map(|(name, value)| ParameterEstimate { name, value, std_error: None }).collect();
+    st.named[i].parameters =
+        effect.parameters().into_iter().map(|(name, value)| ParameterEstimate { name, value, std_error: None }).collect();
     st.named[i].effect = effect;
     st.named[i].gap_after = fitted.gap;
     st.current = fitted;
@@ -726,7 +726,12 @@ fn choose_friction_law(problem: &Problem<'_>, opts: &DiagnoseOptions, st: &mut O
 
 /// The 95 % intervals of every named effect (one after the other, each on top of the
 /// others); the polished parameters replace the search's.
-fn effect_intervals(problem: &Problem<'_>, opts: &DiagnoseOptions, st: &mut Outcome, progress: &dyn Progress) -> serde_json::Map<String, serde_json::Value> {
+fn effect_intervals(
+    problem: &Problem<'_>,
+    opts: &DiagnoseOptions,
+    st: &mut Outcome,
+    progress: &dyn Progress,
+) -> serde_json::Map<String, serde_json::Value> {
     let mut out = serde_json::Map::new();
     for i in 0..st.named.len() {
         let Some(cand) = candidate_of(&st.named[i]) else { continue };
@@ -736,7 +741,8 @@ fn effect_intervals(problem: &Problem<'_>, opts: &DiagnoseOptions, st: &mut Outc
         let res = interval::intervals(problem, &st.current.variant, cand, opts.calibrate, st.k_used);
         progress.advance();
         let Some((v, iv)) = res else {
-            st.evidence.push(format!("{}: no interval (the χ² is not convex at the fit: not identifiable from these data)", st.named[i].name));
+            st.evidence
+                .push(format!("{}: no interval (the χ² is not convex at the fit: not identifiable from these data)", st.named[i].name));
             continue;
         };
         let Ok(e) = problem.evaluate(&v, false) else { continue };
@@ -763,7 +769,12 @@ struct Outcome {
 }
 
 /// [`diagnose_dataset`] reporting progress (one unit per model fit) to `progress`.
-pub fn diagnose_dataset_with(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions, progress: &dyn Progress) -> Result<Diagnosis, DiagnoseError> {
+pub fn diagnose_dataset_with(
+    ds: &Dataset,
+    model: &PairModel,
+    opts: &DiagnoseOptions,
+    progress: &dyn Progress,
+) -> Result<Diagnosis, DiagnoseError> {
     let started = std::time::Instant::now();
     check_options(opts)?;
     let mut evidence = Vec::new();
@@ -771,7 +782,8 @@ pub fn diagnose_dataset_with(ds: &Dataset, model: &PairModel, opts: &DiagnoseOpt
     progress.start(4 + (opts.max_effects * kinds.len()) as u64);
     let mut runs = prepare_runs(ds, model, revolution)?;
     let (baseline, cal, calibrated_eval, entry_hints) = {
-        let mut problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: vec![] };
+        let mut problem =
+            Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: vec![] };
         let nominal = ModelVariant::nominal();
         let baseline = problem.evaluate(&nominal, true)?;
         problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
@@ -785,10 +797,25 @@ pub fn diagnose_dataset_with(ds: &Dataset, model: &PairModel, opts: &DiagnoseOpt
     evidence.insert(0, calibration.text.clone());
     let k_cal = usize::from(opts.calibrate);
     let (mut st, candidates, friction_law, named_eval) = {
-        let problem =
-            Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: entry_hints.clone() };
-        let search = Search { problem: &problem, opts, kinds, current: cal.clone(), k_used: k_cal, named: Vec::new(), candidates: Vec::new(), evidence, progress }
-            .run();
+        let problem = Problem {
+            model,
+            runs: &runs,
+            eps: opts.model_tolerance,
+            steps_per_cycle: opts.steps_per_cycle,
+            entry_hints: entry_hints.clone(),
+        };
+        let search = Search {
+            problem: &problem,
+            opts,
+            kinds,
+            current: cal.clone(),
+            k_used: k_cal,
+            named: Vec::new(),
+            candidates: Vec::new(),
+            evidence,
+            progress,
+        }
+        .run();
         let Search { current, named, candidates, evidence, k_used, .. } = search;
         let mut st = Outcome { current, named, k_used, evidence };
         let friction_law = choose_friction_law(&problem, opts, &mut st);

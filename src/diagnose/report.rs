@@ -216,7 +216,15 @@ fn fit_section(page: Page, s: &DiagnosisSummary) -> Page {
         let rows = l
             .laws
             .iter()
-            .map(|f| vec![f.law.clone(), joined(&f.parameters, |(n, v)| format!("{n}={}", fmt(*v))), fmt(f.mesh_stiffness_scale), fmt(f.bic), fmt(f.delta_bic)])
+            .map(|f| {
+                vec![
+                    f.law.clone(),
+                    joined(&f.parameters, |(n, v)| format!("{n}={}", fmt(*v))),
+                    fmt(f.mesh_stiffness_scale),
+                    fmt(f.bic),
+                    fmt(f.delta_bic),
+                ]
+            })
             .collect();
         page = page
             .heading(2, "Friction law")
