@@ -733,30 +733,31 @@ fn effect_intervals(
     progress: &dyn Progress,
 ) -> serde_json::Map<String, serde_json::Value> {
     let mut out = serde_json::Map::new();
-    for i in 0..st.named.len() {
-        let Some(cand) = candidate_of(&st.named[i]) else { continue };
+    let mut named = std::mem::take(&mut st.named);
+    for n in named.iter_mut() {
+        let Some(cand) = candidate_of(n) else { continue };
         if cand.fitted_params(&st.current.variant).is_none() {
             continue;
         }
         let res = interval::intervals(problem, &st.current.variant, cand, opts.calibrate, st.k_used);
         progress.advance();
         let Some((v, iv)) = res else {
-            st.evidence
-                .push(format!("{}: no interval (the χ² is not convex at the fit: not identifiable from these data)", st.named[i].name));
+            st.evidence.push(format!("{}: no interval (the χ² is not convex at the fit: not identifiable from these data)", n.name));
             continue;
         };
         let Ok(e) = problem.evaluate(&v, false) else { continue };
-        if let Some(eff) = v.effects.iter().find(|x| x.name() == st.named[i].name) {
-            st.named[i].effect = eff.clone();
+        if let Some(eff) = v.effects.iter().find(|x| x.name() == n.name) {
+            n.effect = eff.clone();
         }
-        for (p, x) in st.named[i].parameters.iter_mut().zip(&iv) {
+        for (p, x) in n.parameters.iter_mut().zip(&iv) {
             p.value = x.value;
             p.std_error = Some(x.std);
         }
         let m: serde_json::Map<String, serde_json::Value> = iv.iter().map(|x| (x.parameter.clone(), serde_json::json!(x))).collect();
-        out.insert(st.named[i].name.clone(), serde_json::Value::Object(m));
+        out.insert(n.name.clone(), serde_json::Value::Object(m));
         st.current = Fitted { variant: v, chi2: e.chi2, gap: e.gap, ..st.current.clone() };
     }
+    st.named = named;
     out
 }
 
