@@ -21,7 +21,11 @@
 //!    residual of the synchronous average against the noise of the average plus a
 //!    model-form tolerance ε ([`DiagnoseOptions::model_tolerance`]), so that small
 //!    model-form differences are not evidence. Then the next effect is searched on top,
-//!    until nothing improves the criterion.
+//!    until nothing improves the criterion or the residual is at the noise level
+//!    ([`gof`]: a χ²/ν test against the noise σ estimated from the residual; only then
+//!    "no further effect needed"). An effect is not named when the part of the gap it
+//!    explains is below the model-form tolerance ε and it leaves the residual above the
+//!    noise.
 //!    `spacing_error` and `eccentricity` (once-per-revolution content) are fitted by linear
 //!    least squares on the responses to unit excitations ([`linear::fit_excitation`]), then
 //!    evaluated by the full simulation. They are tested only when every record spans at
@@ -30,7 +34,17 @@
 //!    bins per cycle) with a search over the revolution phase (which of the z_p cycles the
 //!    record starts in, [`compare::revolution_offset`]). They are in the default candidate
 //!    list; with records shorter than a revolution they are dropped and the evidence says so.
-//! 4. **Report** ([`report`]): `report.md`, `index.html`, `summary.json`, SVG + PNG figures.
+//! 4. **Friction law** ([`law`]): when sliding friction is named, the seed's laws are
+//!    compared by BIC; the chosen one replaces the search's Coulomb fit.
+//! 5. **Intervals** ([`interval`]): 95 % profile-likelihood intervals of every named
+//!    parameter, inflated by the Birge ratio when the fit is poor.
+//! 6. **Goodness of fit** ([`gof`]): explained (noise level), within the model-form
+//!    tolerance, or **unexplained residual remains** (located by channel, operating
+//!    point, mesh harmonic and shaft order). Effects found on the way to an unexplained
+//!    residual are listed as partial fits, not named. The calibration is reported first
+//!    ([`CalibrationReport`]; a mesh-stiffness scale outside [`STIFFNESS_BAND`] is the
+//!    model-form discrepancy `mesh_stiffness`).
+//! 7. **Report** ([`report`]): `report.md`, `index.html`, `summary.json`, SVG + PNG figures.
 
 pub mod candidate;
 pub mod compare;
@@ -38,6 +52,9 @@ pub mod effect;
 pub mod excitation;
 pub mod export;
 pub mod fit;
+pub mod gof;
+pub mod interval;
+pub mod law;
 pub mod linear;
 pub mod report;
 
@@ -48,6 +65,7 @@ pub use export::{export_measurement, ExportOptions};
 use crate::analysis::PairModel;
 use crate::config::Config;
 use crate::measure::{self, Channel, Dataset, MeasureError};
+use crate::study::Progress;
 use crate::units::rpm_to_rad_s;
 use compare::{RunData, RunFit};
 use fit::{Evaluation, Fitted, Problem};
@@ -125,8 +143,10 @@ pub struct DiagnoseOptions {
     pub max_iters: u64,
     /// Fit the mesh-stiffness calibration.
     pub calibrate: bool,
-    /// Overall gap below which the data count as explained (noise plus model-form
-    /// differences between implementations): no further effect is searched.
+    /// Overall gap at or below which a residual above the noise still counts as within
+    /// the model-form tolerance (differences between implementations of the model): the
+    /// result is then not "unexplained" ([`gof`]). The search itself stops only at the
+    /// noise level.
     pub explained_gap: f64,
     /// Relative reduction of the overall gap an effect must bring (effect size).
     pub min_gap_reduction: f64,
@@ -225,9 +245,83 @@ pub struct ChannelGap {
     pub shaft_orders: Vec<(f64, f64)>,
 }
 
+/// Band of the mesh-stiffness calibration scale within which it counts as a calibration
+/// of the nominal stiffness (±10 %, the scatter of ISO 6336-1 single-pair stiffness
+/// against FE and measurement, ISO 6336-1:2019 §9); outside it the stiffness model itself
+/// differs from the data's and the scale is reported as a model-form discrepancy.
+pub const STIFFNESS_BAND: (f64, f64) = (0.9, 1.1);
+
+/// A calibrated nominal value outside its band: a model-form discrepancy.
+#[derive(Debug, Clone, Serialize)]
+pub struct Discrepancy {
+    /// Which nominal (`mesh_stiffness`).
+    pub name: String,
+    /// Its calibrated value (a scale of the nominal).
+    pub value: f64,
+    /// The band of a calibration.
+    pub band: (f64, f64),
+    /// In words.
+    pub text: String,
+}
+
+/// The calibration of the nominal model (`summary.json` key `calibration`, first): the
+/// mesh-stiffness scale κ, its band and the discrepancies outside it. A DC offset per
+/// channel is also removed (per channel in the comparison, not listed).
+#[derive(Debug, Clone, Serialize)]
+pub struct CalibrationReport {
+    /// Scale of the single-pair (compliance) mesh stiffness (1 without calibration).
+    pub mesh_stiffness_scale: f64,
+    /// Whether κ was fitted.
+    pub fitted: bool,
+    /// Band of a calibration ([`STIFFNESS_BAND`]).
+    pub band: (f64, f64),
+    /// Calibrated nominals outside their band (model-form discrepancies).
+    pub discrepancies: Vec<Discrepancy>,
+    /// In words (the first line of the report).
+    pub text: String,
+}
+
+impl CalibrationReport {
+    /// The report of a fitted (or fixed) calibration.
+    pub fn new(c: &Calibration, fitted: bool) -> CalibrationReport {
+        let k = c.mesh_stiffness_scale;
+        let (lo, hi) = STIFFNESS_BAND;
+        let mut discrepancies = Vec::new();
+        if fitted && !(lo..=hi).contains(&k) {
+            discrepancies.push(Discrepancy {
+                name: "mesh_stiffness".into(),
+                value: k,
+                band: STIFFNESS_BAND,
+                text: format!(
+                    "model-form discrepancy mesh_stiffness: the data need {:.3}× the model's mesh stiffness ({:+.0} %), outside the calibration band {lo}…{hi}: the stiffness model differs from the data's",
+                    k,
+                    100.0 * (k - 1.0)
+                ),
+            });
+        }
+        let text = if !fitted {
+            "calibration: none (mesh-stiffness scale fixed at 1)".to_string()
+        } else if let Some(d) = discrepancies.first() {
+            format!("calibration: mesh-stiffness scale {k:.4} — {}", d.text)
+        } else {
+            format!("calibration: mesh-stiffness scale {k:.4} (within the band {lo}…{hi}); a DC offset per channel")
+        };
+        CalibrationReport { mesh_stiffness_scale: k, fitted, band: STIFFNESS_BAND, discrepancies, text }
+    }
+}
+
 /// Summary of a diagnosis (`summary.json`, `--json`).
 #[derive(Debug, Clone, Serialize)]
 pub struct DiagnosisSummary {
+    /// Calibration (reported first; a scale outside its band is a model-form discrepancy).
+    pub calibration: CalibrationReport,
+    /// Goodness of fit of the final model against the noise, and where a residual that
+    /// remains is (`unexplained.remains`: the binary exits with code 4).
+    pub unexplained: gof::Unexplained,
+    /// The friction law, when sliding friction is named.
+    pub friction_law: Option<law::FrictionLawReport>,
+    /// 95 % intervals by effect name (profile likelihood, inflated when the fit is poor).
+    pub intervals: serde_json::Map<String, serde_json::Value>,
     /// Dataset name.
     pub dataset: String,
     /// Config used.
@@ -244,8 +338,6 @@ pub struct DiagnosisSummary {
     pub gap_calibrated: f64,
     /// Overall gap of the final model.
     pub gap_after: f64,
-    /// Calibration (reported as such, not an effect).
-    pub calibration: Calibration,
     /// Per run and channel.
     pub per_channel: Vec<ChannelGap>,
     /// All candidates of all rounds.
@@ -427,6 +519,7 @@ struct Search<'p, 'a> {
     named: Vec<NamedEffect>,
     candidates: Vec<CandidateResult>,
     evidence: Vec<String>,
+    progress: &'p dyn Progress,
 }
 
 impl Search<'_, '_> {
@@ -445,20 +538,29 @@ impl Search<'_, '_> {
     fn round(&mut self, round: usize) -> bool {
         use rayon::prelude::*;
         let (opts, problem) = (self.opts, self.problem);
-        if self.current.gap <= opts.explained_gap {
-            self.evidence.push(format!(
-                "round {round}: the overall gap {:.4} is within the explained level {:.3} (noise and model-form tolerance): no further effect needed",
-                self.current.gap, opts.explained_gap
-            ));
-            return false;
+        if let Ok(e) = problem.evaluate(&self.current.variant, false) {
+            if gof::at_noise_level(problem.runs, &e, self.k_used) {
+                let (c, _, dof, limit) = gof::statistics(problem.runs, &e, self.k_used);
+                self.evidence.push(format!(
+                    "round {round}: the residual is at the noise level (χ²/ν = {:.2} ≤ {limit:.2}): no further effect needed",
+                    c / dof as f64
+                ));
+                return false;
+            }
         }
         let remaining: Vec<CandidateRef> = self.kinds.iter().copied().filter(|k| !self.named.iter().any(|n| n.name == k.name())).collect();
         if remaining.is_empty() {
             return false;
         }
         let base = &self.current.variant;
-        let fits: Vec<(CandidateRef, Option<Fitted>)> =
-            remaining.par_iter().map(|&k| (k, fit::fit_candidate(problem, base, k, opts.calibrate, self.k_used, opts.max_iters))).collect();
+        let fits: Vec<(CandidateRef, Option<Fitted>)> = remaining
+            .par_iter()
+            .map(|&k| {
+                let f = fit::fit_candidate(problem, base, k, opts.calibrate, self.k_used, opts.max_iters);
+                self.progress.advance();
+                (k, f)
+            })
+            .collect();
         let failed: Vec<&str> = fits.iter().filter(|(_, f)| f.is_none()).map(|(k, _)| k.name()).collect();
         if !failed.is_empty() {
             self.evidence.push(format!("round {round}: {} could not be fitted (a simulation failed)", failed.join(", ")));
@@ -472,21 +574,47 @@ impl Search<'_, '_> {
         let (ok, rejected): (Vec<_>, Vec<_>) =
             fits.into_iter().filter(|(_, f)| f.bic.is_finite()).partition(|(_, f)| cur_bic - f.bic > opts.bic_margin && f.gap <= gap_limit);
         match ok.into_iter().min_by(|a, b| a.1.bic.total_cmp(&b.1.bic)) {
-            Some((kind, best)) => {
-                self.accept(round, kind, best);
-                true
-            }
+            Some((kind, best)) => match self.distinguishable(&best) {
+                Ok(()) => {
+                    self.accept(round, kind, best);
+                    true
+                }
+                Err(why) => {
+                    self.evidence.push(format!("round {round}: {} not named: {why}; the search ends", kind.name()));
+                    false
+                }
+            },
             None => {
                 let top = rejected.iter().min_by(|a, b| a.1.bic.total_cmp(&b.1.bic));
                 self.evidence.push(match top {
                     Some((k, t)) => format!(
-                        "round {round}: no candidate lowers the BIC by > {:.1} and the gap by ≥ {:.0} % (best {}: ΔBIC {:.1}, gap {:.4} → {:.4}): no further effect needed",
+                        "round {round}: no candidate lowers the BIC by > {:.1} and the gap by ≥ {:.0} % (best {}: ΔBIC {:.1}, gap {:.4} → {:.4}): the search ends",
                         opts.bic_margin, 100.0 * opts.min_gap_reduction, k.name(), cur_bic - t.bic, self.current.gap, t.gap
                     ),
                     None => format!("round {round}: no candidate could be fitted"),
                 });
                 false
             }
+        }
+    }
+
+    /// An effect is told apart from the model-form differences when the part of the gap
+    /// it explains, √(gap² − gap_after²), is at least the model-form tolerance ε, or when
+    /// it leaves the residual at the noise level; else it is as large as the differences
+    /// between two implementations of the same model (a 0.1 µm "relief" on the
+    /// independent example set).
+    fn distinguishable(&self, f: &Fitted) -> Result<(), String> {
+        let explained = (self.current.gap.powi(2) - f.gap.powi(2)).max(0.0).sqrt();
+        if explained >= self.opts.model_tolerance {
+            return Ok(());
+        }
+        let k = self.k_used + f.effect.as_ref().map_or(0, |e| e.parameters().len());
+        match self.problem.evaluate(&f.variant, false) {
+            Ok(e) if gof::at_noise_level(self.problem.runs, &e, k) => Ok(()),
+            _ => Err(format!(
+                "it explains a gap of {explained:.4} (gap {:.4} → {:.4}), less than the model-form tolerance ε = {:.3}, and leaves the residual above the noise",
+                self.current.gap, f.gap, self.opts.model_tolerance
+            )),
         }
     }
 
@@ -560,25 +688,179 @@ fn prepare_runs(ds: &Dataset, model: &PairModel, revolution: bool) -> Result<Vec
 
 /// The diagnosis of a dataset in memory (no file written).
 pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions) -> Result<Diagnosis, DiagnoseError> {
+    diagnose_dataset_with(ds, model, opts, &())
+}
+
+/// The candidate whose fit is the named effect `n` (the chosen friction law for
+/// `sliding_friction`).
+fn candidate_of(n: &NamedEffect) -> Option<&'static dyn Candidate> {
+    if let Effect::SlidingFriction { model, .. } = &n.effect {
+        return law::LAWS.iter().find(|l| l.law == model).map(|l| l as &'static dyn Candidate);
+    }
+    candidate::ALL.iter().copied().find(|c| c.name() == n.name)
+}
+
+/// The friction law by BIC, when sliding friction is named: the named effect becomes the
+/// chosen law's fit.
+fn choose_friction_law(problem: &Problem<'_>, opts: &DiagnoseOptions, st: &mut Outcome) -> Option<law::FrictionLawReport> {
+    let i = st.named.iter().position(|n| n.name == "sliding_friction")?;
+    let k_fric = st.named[i].parameters.len();
+    let (rep, fitted) = law::select(problem, &st.current, st.k_used - k_fric, opts.calibrate, opts.max_iters)?;
+    let effect = fitted.effect.clone()?;
+    st.evidence.push(format!(
+        "friction law by BIC: {}{}",
+        rep.chosen,
+        match (&rep.runner_up, rep.runner_up_delta_bic) {
+            (Some(r), Some(d)) => format!(" (runner-up {r}, ΔBIC {d:.1})"),
+            _ => String::new(),
+        }
+    ));
+    st.k_used = st.k_used - k_fric + effect.parameters().len();
+    st.named[i].parameters =
+        effect.parameters().into_iter().map(|(name, value)| ParameterEstimate { name, value, std_error: None }).collect();
+    st.named[i].effect = effect;
+    st.named[i].gap_after = fitted.gap;
+    st.current = fitted;
+    Some(rep)
+}
+
+/// The 95 % intervals of every named effect (one after the other, each on top of the
+/// others); the polished parameters replace the search's.
+fn effect_intervals(
+    problem: &Problem<'_>,
+    opts: &DiagnoseOptions,
+    st: &mut Outcome,
+    progress: &dyn Progress,
+) -> serde_json::Map<String, serde_json::Value> {
+    let mut out = serde_json::Map::new();
+    let mut named = std::mem::take(&mut st.named);
+    for n in named.iter_mut() {
+        let Some(cand) = candidate_of(n) else { continue };
+        if cand.fitted_params(&st.current.variant).is_none() {
+            continue;
+        }
+        let res = interval::intervals(problem, &st.current.variant, cand, opts.calibrate, st.k_used);
+        progress.advance();
+        let Some((v, iv)) = res else {
+            st.evidence.push(format!("{}: no interval (the χ² is not convex at the fit: not identifiable from these data)", n.name));
+            continue;
+        };
+        let Ok(e) = problem.evaluate(&v, false) else { continue };
+        if let Some(eff) = v.effects.iter().find(|x| x.name() == n.name) {
+            n.effect = eff.clone();
+        }
+        for (p, x) in n.parameters.iter_mut().zip(&iv) {
+            p.value = x.value;
+            p.std_error = Some(x.std);
+        }
+        let m: serde_json::Map<String, serde_json::Value> = iv.iter().map(|x| (x.parameter.clone(), serde_json::json!(x))).collect();
+        out.insert(n.name.clone(), serde_json::Value::Object(m));
+        st.current = Fitted { variant: v, chi2: e.chi2, gap: e.gap, ..st.current.clone() };
+    }
+    st.named = named;
+    out
+}
+
+/// The state after the search.
+struct Outcome {
+    current: Fitted,
+    named: Vec<NamedEffect>,
+    k_used: usize,
+    evidence: Vec<String>,
+}
+
+/// [`diagnose_dataset`] reporting progress (one unit per model fit) to `progress`.
+pub fn diagnose_dataset_with(
+    ds: &Dataset,
+    model: &PairModel,
+    opts: &DiagnoseOptions,
+    progress: &dyn Progress,
+) -> Result<Diagnosis, DiagnoseError> {
     let started = std::time::Instant::now();
     check_options(opts)?;
     let mut evidence = Vec::new();
     let (kinds, revolution) = testable_candidates(ds, model, opts, &mut evidence);
-    let runs = prepare_runs(ds, model, revolution)?;
-    let mut problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: vec![] };
-    let nominal = ModelVariant::nominal();
-    let baseline = problem.evaluate(&nominal, true)?;
-    problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
-    let problem = problem;
-    let current = calibrated(&problem, &nominal, &baseline, opts)?;
-    let calibrated_eval = problem.evaluate(&current.variant, false)?;
-    let k_used = usize::from(opts.calibrate);
-    let search = Search { problem: &problem, opts, kinds, current, k_used, named: Vec::new(), candidates: Vec::new(), evidence }.run();
-    let Search { current, named, candidates, mut evidence, .. } = search;
-    let final_eval = problem.evaluate(&current.variant, true)?;
+    progress.start(4 + (opts.max_effects * kinds.len()) as u64);
+    let mut runs = prepare_runs(ds, model, revolution)?;
+    let (baseline, cal, calibrated_eval, entry_hints) = {
+        let mut problem =
+            Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints: vec![] };
+        let nominal = ModelVariant::nominal();
+        let baseline = problem.evaluate(&nominal, true)?;
+        problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
+        let cal = calibrated(&problem, &nominal, &baseline, opts)?;
+        let calibrated_eval = problem.evaluate(&cal.variant, true)?;
+        (baseline, cal, calibrated_eval, problem.entry_hints)
+    };
+    progress.advance();
+    gof::set_noise_from_residual(&mut runs, &calibrated_eval);
+    let calibration = CalibrationReport::new(&cal.variant.calibration, opts.calibrate);
+    evidence.insert(0, calibration.text.clone());
+    let k_cal = usize::from(opts.calibrate);
+    let (mut st, candidates, friction_law, named_eval) = {
+        let problem = Problem {
+            model,
+            runs: &runs,
+            eps: opts.model_tolerance,
+            steps_per_cycle: opts.steps_per_cycle,
+            entry_hints: entry_hints.clone(),
+        };
+        let search = Search {
+            problem: &problem,
+            opts,
+            kinds,
+            current: cal.clone(),
+            k_used: k_cal,
+            named: Vec::new(),
+            candidates: Vec::new(),
+            evidence,
+            progress,
+        }
+        .run();
+        let Search { current, named, candidates, evidence, k_used, .. } = search;
+        let mut st = Outcome { current, named, k_used, evidence };
+        let friction_law = choose_friction_law(&problem, opts, &mut st);
+        progress.advance();
+        let named_eval = if st.named.is_empty() { None } else { Some(problem.evaluate(&st.current.variant, true)?) };
+        (st, candidates, friction_law, named_eval)
+    };
+    // with named effects, the noise of the intervals and of the test is re-estimated on
+    // their residual (an unmodelled sharp effect inflates the estimate on the calibrated one)
+    if let Some(e) = &named_eval {
+        gof::set_noise_from_residual(&mut runs, e);
+    }
+    let problem = Problem { model, runs: &runs, eps: opts.model_tolerance, steps_per_cycle: opts.steps_per_cycle, entry_hints };
+    let intervals = effect_intervals(&problem, opts, &mut st, progress);
+    let mut final_eval = problem.evaluate(&st.current.variant, true)?;
+    let mut unexplained = gof::assess(&runs, &final_eval, st.k_used, opts.explained_gap);
+    let (friction_law, intervals) = if unexplained.remains && !st.named.is_empty() {
+        // never pin an unexplained residual on the closest candidates: back to the calibrated model
+        let partial: Vec<(String, f64)> = st.named.iter().map(|n| (n.name.clone(), n.gap_after)).collect();
+        st.evidence.push(format!(
+            "{} reduce the residual (gap {:.4} → {:.4}) but leave it unexplained: not named",
+            partial.iter().map(|p| p.0.as_str()).collect::<Vec<_>>().join(" and "),
+            calibrated_eval.gap,
+            final_eval.gap
+        ));
+        st.named.clear();
+        st.current = cal.clone();
+        final_eval = problem.evaluate(&cal.variant, true)?;
+        unexplained = gof::assess(&runs, &final_eval, k_cal, opts.explained_gap);
+        unexplained.partial_fits = partial;
+        (None, serde_json::Map::new())
+    } else {
+        (friction_law, intervals)
+    };
+    progress.finish();
+    let Outcome { current, named, mut evidence, .. } = st;
+    evidence.push(unexplained.text.clone());
     let per_channel = report::channel_gaps(&runs, &baseline, &calibrated_eval, &final_eval, model);
     evidence.extend(report::evidence_lines(&runs, &baseline, &per_channel));
     let summary = DiagnosisSummary {
+        calibration: CalibrationReport::new(&current.variant.calibration, opts.calibrate),
+        unexplained,
+        friction_law,
+        intervals,
         dataset: ds.name.clone(),
         config: model.config.path.clone(),
         named_effects: named.iter().map(|n| n.name.clone()).collect(),
@@ -587,7 +869,6 @@ pub fn diagnose_dataset(ds: &Dataset, model: &PairModel, opts: &DiagnoseOptions)
         gap_before: baseline.gap,
         gap_calibrated: calibrated_eval.gap,
         gap_after: final_eval.gap,
-        calibration: current.variant.calibration,
         per_channel,
         candidates,
         phases_cycles: baseline.fits.iter().map(|f: &RunFit| f.phase_cycles).collect(),
@@ -615,6 +896,18 @@ pub fn diagnose_with(
     force: bool,
     opts: &DiagnoseOptions,
 ) -> Result<DiagnosisSummary, DiagnoseError> {
+    diagnose_with_progress(dataset, config, out, force, opts, &())
+}
+
+/// [`diagnose_with`] reporting progress (one unit per model fit) to `progress`.
+pub fn diagnose_with_progress(
+    dataset: &Path,
+    config: Option<&Path>,
+    out: Option<&Path>,
+    force: bool,
+    opts: &DiagnoseOptions,
+    progress: &dyn Progress,
+) -> Result<DiagnosisSummary, DiagnoseError> {
     let (ds, model) = load_dataset(dataset, config)?;
     let model = match &opts.stiffness_table {
         Some(t) => PairModel::new(model.config.clone(), Some(t))?,
@@ -625,7 +918,7 @@ pub fn diagnose_with(
             return Err(crate::report::ReportError::AlreadyExists { path: o.to_path_buf() }.into());
         }
     }
-    let d = diagnose_dataset(&ds, &model, opts)?;
+    let d = diagnose_dataset_with(&ds, &model, opts, progress)?;
     let mut summary = d.summary.clone();
     if let Some(o) = out {
         summary.files = report::write_report(&d, &model, o, force)?;
