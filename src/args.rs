@@ -20,7 +20,26 @@ pub struct ModelArgs {
 
 impl ModelArgs {
     pub fn load(&self) -> Result<PairModel> {
-        Ok(PairModel::load(&self.config, self.stiffness_table.as_deref())?)
+        let m = PairModel::load(&self.config, self.stiffness_table.as_deref())?;
+        warn_all(&m.config.warnings);
+        Ok(m)
+    }
+
+    /// For the commands whose library job reads the config itself: print its warnings
+    /// (an unreadable config is left to the job, which names the error).
+    pub fn warn(&self) {
+        if let Ok(c) = gearopt::config::Config::load(&self.config) {
+            warn_all(&c.warnings);
+        }
+    }
+}
+
+/// Warnings on stderr; a closed stderr is ignored (never a panic).
+pub fn warn_all(warnings: &[String]) {
+    use std::io::Write;
+    let mut e = std::io::stderr().lock();
+    for w in warnings {
+        let _ = writeln!(e, "warning: {w}");
     }
 }
 
@@ -52,6 +71,16 @@ impl DynamicArgs {
         let phi_per_m = self.phi.as_ref().map(|p| super::quantity("phi", p, Dimension::InverseLength)).transpose()?;
         let choice = FrictionChoice { kind: self.friction, mu: self.mu, phi_per_m };
         let d = DynamicSettings::default();
+        if let Some(n) = self.steps_per_cycle {
+            // the product of two flags, each within its own limit, is checked first
+            let out = n as f64 * self.cycles as f64;
+            anyhow::ensure!(
+                out <= gearopt::dynamics::MAX_OUTPUT_SAMPLES,
+                "--steps-per-cycle × --cycles: {n} × {} = {out:.3e} output samples, above the limit {:.0e}: ask for fewer steps per cycle or cycles",
+                self.cycles,
+                gearopt::dynamics::MAX_OUTPUT_SAMPLES
+            );
+        }
         let settings = DynamicSettings {
             steps_per_cycle: self.steps_per_cycle.unwrap_or(d.steps_per_cycle),
             // an explicit --steps-per-cycle is used as given

@@ -254,6 +254,9 @@ pub struct Config {
     pub statics: StaticSettings,
     /// Operating defaults.
     pub operating: Operating,
+    /// Values that are valid but probably not meant (a backlash far above the usual,
+    /// [`GearPair::backlash_warning`]); the binary prints them on stderr.
+    pub warnings: Vec<String>,
 }
 
 /// The dotted field a TOML schema error is about: the path serde reached, plus the key
@@ -298,9 +301,15 @@ impl Ctx<'_> {
             let loc = e.span().map(|s| line_col(text, s.start));
             loc.map(|(l, col)| format!(" (line {l}, column {col})")).unwrap_or_default()
         };
-        let de = toml::Deserializer::parse(text).map_err(|e| self.err("(document)", format!("{}{}", e.message(), located(&e))))?;
+        // A syntax error (or a duplicate key) has no serde path: the key is read off the
+        // document at the parser's span (the key of that line, in its table).
+        let spanned = |e: &toml::de::Error| e.span().and_then(|s| key_at(text, s.start)).unwrap_or_else(|| "(document)".to_string());
+        let de = toml::Deserializer::parse(text).map_err(|e| self.err(&spanned(&e), format!("{}{}", e.message(), located(&e))))?;
         serde_path_to_error::deserialize(de).map_err(|e| {
-            let field = toml_field(&e.path().to_string(), e.inner().message());
+            let mut field = toml_field(&e.path().to_string(), e.inner().message());
+            if field == "(document)" {
+                field = spanned(e.inner());
+            }
             self.err(&field, format!("{}{}", e.inner().message(), located(e.inner())))
         })
     }
@@ -317,6 +326,14 @@ impl Ctx<'_> {
         } else {
             Err(self.err(field, format!("must be > 0, got {v:?}")))
         }
+    }
+    /// A pinion torque > 0; a coast-side (negative) torque is refused with its reason.
+    pub(crate) fn torque(&self, field: &str, v: &str) -> Result<f64> {
+        let x = self.q(field, v, Dimension::Torque)?;
+        if x < 0.0 {
+            return Err(self.err(field, format!("{v:?} is a coast-side (negative) torque, which gearopt does not model (the pinion drives on its drive flanks); give the torque's magnitude")));
+        }
+        self.pos(field, v, Dimension::Torque)
     }
     /// A quantity that must lie in the physical range [lo, hi] (SI, `unit` names it).
     pub(crate) fn within(&self, field: &str, v: &str, dim: Dimension, (lo, hi): (f64, f64), unit: &str) -> Result<f64> {
@@ -359,7 +376,7 @@ impl Config {
         let c = Ctx { file: path };
         let raw: RawConfig = c.parse_toml(text)?;
         let pair_spec = pair_spec(&c, &raw)?;
-        let pair = GearPair::new(&pair_spec).map_err(|e| match e {
+        let pair = GearPair::new_in(&pair_spec, length_unit(&raw)).map_err(|e| match e {
             Error::Geometry { field, message } => c.err(&field, format!("invalid gear pair: {message}")),
             other => other,
         })?;
@@ -372,6 +389,7 @@ impl Config {
         check_operating_range(&c, raw.operating.as_ref(), &operating, &pair)?;
         pair.check_torque(peak).map_err(|m| c.err("relief.peak_torque", m))?;
         rig.support_warnings = support_warnings(&rig, &pair, operating.speed_rad_s);
+        let warnings = pair.backlash_warning(length_unit(&raw)).into_iter().collect();
         Ok(Config {
             path: path.to_path_buf(),
             name: raw.name,
@@ -386,8 +404,20 @@ impl Config {
             relief_shape: shape,
             statics,
             operating,
+            warnings,
         })
     }
+}
+
+/// The length unit the config's gear data is written in (of `pinion.outside_diameter`,
+/// `pair.center_distance`, `pair.face_width` or `pair.module`, the first given), for
+/// geometry messages; metres if none names one.
+fn length_unit(raw: &RawConfig) -> units::LengthUnit {
+    [&raw.pinion.outside_diameter, &raw.pair.center_distance, &Some(raw.pair.face_width.clone()), &raw.pair.module]
+        .into_iter()
+        .flatten()
+        .find_map(|v| units::LengthUnit::of(v))
+        .unwrap_or(units::LengthUnit::METRE)
 }
 
 /// Validity warnings of both supports, frequencies of interest up to the 3rd mesh order at
@@ -427,13 +457,25 @@ fn pair_spec(c: &Ctx<'_>, raw: &RawConfig) -> Result<PairSpec> {
     Ok(PairSpec {
         name: raw.name.clone(),
         module_m: module,
-        pressure_angle_rad: c.pos("pair.pressure_angle", &raw.pair.pressure_angle, Dimension::Angle)?,
+        pressure_angle_rad: pressure_angle(c, &raw.pair.pressure_angle)?,
         center_distance_m: raw.pair.center_distance.as_ref().map(|s| c.pos("pair.center_distance", s, Dimension::Length)).transpose()?,
         face_width_m: c.within("pair.face_width", &raw.pair.face_width, Dimension::Length, FACE_WIDTH_M, "m")?,
         cutter_tip_radius_m: rho_coef * module,
         pinion: gear_spec(c, "pinion", &raw.pinion, &material)?,
         gear: gear_spec(c, "gear", &raw.gear, &material)?,
     })
+}
+
+/// `pair.pressure_angle` within [`crate::geometry::MIN_PRESSURE_ANGLE_DEG`]…[`crate::geometry::MAX_PRESSURE_ANGLE_DEG`]
+/// (the error repeats the value as written, not a 300-digit conversion).
+fn pressure_angle(c: &Ctx<'_>, v: &str) -> Result<f64> {
+    use crate::geometry::{MAX_PRESSURE_ANGLE_DEG as HI, MIN_PRESSURE_ANGLE_DEG as LO};
+    let a = c.q("pair.pressure_angle", v, Dimension::Angle)?;
+    if a >= LO.to_radians() && a <= HI.to_radians() {
+        Ok(a)
+    } else {
+        Err(c.err("pair.pressure_angle", format!("must be within {LO}°…{HI}° (standard racks: 14.5°, 20°, 25°), got {v:?}")))
+    }
 }
 
 /// `[pinion]` or `[gear]` (named `who` in errors): one gear's input description (SI).
@@ -636,7 +678,7 @@ fn relief(c: &Ctx<'_>, r: Option<&RawRelief>) -> Result<(f64, Shape)> {
     match r {
         None => Err(c.err("relief.peak_torque", "missing: the classical designs need a peak design torque")),
         Some(rr) => Ok((
-            c.pos("relief.peak_torque", &rr.peak_torque, Dimension::Torque)?,
+            c.torque("relief.peak_torque", &rr.peak_torque)?,
             Shape::from_name(rr.shape.as_deref().unwrap_or("linear")).map_err(|e| c.err("relief.shape", e.to_string()))?,
         )),
     }
@@ -671,7 +713,7 @@ fn static_settings(c: &Ctx<'_>, st: Option<&RawStatic>, path: &Path) -> Result<S
 /// `[operating]`: the default torque, speed and torque range (45.19 N·m = 400 lb-in, 4875 rpm, 0–113 N·m in steps of 2.825 N·m without the section).
 fn operating(c: &Ctx<'_>, op: Option<&RawOperating>) -> Result<Operating> {
     Ok(Operating {
-        torque_nm: op.and_then(|o| o.torque.as_ref()).map_or(Ok(45.1939), |t| c.pos("operating.torque", t, Dimension::Torque))?,
+        torque_nm: op.and_then(|o| o.torque.as_ref()).map_or(Ok(45.1939), |t| c.torque("operating.torque", t))?,
         speed_rad_s: op
             .and_then(|o| o.speed.as_ref())
             .map_or(Ok(crate::units::rpm_to_rad_s(4875.0)), |t| c.pos("operating.speed", t, Dimension::AngularSpeed))?,
@@ -716,4 +758,23 @@ pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let line = before.matches('\n').count() + 1;
     let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, col)
+}
+
+/// The dotted key of the TOML line holding byte `offset`: `table.key` for a `key = …` line
+/// (the table from the last `[table]` / `[[table]]` header above it), the table's name for
+/// a header line; `None` for a blank or comment line, or a line with neither.
+pub(crate) fn key_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].split('\n').next().unwrap_or("").trim();
+    let header = |l: &str| l.starts_with('[').then(|| l.trim_start_matches('[').split(']').next().unwrap_or("").trim().to_string());
+    if let Some(h) = header(line) {
+        return Some(h).filter(|h| !h.is_empty());
+    }
+    let key = line.split('=').next().filter(|_| line.contains('='))?.trim().trim_matches(|c| c == '"' || c == '\'');
+    if key.is_empty() || key.starts_with('#') {
+        return None;
+    }
+    let table = text[..start].lines().rev().find_map(|l| header(l.trim()));
+    Some(table.filter(|t| !t.is_empty()).map_or(key.to_string(), |t| format!("{t}.{key}")))
 }

@@ -94,8 +94,25 @@ fn emit_json(v: &impl serde::Serialize) -> Result<()> {
 
 fn quantity(flag: &str, v: &str, d: Dimension) -> Result<f64> {
     let x = units::parse(v, d).with_context(|| format!("--{flag}"))?;
-    anyhow::ensure!(x > 0.0 || (d == Dimension::Torque && x == 0.0), "--{flag}: must be > 0, got {v}");
+    if d == Dimension::Torque {
+        torque_sign(&format!("--{flag}"), x, v)?;
+    }
+    anyhow::ensure!(x > 0.0, "--{flag}: must be > 0, got {v}");
     Ok(x)
+}
+
+/// A pinion torque must be > 0: a coast-side (negative) torque is refused with its reason,
+/// and so is 0 N·m (an unloaded mesh has no loaded contact: k_i = N_i/δ is 0/0).
+fn torque_sign(what: &str, x: f64, v: &str) -> Result<()> {
+    anyhow::ensure!(
+        x >= 0.0,
+        "{what}: {v} is a coast-side (negative) torque, which gearopt does not model: the pinion drives the gear on its drive flanks; for the coast flanks give the torque's magnitude with the coast flanks' relief"
+    );
+    anyhow::ensure!(
+        x > 0.0,
+        "{what}: must be > 0 N·m, got {v}: an unloaded mesh has no loaded contact (for the unloaded geometry use `gearopt geometry`)"
+    );
+    Ok(())
 }
 
 /// Refuse torques or speeds outside the pair's physical range, naming the flag.
@@ -152,7 +169,9 @@ fn statics(a: StaticArgs) -> Result<()> {
         Some(t) => vec![quantity("torque", t, Dimension::Torque)?],
         None => range_or("torque-range", &a.torque_range, Dimension::Torque, m.config.operating.torque_range_nm.clone())?,
     };
-    anyhow::ensure!(torques.iter().all(|&t| t >= 0.0), "--torque-range: torques must be ≥ 0 N·m");
+    if let Some(&t) = torques.iter().find(|&&t| t < 0.0) {
+        torque_sign("--torque-range", t, &format!("{t} N·m"))?;
+    }
     let speed = a.speed.map(|s| quantity("speed", &s, Dimension::AngularSpeed)).transpose()?;
     check_operating(
         &m.config.pair,
@@ -187,7 +206,6 @@ fn statics(a: StaticArgs) -> Result<()> {
 fn simulate(a: SimulateArgs) -> Result<()> {
     let m = a.model.load()?;
     let torque = a.torque.as_ref().map_or(Ok(m.config.operating.torque_nm), |t| quantity("torque", t, Dimension::Torque))?;
-    anyhow::ensure!(torque > 0.0, "--torque: must be > 0");
     let speed = a.speed.as_ref().map_or(Ok(m.config.operating.speed_rad_s), |s| quantity("speed", s, Dimension::AngularSpeed))?;
     check_operating(&m.config.pair, &[torque], &[speed], ("--torque", "--speed"))?;
     let designs = m.designs(&a.relief)?;
@@ -235,7 +253,9 @@ fn simulate(a: SimulateArgs) -> Result<()> {
 fn sweep(a: SweepArgs) -> Result<()> {
     let m = a.model.load()?;
     let torques = range_or("torque-range", &a.torque_range, Dimension::Torque, m.config.operating.torque_range_nm.clone())?;
-    anyhow::ensure!(torques.iter().all(|&t| t >= 0.0), "--torque-range: torques must be ≥ 0 N·m (a zero torque is skipped)");
+    if let Some(&t) = torques.iter().find(|&&t| t < 0.0) {
+        torque_sign("--torque-range", t, &format!("{t} N·m"))?;
+    }
     let torques: Vec<f64> = torques.into_iter().filter(|&t| t > 0.0).collect();
     anyhow::ensure!(!torques.is_empty(), "--torque-range: needs at least one torque > 0");
     let speeds = match &a.speed {
@@ -267,6 +287,7 @@ fn sweep(a: SweepArgs) -> Result<()> {
 }
 
 fn optimize(a: OptimizeArgs) -> Result<()> {
+    a.model.warn();
     let job = gearopt::optimize::OptimizeJob {
         config: a.model.config,
         stiffness_table: a.model.stiffness_table,
@@ -284,6 +305,7 @@ fn optimize(a: OptimizeArgs) -> Result<()> {
 }
 
 fn friction_sensitivity(a: FrictionSensitivityArgs) -> Result<()> {
+    a.model.warn();
     let job = gearopt::optimize::SensitivityJob {
         config: a.model.config,
         stiffness_table: a.model.stiffness_table,
@@ -306,7 +328,7 @@ fn diagnose(a: DiagnoseArgs) -> Result<()> {
     let opts = gearopt::diagnose::DiagnoseOptions { stiffness_table: a.stiffness_table, ..Default::default() };
     let summary = gearopt::diagnose::diagnose_with(&a.dataset, a.config.as_deref(), a.out.as_deref(), a.force, &opts)?;
     // The measurement reader's warnings (ignored columns, keys, …) reach the console too.
-    summary.warnings.iter().for_each(|w| eprintln!("warning: {w}"));
+    args::warn_all(&summary.warnings);
     if a.json {
         return emit_json(&summary);
     }
@@ -319,6 +341,7 @@ fn diagnose(a: DiagnoseArgs) -> Result<()> {
 }
 
 fn paper(a: PaperArgs) -> Result<()> {
+    a.model.warn();
     let settings = gearopt::paper::PaperSettings { stiffness_table: a.model.stiffness_table, ..gearopt::paper::PaperSettings::full() };
     if !a.compare.is_empty() {
         let configs: Vec<_> = std::iter::once(a.model.config).chain(a.compare).collect();
@@ -350,7 +373,8 @@ fn run() -> Result<()> {
 const FLAG_OF_FIELD: [(&str, &str); 5] = [
     ("`export.cycles`", "`--export-cycles`"),
     ("`settings.steps_per_cycle`", "`--steps-per-cycle`"),
-    ("`settings.output_cycles`", "`--cycles`"),
+    // the output-sample limit is on the product --cycles × --steps-per-cycle
+    ("`settings.output_cycles`", "`--cycles` × `--steps-per-cycle`"),
     ("`settings.formulation`", "`--formulation`"),
     ("`operating.speed_rad_s`", "`--speed` (or the config's operating.speed)"),
 ];
@@ -391,9 +415,11 @@ fn main() {
         std::process::exit(130);
     });
     if let Err(e) = run() {
-        eprintln!("error: {}", flag_names(&chain_text(&e)));
+        // a closed stderr is ignored: the exit code still tells
+        let mut err = std::io::stderr().lock();
+        let _ = writeln!(err, "error: {}", flag_names(&chain_text(&e)));
         if chain_text(&e).contains("(set force to replace it)") {
-            eprintln!("hint: pass --force to replace it");
+            let _ = writeln!(err, "hint: pass --force to replace it");
         }
         std::process::exit(2);
     }

@@ -406,3 +406,42 @@ mod tests {
         assert!(Range::parse("0Nm:1Nm:0Nm", Dimension::Torque).is_err());
     }
 }
+
+/// The length unit a config is written in, for messages about its geometry (issue 11
+/// item 7: an interference error in inches for an inch config, not in metres).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LengthUnit {
+    /// Spelling, e.g. `in` or `mm`.
+    pub name: &'static str,
+    /// Metres per unit.
+    pub m_per_unit: f64,
+}
+
+impl LengthUnit {
+    /// SI metres.
+    pub const METRE: LengthUnit = LengthUnit { name: "m", m_per_unit: 1.0 };
+
+    /// The length unit `input` (e.g. `"3.5 in"`) is written in, if it is one.
+    pub fn of(input: &str) -> Option<LengthUnit> {
+        let compact: String = input.chars().filter(|c| !c.is_whitespace()).collect();
+        UNITS
+            .iter()
+            .filter(|u| u.1 == Dimension::Length && compact.ends_with(u.0))
+            .filter(|u| compact[..compact.len() - u.0.len()].parse::<f64>().is_ok())
+            .map(|u| LengthUnit { name: u.0, m_per_unit: u.2 })
+            .next()
+    }
+
+    /// `m` metres in this unit with five significant digits, e.g. `3.5000 in`.
+    pub fn show(&self, m: f64) -> String {
+        let v = m / self.m_per_unit;
+        if !v.is_finite() || v == 0.0 {
+            return format!("{v} {}", self.name);
+        }
+        if !(1e-4..1e6).contains(&v.abs()) {
+            return format!("{v:.4e} {}", self.name);
+        }
+        let decimals = (4 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+        format!("{v:.decimals$} {}", self.name)
+    }
+}

@@ -80,7 +80,7 @@ fn values_outside_the_physical_range_are_refused_naming_the_flag() {
         (vec!["simulate", "--config", "cfg.toml", "--torque", "1e6Nm"], "--torque: "),
         (vec!["simulate", "--config", "cfg.toml", "--speed", "-5rpm"], "--speed: must be > 0"),
         (vec!["sweep", "--config", "cfg.toml", "--torque-range", "-5lbin:10lbin:1lbin", "--out", "s"], "--torque-range"),
-        (vec!["simulate", "--config", "cfg.toml", "--steps-per-cycle", "100000", "--cycles", "100"], "`--cycles`"),
+        (vec!["simulate", "--config", "cfg.toml", "--steps-per-cycle", "100000", "--cycles", "100"], "--steps-per-cycle × --cycles"),
         (vec!["simulate", "--config", "cfg.toml", "--steps-per-cycle", "1000000"], "`--steps-per-cycle`"),
     ] {
         let (code, err) = run(w.path(), &args);

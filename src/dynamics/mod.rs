@@ -102,6 +102,7 @@ use friction::{FrictionError, FrictionModel};
 pub use power::{power_balance, PowerBalance};
 use serde::{Deserialize, Serialize};
 use solver::{LinearStart, Pass};
+pub use system::MAX_OUTPUT_SAMPLES;
 use system::{build_steps, Coefs, Params};
 
 /// Normal-load formulation.

@@ -103,7 +103,7 @@ pub(crate) const MAX_STEPS_PER_PERIOD: f64 = 1.0e6;
 
 /// Largest number of output samples of one steady state, `output_cycles` × samples per
 /// mesh period (the series hold ≈ 30 columns of 8 bytes: 4e6 samples ≈ 1 GB).
-pub(crate) const MAX_OUTPUT_SAMPLES: f64 = 4.0e6;
+pub const MAX_OUTPUT_SAMPLES: f64 = 4.0e6;
 
 /// A Σk peak above this multiple of its period mean is a spike of the stiffness input,
 /// not a mesh (a real spur mesh varies by less than 2 : 1 over the period).

@@ -15,6 +15,7 @@
 pub mod relief;
 
 use crate::error::{Error, Result};
+use crate::units::LengthUnit;
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -174,7 +175,17 @@ fn positive(field: &str, v: f64) -> Result<f64> {
 }
 
 impl GearSpec {
-    fn build(&self, who: &str, m: f64, alpha: f64, face: f64, rho_fp: f64) -> Result<Gear> {
+    /// The config field that sets this gear's tip: `outside_diameter` when given, else
+    /// `addendum_coefficient` (the field an error about the tip must name).
+    fn tip_field(&self) -> &'static str {
+        if self.tip_radius_m.is_some() {
+            "outside_diameter"
+        } else {
+            "addendum_coefficient"
+        }
+    }
+
+    fn build(&self, who: &str, m: f64, alpha: f64, face: f64, rho_fp: f64, u: LengthUnit) -> Result<Gear> {
         let f = |name: &str| format!("{who}.{name}");
         if self.teeth < 5 || self.teeth > 10_000 {
             return Err(Error::geometry(&f("teeth"), format!("must be 5…10000, got {}", self.teeth)));
@@ -196,27 +207,35 @@ impl GearSpec {
         if rf <= 0.0 || rf >= r {
             return Err(Error::geometry(
                 &f("root_diameter"),
-                format!("root radius {rf:.6} m must lie inside the reference radius {r:.6} m"),
+                format!("root diameter {} must lie inside the reference diameter {}", u.show(2.0 * rf), u.show(2.0 * r)),
             ));
         }
         if ra <= r || ra > r + 2.5 * m {
             return Err(Error::geometry(
-                &f("outside_diameter"),
-                format!("tip radius {ra:.6} m must lie between r = {r:.6} m and r + 2.5 m"),
+                &f(self.tip_field()),
+                format!(
+                    "tip diameter {} must lie between the reference diameter {} and {} (2.5 modules above it)",
+                    u.show(2.0 * ra),
+                    u.show(2.0 * r),
+                    u.show(2.0 * (r + 2.5 * m))
+                ),
             ));
         }
         let s = self.tooth_thickness_m.unwrap_or(m * (PI / 2.0 + 2.0 * x * alpha.tan()));
         positive(&f("tooth_thickness"), s)?;
         if s >= PI * m {
-            return Err(Error::geometry(&f("tooth_thickness"), format!("{s:.6} m must be < the circular pitch π m = {:.6} m", PI * m)));
+            return Err(Error::geometry(
+                &f("tooth_thickness"),
+                format!("{} must be < the circular pitch π m = {}", u.show(s), u.show(PI * m)),
+            ));
         }
         // Tip thickness: s_a = 2 r_a (s/(2r) + inv α − inv α_a).
         let alpha_a = (rb / ra).acos();
         let sa = 2.0 * ra * (s / (2.0 * r) + inv(alpha) - inv(alpha_a));
         if sa <= 0.0 {
             return Err(Error::geometry(
-                &f("outside_diameter"),
-                format!("the tooth is pointed: tip thickness {sa:.3e} m ≤ 0; reduce the tip diameter or the profile shift"),
+                &f(self.tip_field()),
+                format!("the tooth is pointed: tip thickness {} ≤ 0; reduce the tip diameter or the profile shift", u.show(sa)),
             ));
         }
         // Rack-generated form: the rack's straight flank ends ρ_fP(1 − sin α) above its tip line.
@@ -226,14 +245,21 @@ impl GearSpec {
         let g = h_straight / alpha.sin();
         let l_form = r * alpha.sin() - g; // roll distance of the form point from the base tangency
         if l_form < 0.0 {
-            return Err(Error::geometry(&f("profile_shift"), format!("the rack cutter undercuts the tooth (form point {:.3e} m below the base circle along the LOA); increase the profile shift or the tooth count", -l_form)));
+            return Err(Error::geometry(
+                &f("profile_shift"),
+                format!(
+                    "undercut: the rack cutter's tip reaches {} below the base circle (roll length along the line of action) with {} teeth and profile shift {x}; increase {who}.profile_shift or {who}.teeth",
+                    u.show(-l_form),
+                    self.teeth
+                ),
+            ));
         }
         let form = (rb * rb + l_form * l_form).sqrt();
         positive(&f("bore_radius"), self.bore_radius_m)?;
         if self.bore_radius_m >= rf - m {
             return Err(Error::geometry(
                 &f("bore_radius"),
-                format!("{:.6} m leaves a rim thinner than one module below the root radius {rf:.6} m", self.bore_radius_m),
+                format!("{} leaves a rim thinner than one module below the root radius {}", u.show(self.bore_radius_m), u.show(rf)),
             ));
         }
         positive(&f("youngs_modulus"), self.youngs_modulus_pa)?;
@@ -270,42 +296,44 @@ impl GearSpec {
 }
 
 impl GearPair {
-    /// Validate a pair specification and derive the line of action.
+    /// Validate a pair specification and derive the line of action (messages in metres).
     pub fn new(spec: &PairSpec) -> Result<GearPair> {
-        let m = positive("module", spec.module_m)?;
+        GearPair::new_in(spec, LengthUnit::METRE)
+    }
+
+    /// [`GearPair::new`] with the lengths of its error messages in `u` (the config's unit).
+    /// Field names are the config's (`pair.center_distance`, `gear.addendum_coefficient`).
+    pub fn new_in(spec: &PairSpec, u: LengthUnit) -> Result<GearPair> {
+        let m = positive("pair.module", spec.module_m)?;
         let alpha = spec.pressure_angle_rad;
-        if !(alpha > 10f64.to_radians() && alpha < 35f64.to_radians()) {
-            return Err(Error::geometry("pressure_angle", format!("must be within 10°…35°, got {:.3}°", alpha.to_degrees())));
+        if !(alpha >= MIN_PRESSURE_ANGLE_DEG.to_radians() && alpha <= MAX_PRESSURE_ANGLE_DEG.to_radians()) {
+            return Err(Error::geometry(
+                "pair.pressure_angle",
+                format!("must be within {MIN_PRESSURE_ANGLE_DEG}°…{MAX_PRESSURE_ANGLE_DEG}°, got {:.3}°", alpha.to_degrees()),
+            ));
         }
-        let b = positive("face_width", spec.face_width_m)?;
+        let b = positive("pair.face_width", spec.face_width_m)?;
         let rho_fp = spec.cutter_tip_radius_m;
         if !(rho_fp.is_finite() && rho_fp >= 0.0 && rho_fp <= 0.5 * m) {
-            return Err(Error::geometry("cutter_tip_radius", format!("must be within 0…0.5 m (module), got {rho_fp}")));
+            return Err(Error::geometry(
+                "pair.cutter_tip_radius_coefficient",
+                format!("must be within 0…0.5 (of the module), got {}", rho_fp / m),
+            ));
         }
-        let p = spec.pinion.build("pinion", m, alpha, b, rho_fp)?;
-        let g = spec.gear.build("gear", m, alpha, b, rho_fp)?;
-        let a0 = (p.teeth + g.teeth) as f64 * m / 2.0;
-        let (aw, alpha_w) = match spec.center_distance_m {
-            Some(aw) => {
-                let aw = positive("center_distance", aw)?;
-                let c = a0 * alpha.cos() / aw;
-                if !(c > 0.0 && c < 1.0) {
-                    return Err(Error::geometry("center_distance", format!("{aw:.6} m is too small for the base circles")));
-                }
-                (aw, c.acos())
-            }
-            None => {
-                let inv_w = inv(alpha) + 2.0 * alpha.tan() * (p.profile_shift + g.profile_shift) / (p.teeth + g.teeth) as f64;
-                let aw_ = inv_inverse(inv_w);
-                (a0 * alpha.cos() / aw_.cos(), aw_)
-            }
-        };
-        for (who, a, other) in [("pinion", &p, &g), ("gear", &g, &p)] {
+        let p = spec.pinion.build("pinion", m, alpha, b, rho_fp, u)?;
+        let g = spec.gear.build("gear", m, alpha, b, rho_fp, u)?;
+        let (aw, alpha_w) = operating_centre_distance(spec, &p, &g, u)?;
+        for (who, a, other, tip) in [("pinion", &p, &g, spec.pinion.tip_field()), ("gear", &g, &p, spec.gear.tip_field())] {
             let clearance = aw - a.tip_radius_m - other.root_radius_m;
             if clearance <= 0.0 {
                 return Err(Error::geometry(
-                    &format!("{who}.outside_diameter"),
-                    format!("tip clearance {clearance:.3e} m ≤ 0 against the mating root circle"),
+                    &format!("{who}.{tip}"),
+                    format!(
+                        "tip–root interference: tip clearance −{} ≤ 0, the {who}'s tip diameter {} overlaps the mating root circle at the centre distance {}",
+                        u.show(-clearance),
+                        u.show(2.0 * a.tip_radius_m),
+                        u.show(aw)
+                    ),
                 ));
             }
         }
@@ -314,33 +342,24 @@ impl GearPair {
         let l_ya = (g.tip_radius_m.powi(2) - g.base_radius_m.powi(2)).sqrt();
         let l_xa = l_xy - l_ya;
         // Tip interference: the mating tip must not reach below the involute form circle.
-        for (who, a, l_start) in [("gear", &p, l_xa), ("pinion", &g, l_xy - l_xd)] {
+        for (who, a, l_start, tip) in [("gear", &p, l_xa, spec.gear.tip_field()), ("pinion", &g, l_xy - l_xd, spec.pinion.tip_field())] {
             let l_form = (a.form_radius_m.powi(2) - a.base_radius_m.powi(2)).sqrt();
             if l_start < l_form {
+                let mate = if who == "gear" { "pinion" } else { "gear" };
                 return Err(Error::geometry(
-                    &format!("{who}.outside_diameter"),
+                    &format!("{who}.{tip}"),
                     format!(
-                        "tip interference: the {who} tip reaches {:.3e} m below the mating involute form point along the line of action",
-                        l_form - l_start
+                        "tip interference: the {who}'s tip reaches {} (roll length along the line of action) below the {mate}'s involute form diameter {}; reduce {who}.{tip} or increase the centre distance",
+                        u.show(l_form - l_start),
+                        u.show(2.0 * a.form_radius_m)
                     ),
                 ));
             }
         }
         let z = l_xd - l_xa;
         let base_pitch = PI * m * alpha.cos();
+        check_contact_ratio(spec, z / base_pitch, aw, &p, &g, u)?;
         let eps = z / base_pitch;
-        if eps < 1.0 {
-            return Err(Error::geometry(
-                "outside_diameter",
-                format!("contact ratio {eps:.4} < 1: the teeth lose contact; increase the tip diameters"),
-            ));
-        }
-        if eps >= 2.0 {
-            return Err(Error::geometry(
-                "outside_diameter",
-                format!("contact ratio {eps:.4} ≥ 2: gearopt models low-contact-ratio pairs (1 ≤ σ < 2)"),
-            ));
-        }
         let l_ap = p.base_radius_m * alpha_w.tan() - l_xa;
         Ok(GearPair {
             name: spec.name.clone(),
@@ -359,6 +378,35 @@ impl GearPair {
             path_length_m: z,
             contact_ratio: eps,
             l_ap_m: l_ap,
+        })
+    }
+
+    /// Normal backlash j_bn at the operating centre distance (m, along the line of action;
+    /// ISO 21771:2007 §5.3): 0 for the tight mesh, negative never (refused by `new`
+    /// beyond rounding).
+    pub fn normal_backlash_m(&self) -> f64 {
+        normal_backlash(self.pressure_angle_rad, self.operating_pressure_angle_rad, &self.pinion, &self.gear)
+    }
+
+    /// Recommended minimum normal backlash j_bn,min = ⅔ (0.06 + 0.0005 a + 0.03 m) mm (a, m
+    /// in mm; ISO/TR 10064-2:1996 eq. 12, AGMA 2002) (m).
+    pub fn minimum_backlash_m(&self) -> f64 {
+        2.0 / 3.0 * (0.06 + 0.0005 * self.center_distance_m * 1e3 + 0.03 * self.module_m * 1e3) * 1e-3
+    }
+
+    /// A warning when the backlash exceeds [`BACKLASH_WARNING_FACTOR`] × the minimum: the
+    /// centre distance is probably larger than meant (the contact ratio falls with it).
+    pub fn backlash_warning(&self, u: LengthUnit) -> Option<String> {
+        let (j, jmin) = (self.normal_backlash_m(), self.minimum_backlash_m());
+        (j > BACKLASH_WARNING_FACTOR * jmin).then(|| {
+            format!(
+                "pair.center_distance: {} gives a normal backlash of {} ({:.1} × the ISO/TR 10064-2 minimum {}) and a contact ratio of {:.3}; check the centre distance",
+                u.show(self.center_distance_m),
+                u.show(j),
+                j / jmin,
+                u.show(jmin),
+                self.contact_ratio
+            )
         })
     }
 
@@ -463,6 +511,126 @@ impl GearPair {
             crate::units::rad_s_to_rpm(max)
         ))
     }
+}
+
+/// Range of the reference (generating) pressure angle α (°): 14.5°, 20° and 25° are the
+/// standard racks (ISO 53, AGMA 201); the involute relations hold well beyond, and
+/// gearopt refuses outside 10°…35° (a typing or unit error, e.g. radians written as °).
+pub const MIN_PRESSURE_ANGLE_DEG: f64 = 10.0;
+/// See [`MIN_PRESSURE_ANGLE_DEG`].
+pub const MAX_PRESSURE_ANGLE_DEG: f64 = 35.0;
+
+/// Negative backlash tolerated before a centre distance counts as tooth interference:
+/// 0.1 % of the module (≈ 3 µm at m = 3.2 mm), so that tooth data rounded to four digits
+/// (FZG type C: x = 0.1817/0.1715 at a = 91.5 mm gives −0.06 µm) is not refused.
+const BACKLASH_TOLERANCE_MODULES: f64 = 1e-3;
+
+/// A centre distance whose normal backlash exceeds this many times the ISO/TR 10064-2
+/// minimum ([`GearPair::minimum_backlash_m`]) draws a warning (a gearopt choice: design
+/// backlash plus tolerances rarely exceeds 2–3 × the minimum; the NASA pair has 1.9 ×).
+pub const BACKLASH_WARNING_FACTOR: f64 = 3.0;
+
+/// Operating pressure angle α_w0 of the tight (zero-backlash) mesh of two gears with
+/// reference tooth thicknesses s₁, s₂: inv α_w0 = inv α + (s₁ + s₂ − π m)/(m (z₁ + z₂))
+/// (ISO 21771:2007 §5.3; with s = m(π/2 + 2 x tan α) it is the profile-shift form).
+fn tight_mesh_angle(alpha: f64, m: f64, p: &Gear, g: &Gear) -> f64 {
+    let z = (p.teeth + g.teeth) as f64;
+    inv_inverse(inv(alpha) + (p.tooth_thickness_m + g.tooth_thickness_m - PI * m) / (m * z))
+}
+
+/// Normal backlash j_bn (m, along the line of action) at the operating pressure angle
+/// α_w: j_bn = p_bt − (s_w1 + s_w2) cos α_w with the tooth thickness on the operating
+/// pitch circle s_w = 2 r_w (s/(2r) + inv α − inv α_w), r_w = r_b/cos α_w (ISO 21771:2007
+/// §5.3, ISO/TR 10064-2:1996 §2.3). Negative: the teeth would have to overlap.
+fn normal_backlash(alpha: f64, alpha_w: f64, p: &Gear, g: &Gear) -> f64 {
+    let sw =
+        |x: &Gear| 2.0 * x.base_radius_m / alpha_w.cos() * (x.tooth_thickness_m / (2.0 * x.pitch_radius_m) + inv(alpha) - inv(alpha_w));
+    2.0 * PI * p.base_radius_m / p.teeth as f64 - (sw(p) + sw(g)) * alpha_w.cos()
+}
+
+/// The operating centre distance and pressure angle: the config's `pair.center_distance`
+/// (refused when the base circles overlap or the teeth would interfere, negative backlash)
+/// or, without it, the distance of the profile shifts.
+fn operating_centre_distance(spec: &PairSpec, p: &Gear, g: &Gear, u: LengthUnit) -> Result<(f64, f64)> {
+    let (m, alpha) = (spec.module_m, spec.pressure_angle_rad);
+    let a0 = (p.teeth + g.teeth) as f64 * m / 2.0;
+    let Some(aw) = spec.center_distance_m else {
+        let inv_w = inv(alpha) + 2.0 * alpha.tan() * (p.profile_shift + g.profile_shift) / (p.teeth + g.teeth) as f64;
+        let aw_ = inv_inverse(inv_w);
+        return Ok((a0 * alpha.cos() / aw_.cos(), aw_));
+    };
+    let aw = positive("pair.center_distance", aw)?;
+    let tight = a0 * alpha.cos() / tight_mesh_angle(alpha, m, p, g).cos();
+    let c = a0 * alpha.cos() / aw;
+    if !(c > 0.0 && c < 1.0) {
+        let msg = format!(
+            "{} is too small for the base circles (sum {}); the tight-mesh centre distance is {}",
+            u.show(aw),
+            u.show(a0 * alpha.cos()),
+            u.show(tight)
+        );
+        return Err(Error::geometry("pair.center_distance", msg));
+    }
+    let j = normal_backlash(alpha, c.acos(), p, g);
+    if j < -BACKLASH_TOLERANCE_MODULES * m {
+        return Err(Error::geometry(
+            "pair.center_distance",
+            format!(
+                "tooth interference: {} is {} below the tight-mesh (zero-backlash) centre distance {} of these tooth thicknesses (normal backlash {}); increase pair.center_distance or reduce the tooth thicknesses",
+                u.show(aw),
+                u.show(tight - aw),
+                u.show(tight),
+                u.show(j)
+            ),
+        ));
+    }
+    Ok((aw, c.acos()))
+}
+
+/// Refuse a contact ratio outside 1 ≤ σ < 2, naming the field that causes it: a given
+/// centre distance when the tight mesh would have σ ≥ 1 (with the largest centre distance
+/// of σ = 1, found by bisection: σ falls as the centre distance grows), else the tips.
+fn check_contact_ratio(spec: &PairSpec, eps: f64, aw: f64, p: &Gear, g: &Gear, u: LengthUnit) -> Result<()> {
+    let tips = format!("pinion.{} / gear.{}", spec.pinion.tip_field(), spec.gear.tip_field());
+    if eps >= 2.0 {
+        return Err(Error::geometry(&tips, format!("contact ratio {eps:.4} ≥ 2: gearopt models low-contact-ratio pairs (1 ≤ σ < 2)")));
+    }
+    if eps >= 1.0 {
+        return Ok(());
+    }
+    let (m, alpha) = (spec.module_m, spec.pressure_angle_rad);
+    let a0 = (p.teeth + g.teeth) as f64 * m / 2.0;
+    let sigma = |a: f64| {
+        let aw_ = (a0 * alpha.cos() / a).min(1.0).acos();
+        let (l_xd, l_ya) =
+            ((p.tip_radius_m.powi(2) - p.base_radius_m.powi(2)).sqrt(), (g.tip_radius_m.powi(2) - g.base_radius_m.powi(2)).sqrt());
+        (l_xd + l_ya - a * aw_.sin()) / (PI * m * alpha.cos())
+    };
+    // the centre distance is the cause when the tight mesh of these teeth has σ ≥ 1
+    let tight = a0 * alpha.cos() / tight_mesh_angle(alpha, m, p, g).cos();
+    if spec.center_distance_m.is_some() && sigma(tight) >= 1.0 {
+        let (mut lo, mut hi) = (tight, aw);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if sigma(mid) >= 1.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let j = normal_backlash(alpha, (a0 * alpha.cos() / aw).acos(), p, g);
+        return Err(Error::geometry(
+            "pair.center_distance",
+            format!(
+                "contact ratio {eps:.4} < 1 at {} (tight mesh {}, normal backlash {}): the teeth lose contact; the contact ratio reaches 1 at {}",
+                u.show(aw),
+                u.show(tight),
+                u.show(j),
+                u.show(lo)
+            ),
+        ));
+    }
+    Err(Error::geometry(&tips, format!("contact ratio {eps:.4} < 1: the teeth lose contact; increase the tip diameters")))
 }
 
 /// Largest pitch-point Hertz pressure the elastic model accepts (Pa): 4.0 GPa, the

@@ -115,6 +115,13 @@ cfg_repl("config-unit-hex-number", "face_width = \"0.25 in\"", "face_width = \"0
 cfg_repl("config-unit-underflow-to-zero", "face_width = \"0.25 in\"", "face_width = \"1e-400 in\"", ["c.toml", "pair.face_width"])
 cfg_repl("config-unit-two-numbers", "face_width = \"0.25 in\"", "face_width = \"0.25 0.3 in\"", ["c.toml", "pair.face_width"])
 cfg_repl("config-huge-center-distance", "center_distance = \"3.5 in\"", "center_distance = \"3500 in\"", ["c.toml", "pair.center_distance"])
+# issue 11 item 7: centre distance against backlash and interference, in the config's units
+cfg_repl("config-center-distance-interference", "center_distance = \"3.5 in\"", "center_distance = \"3.47 in\"", ["c.toml", "pair.center_distance", "interference", " in"])
+cfg_repl("config-center-distance-base-circles", "center_distance = \"3.5 in\"", "center_distance = \"3 in\"", ["c.toml", "pair.center_distance", " in"])
+case("valid-config-backlash-warning", "valid", ["geometry", "--config", "c.toml"], exit=0, want=["warning: pair.center_distance", "backlash", " in"],
+     files=[dict(path="c.toml", frm="configs/nasa-28t.toml", replace=[["center_distance = \"3.5 in\"", "center_distance = \"3.555 in\""]])])
+cfg_repl("config-operating-torque-coast", "torque = \"400 lbin\"", "torque = \"-400 lbin\"", ["c.toml", "operating.torque", "coast"])
+cfg_repl("config-relief-peak-torque-coast", "peak_torque = \"550 lbin\"", "peak_torque = \"-550 lbin\"", ["c.toml", "relief.peak_torque", "coast"])
 cfg_repl("config-inf-youngs", "youngs_modulus = \"30e6 psi\"", "youngs_modulus = \"inf psi\"", ["c.toml", "material.youngs_modulus"])
 cfg_repl("config-temperature-below-absolute-zero", "temperature = \"60 C\"", "temperature = \"-300 C\"", ["c.toml", "lubricant.temperature"])
 cfg_repl("config-temperature-nan", "temperature = \"60 C\"", "temperature = \"nan C\"", ["c.toml", "lubricant.temperature"])
@@ -204,8 +211,7 @@ relief("relief-unknown-key", R + 'amount = "12 um"\nlength = "3 mm"\ndepth = "1 
 relief("relief-unknown-section", 'name = "r"\n[wheel]\namount = "12 um"\nlength = "3 mm"\n', want=["r.toml", "wheel"])
 relief("relief-missing-name", '[pinion]\namount = "12 um"\nlength = "3 mm"\n', want=["r.toml", "name"])
 relief("relief-syntax-error-line", 'name = "r"\n[pinion\namount = "12 um"\n', want=["r.toml", "line"])
-relief("relief-syntax-error-field", 'name = "r"\n[pinion]\namount = "12 um\n', want=["r.toml", "pinion.amount"],
-       xfail="relief-file syntax errors name `(document)`, not the key (src/analysis.rs)")
+relief("relief-syntax-error-field", 'name = "r"\n[pinion]\namount = "12 um\n', want=["r.toml", "pinion.amount", "line"])
 relief("relief-empty-file", "", want=["r.toml", "name"])
 relief("relief-is-a-directory", spec=dict(path="r.toml", dir=True), want=["r.toml"])
 relief("relief-is-a-fifo", spec=dict(path="r.toml", fifo=True), want=["r.toml"], timeout=10)
@@ -364,6 +370,9 @@ cli("cli-speed-huge-overflow", SIM + ["--speed", "1e308rpm"], ["--speed"])
 cli("cli-torque-1e6", SIM + ["--torque", "1e6Nm"], ["--torque"])
 cli("cli-torque-negative", SIM + ["--torque=-10Nm"], ["--torque"])
 cli("cli-torque-zero-static", ["static", "--config", C, "--torque", "0Nm", "--relief", "none"], ["--torque"])
+cli("cli-torque-coast-static", ["static", "--config", C, "--torque=-400lbin", "--relief", "none"], ["--torque", "coast"])
+cli("cli-torque-range-coast", ["static", "--config", C, "--torque-range=-400lbin:400lbin:100lbin", "--relief", "none"], ["--torque-range", "coast"])
+cli("cli-torque-coast-simulate", SIM + ["--torque=-400lbin"], ["--torque", "coast"])
 cli("cli-torque-1e6-static", ["static", "--config", C, "--torque", "1e6Nm", "--relief", "none"], ["--torque"])
 cli("cli-mu-5", SIM + ["--mu", "5"], ["--mu"])
 cli("cli-mu-negative", SIM + ["--mu=-0.1"], ["--mu"])
@@ -450,17 +459,7 @@ ok("valid-simulate-small", SIM)
 ok("valid-static-out", ST + ["--out", "rep"], CF, ["rep"])
 ok("valid-table", ["static", "--config", C, "--stiffness-table", "{root}/tests/data/stiffness/constant-1e8.csv", "--torque", "400lbin", "--relief", "none"])
 
-XFAIL = {
-    "config-pair-pressure_angle-huge": "the range error names the bare key `pressure_angle` (not `pair.pressure_angle`) and prints a 300-digit number (src/config.rs)",
-    "config-pair-center_distance-huge": "a huge centre distance blames `outside_diameter` (contact ratio), not `pair.center_distance` (src/config.rs / src/geometry)",
-    "config-huge-center-distance": "a huge centre distance blames `outside_diameter` (contact ratio), not `pair.center_distance` (src/config.rs / src/geometry)",
-    "config-duplicate-key": "TOML errors name `(document)`, not the key from the parser's span (src/config.rs)",
-    "config-duplicate-table": "TOML errors name `(document)`, not the table (src/config.rs)",
-    "config-syntax-unclosed-string": "TOML syntax errors name `(document)`, not the key (src/config.rs)",
-    "config-syntax-bare-value": "TOML syntax errors name `(document)`, not the key (src/config.rs)",
-    "cli-torque-zero-static": "static --torque 0Nm accepted (src/main.rs / args.rs: torque must be > 0 as in [operating])",
-    "cli-steps-times-cycles": "the step-count limit is reported as a speed error on `operating.speed_rad_s`, naming neither --steps-per-cycle nor --cycles (src/dynamics / args.rs)",
-}
+XFAIL = {}
 for c in cases:
     if c["name"] in XFAIL:
         assert c["xfail"] is None, c["name"]
