@@ -699,8 +699,35 @@ fn table_path(c: &Ctx<'_>, config: &Path, table: &str) -> Result<PathBuf> {
     Ok(config.parent().unwrap_or(Path::new(".")).join(p))
 }
 
+/// Work budget of one loaded static contact solution (one design at one torque), in
+/// face-slice solves: `positions_per_cycle × (face_slices + 3)` when the face is sliced (a
+/// Clarabel QP per position; the 3 is its per-position overhead). Measured (release, the
+/// 2-core reference machine, NASA pair, `static --torque 400lbin --relief none`): 256 × 200
+/// slices 2.0 s, 655 × 200 5.0 s, 65536 × 2 12.5 s, i.e. ≈ 37 µs per unit; so the budget
+/// keeps one solution near 5 s. One slice is solved in closed form (water-filling; 65536
+/// positions 0.3 s) and is not limited. The compliance settings are cheap even at their
+/// maxima (tabulated tooth integrals: 10001 stiffness points × 100000 integration points,
+/// `geometry` 0.29 s), so they need no budget.
+pub const MAX_STATIC_WORK: usize = 131_072;
+
 /// `[static]`: the static-model settings; the stiffness table resolves against the config's folder `path`.
 fn static_settings(c: &Ctx<'_>, st: Option<&RawStatic>, path: &Path) -> Result<StaticSettings> {
+    let s = static_counts(c, st, path)?;
+    let work = s.positions_per_cycle * (s.face_slices + 3);
+    if s.face_slices > 1 && work > MAX_STATIC_WORK {
+        return Err(c.err(
+            "static.positions_per_cycle × static.face_slices",
+            format!(
+                "{} positions × ({} slices + 3) = {work} face-slice solves per static contact solution, above the work budget {MAX_STATIC_WORK} (≈ 5 s each; the static command solves one per design and torque): lower static.positions_per_cycle or static.face_slices",
+                s.positions_per_cycle, s.face_slices
+            ),
+        ));
+    }
+    Ok(s)
+}
+
+/// The `[static]` counts, each within its own range.
+fn static_counts(c: &Ctx<'_>, st: Option<&RawStatic>, path: &Path) -> Result<StaticSettings> {
     Ok(StaticSettings {
         positions_per_cycle: c.count("static.positions_per_cycle", st.and_then(|s| s.positions_per_cycle), 256, 16, 65_536)?,
         face_slices: c.count("static.face_slices", st.and_then(|s| s.face_slices), 1, 1, 200)?,

@@ -83,6 +83,10 @@ cfg_append_static("stiffness_points = 5", "config-static-stiffness_points-low", 
 cfg_append_static("stiffness_points = 100000000", "config-static-stiffness_points-huge", ["c.toml", "static.stiffness_points"])
 cfg_append_static("integration_points = 1", "config-static-integration_points-low", ["c.toml", "static.integration_points"])
 cfg_append_static("integration_points = 1000000000", "config-static-integration_points-huge", ["c.toml", "static.integration_points"])
+# every [static] resolution setting at its own maximum: the product is over the work budget
+case("config-static-all-maxima", "config", ["static", "--config", "c.toml", "--torque", "400lbin", "--relief", "none"], timeout=10,
+     files=[dict(path="c.toml", frm="configs/nasa-28t.toml", replace=[["positions_per_cycle = 256\nface_slices = 1", "positions_per_cycle = 65536\nface_slices = 200\nstiffness_points = 10001\nintegration_points = 100000"]])],
+     want=["c.toml", "static.positions_per_cycle × static.face_slices", "budget"])
 cfg_append_static("frobnicate = 3", "config-static-unknown-key", ["c.toml", "static.frobnicate"])
 
 # structure
