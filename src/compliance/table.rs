@@ -21,6 +21,9 @@ const HEADER: [&str; 2] = ["s_m", "k_N_per_m"];
 pub const K_MIN_N_PER_M: f64 = 1e5;
 /// Upper end of the physical range of a single-pair stiffness (N/m), see [`K_MIN_N_PER_M`].
 pub const K_MAX_N_PER_M: f64 = 1e13;
+/// A table may end past the pair's path of contact D by at most this fraction of Z (FE
+/// meshes sample a little beyond the tip); beyond, it belongs to another pair (issue 11).
+const PATH_MATCH_REL: f64 = 0.01;
 /// Largest table file read (bytes): 1e6 rows of two numbers fit in 64 MB.
 const MAX_BYTES: u64 = 64 << 20;
 
@@ -112,6 +115,18 @@ pub fn read_table(path: &Path, path_length_m: f64) -> Result<SinglePairStiffness
         return Err(err(
             last_line,
             format!("table ends at s = {last} m: it must cover the path to D (s = Z = {path_length_m} m, tolerance {tol} m)"),
+        ));
+    }
+    // A table reaching well past D was made for another pair (or centre distance).
+    if last > path_length_m * (1.0 + PATH_MATCH_REL) + tol {
+        return Err(err(
+            last_line,
+            format!(
+                "the table's path of contact ends at s = {:.4} mm, the pair's path of contact is Z = {:.4} mm: a table made for another pair (or centre distance) does not match this one (tolerance {} %)",
+                last * 1e3,
+                path_length_m * 1e3,
+                PATH_MATCH_REL * 100.0
+            ),
         ));
     }
     Ok(SinglePairStiffness { s_m, k_N_per_m: k_m, source: format!("table: {}", path.display()) })

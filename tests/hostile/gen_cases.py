@@ -164,6 +164,7 @@ table_case("table-k-negative", "s_m,k_N_per_m\n0,-1e8\n0.02,1e8\n", want=["t.csv
 table_case("table-k-text", "s_m,k_N_per_m\n0,stiff\n0.02,1e8\n", want=["t.csv", "k_N_per_m"])
 table_case("table-s-decreasing", "s_m,k_N_per_m\n0,1e8\n0.02,1e8\n0.01,1e8\n", want=["t.csv", "s_m"])
 table_case("table-s-short", "s_m,k_N_per_m\n0,1e8\n0.001,1e8\n", want=["t.csv", "ends at"])
+table_case("table-another-pair", TABLE_OK, want=["t.csv", "20.0000 mm", "Z = 14.7151 mm", "another pair"])
 table_case("table-one-row", "s_m,k_N_per_m\n0,1e8\n", want=["t.csv", "at least 2"])
 table_case("table-wrong-header", "position,stiffness\n0,1e8\n0.02,1e8\n", want=["t.csv", "header"])
 table_case("table-three-fields", "s_m,k_N_per_m\n0,1e8,3\n0.02,1e8\n", want=["t.csv", "2 fields"])
