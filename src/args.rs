@@ -151,6 +151,10 @@ pub struct SimulateArgs {
     /// sliding_friction:mu=0.05,model=coulomb or tip_relief:amount=15um,length=4mm.
     #[arg(long)]
     pub effect: Vec<String>,
+    /// Add this run to the existing measurement set of --export-measurement (same gear
+    /// pair; its runs are kept, the new one gets the next free run-NN.csv).
+    #[arg(long, requires = "export_measurement")]
+    pub append: bool,
     /// Mesh cycles in the exported record.
     #[arg(long, default_value_t = 32)]
     pub export_cycles: usize,
@@ -258,7 +262,7 @@ pub struct FrictionSensitivityArgs {
     #[arg(long, default_value = "objectives/balanced.toml")]
     pub objective: PathBuf,
     /// μ_avg values, comma-separated, each 0…0.5, no repeats, at most 50.
-    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', num_args = 1.., default_value = "0,0.02,0.04,0.06,0.08")]
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', default_value = "0,0.02,0.04,0.06,0.08")]
     pub mu: Vec<f64>,
     /// Friction law whose μ_avg is varied: coulomb or smooth (default: the objective's, else the config's).
     #[arg(long, value_enum)]
@@ -293,4 +297,27 @@ pub struct ModesArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// What `gearopt init` writes.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum InitKind {
+    /// A gear-pair config (the NASA pair, every key annotated).
+    Config,
+    /// An objective file (for `optimize`).
+    Objective,
+    /// A relief file (for `--relief FILE`).
+    Relief,
+}
+
+#[derive(clap::Args)]
+pub struct InitArgs {
+    /// config, objective or relief.
+    #[arg(value_enum)]
+    pub kind: InitKind,
+    /// The file to write (refused if it exists, unless --force).
+    pub file: PathBuf,
+    /// Replace an existing file.
+    #[arg(long)]
+    pub force: bool,
 }

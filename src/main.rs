@@ -49,10 +49,15 @@ enum Command {
     FrictionSensitivity(FrictionSensitivityArgs),
     /// Natural frequencies and mode shapes (housing DOFs included), Campbell diagram.
     Modes(ModesArgs),
+    /// Write an annotated template that runs as written: a gear-pair config, an objective or a relief file.
+    Init(InitArgs),
 }
 
 mod args;
-use args::{DiagnoseArgs, FrictionSensitivityArgs, ModelArgs, ModesArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs, SweepArgs};
+use args::{
+    DiagnoseArgs, FrictionSensitivityArgs, InitArgs, InitKind, ModelArgs, ModesArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs,
+    SweepArgs,
+};
 
 /// The binary's progress bar (stderr), hidden with `--json`.
 struct Bar(indicatif::ProgressBar);
@@ -211,8 +216,11 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     let designs = m.designs(&a.relief)?;
     anyhow::ensure!(designs.len() == 1, "--relief: simulate takes one design (none|short|medium|long|FILE)");
     let problem = a.dynamic.problem(m)?;
-    // Every input is read: refuse a bad --out before computing, creating nothing.
+    // Every input is read: refuse a bad --out or --export-measurement before computing, creating nothing.
     a.out.iter().try_for_each(|d| gearopt::report::check_output_dir(d, a.force))?;
+    if let Some(dir) = &a.export_measurement {
+        check_export_target(dir, a.force, a.append)?;
+    }
     let sim = Simulation::run(&problem, &designs[0], &OperatingPoint { torque_nm: torque, speed_rad_s: speed })?;
     let mut files = match &a.out {
         Some(dir) => {
@@ -225,22 +233,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         None => vec![],
     };
     if let Some(dir) = &a.export_measurement {
-        anyhow::ensure!(a.noise.is_finite() && a.noise >= 0.0, "--noise: must be ≥ 0, got {}", a.noise);
-        let teeth = problem.pair().pinion.teeth;
-        let mut effects = a
-            .effect
-            .iter()
-            .map(|e| gearopt::diagnose::parse_effect(e, teeth).with_context(|| format!("--effect {e}")))
-            .collect::<Result<Vec<_>>>()?;
-        effects.extend(sim.as_effects(&problem.model.config.friction).context("--export-measurement")?);
-        let opts = gearopt::diagnose::ExportOptions {
-            noise_rel: a.noise,
-            seed: a.seed,
-            cycles: a.export_cycles,
-            steps_per_cycle: problem.plant.settings.steps_per_cycle,
-            ..Default::default()
-        };
-        gearopt::diagnose::export_measurement(&problem.model, &[(torque, speed)], &effects, &opts, dir, a.force)?;
+        export(&a, &problem, &sim, (torque, speed), dir).context("--export-measurement")?;
         files.push(dir.clone());
     }
     if a.json {
@@ -248,6 +241,62 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     }
     emit(&sim.text())?;
     files.iter().try_for_each(|f| emit(&format!("wrote {}\n", f.display())))
+}
+
+/// `--export-measurement DIR` before computing: with `--append` an existing measurement
+/// set, else a new path, an empty folder, or (with `--force`) an earlier set.
+fn check_export_target(dir: &std::path::Path, force: bool, append: bool) -> Result<()> {
+    let flag = "--export-measurement";
+    if append {
+        return gearopt::measure::check_append_target(dir).with_context(|| flag.to_string());
+    }
+    gearopt::report::check_not_input(dir).with_context(|| flag.to_string())?;
+    let busy = std::fs::symlink_metadata(dir).is_ok() && !std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_none());
+    anyhow::ensure!(
+        !busy || force,
+        "{flag}: {} already exists and is not empty: pass --force to replace an earlier measurement set, or --append to add this run to it",
+        dir.display()
+    );
+    Ok(())
+}
+
+/// Writes the run "as if measured" into `dir` (a new set, or appended with `--append`).
+fn export(a: &SimulateArgs, problem: &study::Problem, sim: &Simulation, (torque, speed): (f64, f64), dir: &std::path::Path) -> Result<()> {
+    anyhow::ensure!(a.noise.is_finite() && a.noise >= 0.0, "--noise: must be ≥ 0, got {}", a.noise);
+    let teeth = problem.pair().pinion.teeth;
+    let mut effects = a
+        .effect
+        .iter()
+        .map(|e| gearopt::diagnose::parse_effect(e, teeth).with_context(|| format!("--effect {e}")))
+        .collect::<Result<Vec<_>>>()?;
+    effects.extend(sim.as_effects(&problem.model.config.friction)?);
+    let opts = gearopt::diagnose::ExportOptions {
+        noise_rel: a.noise,
+        seed: a.seed,
+        cycles: a.export_cycles,
+        steps_per_cycle: problem.plant.settings.steps_per_cycle,
+        ..Default::default()
+    };
+    if !a.append {
+        gearopt::diagnose::export_measurement(&problem.model, &[(torque, speed)], &effects, &opts, dir, a.force)?;
+        return Ok(());
+    }
+    let new = gearopt::diagnose::export_dataset(&problem.model, &[(torque, speed)], &effects, &opts)?;
+    let pair = problem.pair();
+    let same_pair = |gp: &str| -> std::result::Result<(), String> {
+        gearopt::measure::same_name(gp, &new.gear_pair)?;
+        // a config of the same name must also be the same pair
+        let other = gearopt::diagnose::resolve_config(dir, gp, None).ok().and_then(|p| gearopt::config::Config::load(&p).ok());
+        match other {
+            Some(c) if &c.pair != pair => Err(format!(
+                "the set's gear pair `{gp}` ({}) is not the pair of --config (another geometry under the same name)",
+                c.path.display()
+            )),
+            _ => Ok(()),
+        }
+    };
+    gearopt::measure::append_dataset(dir, &new, &|rpm| pair.mesh_period_s(units::rpm_to_rad_s(rpm)), &same_pair)?;
+    Ok(())
 }
 
 fn sweep(a: SweepArgs) -> Result<()> {
@@ -355,6 +404,24 @@ fn paper(a: PaperArgs) -> Result<()> {
     emit(&summary.text(&a.out))
 }
 
+/// `gearopt init config|objective|relief FILE`: an annotated template (the config and relief
+/// templates in `src/templates/`, the objective the shipped `objectives/balanced.toml`).
+fn init(a: InitArgs) -> Result<()> {
+    const OBJECTIVE_HEAD: &str = "# Objective written by `gearopt init objective` (a copy of objectives/balanced.toml);\n\
+        # every key with its unit, default and range: docs/objective.md. Run it with\n\
+        # gearopt optimize --config CONFIG --objective FILE\n";
+    let text = match a.kind {
+        InitKind::Config => include_str!("templates/config.toml").to_string(),
+        InitKind::Relief => include_str!("templates/relief.toml").to_string(),
+        InitKind::Objective => format!("{OBJECTIVE_HEAD}{}", include_str!("../objectives/balanced.toml")),
+    };
+    let exists = std::fs::symlink_metadata(&a.file).is_ok();
+    anyhow::ensure!(!exists || a.force, "{}: already exists; pass --force to replace it", a.file.display());
+    anyhow::ensure!(!exists || a.file.is_file(), "{}: exists and is not a regular file", a.file.display());
+    gearopt::report::write_atomic(&a.file, text.as_bytes()).with_context(|| a.file.display().to_string())?;
+    emit(&format!("wrote {}\n", a.file.display()))
+}
+
 fn run() -> Result<()> {
     match Cli::parse().command {
         Command::Geometry { model, speed, json } => geometry(model, speed, json),
@@ -366,6 +433,7 @@ fn run() -> Result<()> {
         Command::Paper(a) => paper(a),
         Command::FrictionSensitivity(a) => friction_sensitivity(a),
         Command::Modes(a) => modes(a),
+        Command::Init(a) => init(a),
     }
 }
 

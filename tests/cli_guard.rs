@@ -125,3 +125,144 @@ fn measurement_warnings_reach_the_console_and_outputs_stay_out_of_the_set() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("warning:") && err.contains("mystery_key"), "{err}");
 }
+
+/// Runs gearopt in `dir` with stdout captured; returns (exit code, stdout, stderr).
+fn run_out(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(BIN).args(args).current_dir(dir).output().expect("run gearopt");
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    (out.status.code().expect("no signal"), text(&out.stdout), text(&out.stderr))
+}
+
+/// Runs gearopt with stdout a pipe whose reader is already gone; returns (exit code, stderr).
+fn run_closed(dir: &Path, args: &[&str]) -> (i32, String) {
+    use std::process::Stdio;
+    let mut child = Command::new(BIN).args(args).current_dir(dir).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    (out.status.code().expect("no signal"), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn every_command_refuses_a_non_empty_out_before_computing_in_under_a_second() {
+    let w = workspace();
+    let full = w.path().join("full");
+    std::fs::create_dir(&full).unwrap();
+    std::fs::write(full.join("keep.txt"), "mine").unwrap();
+    let (c, o) = ("cfg.toml", "obj.toml");
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["static", "--config", c, "--out", "full"],
+        vec!["simulate", "--config", c, "--out", "full"],
+        vec!["simulate", "--config", c, "--export-measurement", "full"],
+        vec!["sweep", "--config", c, "--out", "full"],
+        vec!["modes", "--config", c, "--out", "full"],
+        vec!["optimize", "--config", c, "--objective", o, "--out", "full"],
+        vec!["friction-sensitivity", "--config", c, "--objective", o, "--out", "full"],
+        vec!["paper", "--config", c, "--out", "full"],
+        vec!["diagnose", ".", "--config", c, "--out", "full"],
+    ];
+    for args in cases {
+        let t = std::time::Instant::now();
+        let (code, err) = run(w.path(), &args);
+        let dt = t.elapsed().as_secs_f64();
+        assert_eq!(code, 2, "{args:?}: {err}");
+        // diagnose refuses "." first (no dataset.toml): still before any computation
+        assert!(err.contains("--force") || err.contains("dataset.toml"), "{args:?}: {err}");
+        assert!(dt < 1.0, "{args:?}: refused after {dt:.2} s");
+        assert_eq!(listing(&full), vec![("keep.txt".to_string(), b"mine".to_vec())], "{args:?}");
+    }
+    // an existing empty folder is written into without --force
+    std::fs::create_dir(w.path().join("empty")).unwrap();
+    let (code, err) = run(w.path(), &["static", "--config", c, "--torque", "400lbin", "--relief", "none", "--out", "empty"]);
+    assert!(code == 0 && w.path().join("empty/summary.json").is_file(), "{err}");
+}
+
+#[test]
+fn append_adds_runs_to_a_measurement_set_and_refuses_another_pair() {
+    let w = workspace();
+    let export = |extra: &[&str]| {
+        run(w.path(), &[&["simulate", "--config", "cfg.toml", "--export-measurement", "ms", "--export-cycles", "8"], extra].concat())
+    };
+    assert_eq!(export(&[]).0, 0);
+    let (code, err) = export(&["--torque", "300lbin", "--append"]);
+    assert_eq!(code, 0, "{err}");
+    let toml = std::fs::read_to_string(w.path().join("ms/dataset.toml")).unwrap();
+    assert_eq!(toml.matches("[[run]]").count(), 2, "{toml}");
+    assert!(toml.contains("run-02.csv") && w.path().join("ms/run-01.csv").is_file() && w.path().join("ms/run-02.csv").is_file());
+    // the second run is the one at 300 lb-in: 300 × 0.112984829 N·m
+    assert!(toml.contains("pinion_torque_Nm = 33.89"), "{toml}");
+    // without --append an existing set is refused, naming both ways out
+    let (code, err) = export(&[]);
+    assert!(code == 2 && err.contains("--append") && err.contains("--force"), "{err}");
+    // another pair (FZG) or the same name with another geometry: refused, set untouched
+    let before = listing(&w.path().join("ms"));
+    std::fs::copy(repo("configs/fzg-c.toml"), w.path().join("fzg.toml")).unwrap();
+    let text = std::fs::read_to_string(w.path().join("cfg.toml")).unwrap();
+    std::fs::create_dir(w.path().join("configs")).unwrap();
+    std::fs::write(w.path().join("configs/nasa-28t.toml"), &text).unwrap();
+    std::fs::write(w.path().join("wide.toml"), text.replace("face_width = \"0.25 in\"", "face_width = \"0.3 in\"")).unwrap();
+    for cfg in ["fzg.toml", "wide.toml"] {
+        let args = ["simulate", "--config", cfg, "--export-measurement", "ms", "--export-cycles", "8", "--append"];
+        let (code, err) = run(w.path(), &args);
+        assert!(code == 2 && err.contains("--export-measurement") && err.contains("gear pair"), "{cfg}: {err}");
+        assert_eq!(listing(&w.path().join("ms")), before, "{cfg}");
+    }
+    // --append into a folder that is not a measurement set
+    let (code, err) = run(w.path(), &["simulate", "--config", "cfg.toml", "--export-measurement", "nope", "--append"]);
+    assert!(code == 2 && err.contains("not one"), "{err}");
+    assert!(!w.path().join("nope").exists());
+}
+
+#[test]
+fn init_templates_run_as_written() {
+    let w = workspace();
+    for (kind, file) in [("config", "c.toml"), ("relief", "r.toml"), ("objective", "o.toml")] {
+        let (code, out, err) = run_out(w.path(), &["init", kind, file]);
+        assert!(code == 0 && out.contains(file), "{kind}: {err}");
+        let text = std::fs::read_to_string(w.path().join(file)).unwrap();
+        assert!(text.lines().filter(|l| l.contains('#')).count() >= 3, "{kind}: annotated");
+        // an existing file is refused without --force
+        assert_eq!(run(w.path(), &["init", kind, file]).0, 2);
+    }
+    let (code, out, err) = run_out(w.path(), &["geometry", "--config", "c.toml"]);
+    assert!(code == 0 && out.contains("contact ratio 1.56"), "{err}");
+    assert!(!err.contains("warning"), "the template draws no warning: {err}");
+    let (code, out, err) = run_out(w.path(), &["static", "--config", "c.toml", "--relief", "r.toml", "--torque", "400lbin"]);
+    assert!(code == 0 && out.contains("my-relief"), "{err}");
+    let (code, out, err) = run_out(w.path(), &["optimize", "--config", "c.toml", "--objective", "o.toml"]);
+    assert!(code == 0 && out.contains("objective"), "{err}");
+}
+
+#[test]
+fn plain_text_by_default_json_with_json_and_a_closed_stdout_ends_quietly() {
+    let w = workspace();
+    assert_eq!(run(w.path(), &["simulate", "--config", "cfg.toml", "--export-measurement", "ms", "--export-cycles", "8"]).0, 0);
+    let (c, o) = ("cfg.toml", "obj.toml");
+    let commands: Vec<Vec<&str>> = vec![
+        vec!["geometry", "--config", c],
+        vec!["static", "--config", c, "--torque", "400lbin", "--relief", "none"],
+        vec!["simulate", "--config", c],
+        vec!["modes", "--config", c],
+        vec!["sweep", "--config", c, "--relief", "none", "--torque-range", "400lbin:400lbin:1lbin", "--out", "sw", "--force"],
+        vec!["diagnose", "ms", "--config", c],
+        vec!["optimize", "--config", c, "--objective", o],
+        vec!["friction-sensitivity", "--config", c, "--objective", o, "--mu", "0.04"],
+    ];
+    for args in commands {
+        let heavy = matches!(args[0], "optimize" | "friction-sensitivity" | "diagnose");
+        let (code, out, err) = run_out(w.path(), &args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(
+            !out.trim_start().starts_with('{') && serde_json::from_str::<serde_json::Value>(&out).is_err(),
+            "{args:?}: not JSON:\n{out}"
+        );
+        let json = [&args[..], &["--json"]].concat();
+        if !heavy {
+            let (code, out, err) = run_out(w.path(), &json);
+            assert_eq!(code, 0, "{json:?}: {err}");
+            assert!(serde_json::from_str::<serde_json::Value>(&out).is_ok(), "{json:?}: one JSON object:\n{out}");
+        }
+        // stdout closed before the first byte: no panic, exit 0
+        let (code, err) = run_closed(w.path(), if heavy { &json } else { &args });
+        assert!(code == 0 && !err.contains("panicked"), "{args:?} into a closed pipe: {code} {err}");
+    }
+}

@@ -11,6 +11,7 @@
 
 use std::collections::BTreeMap;
 
+mod append;
 mod csvio;
 mod error;
 mod read;
@@ -18,6 +19,7 @@ pub mod timeseries;
 mod tomlio;
 mod write;
 
+pub use append::{append_dataset, check_append_target, same_name};
 pub use error::MeasureError;
 pub use read::read_dataset;
 pub use write::write_dataset;

@@ -73,6 +73,13 @@ pub fn register_input(path: &Path) {
     }
 }
 
+/// Forget `path` as an input: for an output that replaces an input on purpose and whole
+/// (`simulate --export-measurement DIR --append` rewrites the set it read).
+pub fn release_input(path: &Path) {
+    let r = resolve(path);
+    INPUTS.lock().unwrap_or_else(|e| e.into_inner()).retain(|p| p != &r);
+}
+
 /// Refuse an output at `path` that is, contains or lies inside a registered input.
 pub fn check_not_input(path: &Path) -> Result<(), ReportError> {
     if !PROTECT.load(std::sync::atomic::Ordering::SeqCst) {
@@ -97,19 +104,20 @@ pub fn check_not_input(path: &Path) -> Result<(), ReportError> {
 }
 
 /// Check a report folder before anything is created: not an input, not an existing
-/// path unless `force`, and with `force` only an empty folder or an earlier report
-/// (holding [`MARKER`]) may be replaced.
+/// path unless it is an empty folder or `force` is given, and with `force` only an empty
+/// folder or an earlier report (holding [`MARKER`]) may be replaced.
 pub fn check_output_dir(path: &Path, force: bool) -> Result<(), ReportError> {
     check_not_input(path)?;
     let Ok(meta) = std::fs::symlink_metadata(path) else { return Ok(()) };
+    let empty = meta.is_dir() && std::fs::read_dir(path).map(|mut d| d.next().is_none()).unwrap_or(false);
+    // an existing empty folder (made ready by the user) is written into without force
     if !force {
-        return Err(ReportError::AlreadyExists { path: path.to_path_buf() });
+        return if empty { Ok(()) } else { Err(ReportError::AlreadyExists { path: path.to_path_buf() }) };
     }
     let refuse = |why: &str| Err(ReportError::OutputRefused { path: path.to_path_buf(), message: format!("it {why}") });
     if !meta.is_dir() {
         return refuse("exists and is not a folder; force replaces only an earlier report folder");
     }
-    let empty = std::fs::read_dir(path).map(|mut d| d.next().is_none()).unwrap_or(false);
     // Reports written before the marker existed all hold a summary.json or index.html.
     let earlier = [MARKER, "summary.json", "index.html"].iter().any(|f| path.join(f).is_file());
     if empty || earlier {
