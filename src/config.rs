@@ -79,7 +79,7 @@ struct RawRig {
 }
 
 /// `[rig.pinion_support]` / `[rig.gear_support]`: a gear on a shaft between two bearings
-/// (`dynamics::support`, docs/config-reference.md).
+/// (`dynamics::support`, docs/config.md).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSupport {
@@ -685,7 +685,7 @@ fn relief(c: &Ctx<'_>, r: Option<&RawRelief>) -> Result<(f64, Shape)> {
 }
 
 /// `static.stiffness_table`: a relative path that stays inside the config file's folder
-/// (docs/config-reference.md); an absolute path or a `..` step is refused (give any other
+/// (docs/config.md); an absolute path or a `..` step is refused (give any other
 /// table with `--stiffness-table`).
 fn table_path(c: &Ctx<'_>, config: &Path, table: &str) -> Result<PathBuf> {
     let p = Path::new(table);

@@ -21,7 +21,7 @@ mod write;
 
 pub use append::{append_dataset, check_append_target, same_name};
 pub use error::MeasureError;
-pub use read::read_dataset;
+pub use read::{read_dataset, RUN_KEYS, TOP_KEYS};
 pub use write::write_dataset;
 
 /// The exact value of the required `format` key of `dataset.toml`.

@@ -6,8 +6,10 @@ use super::csvio;
 use super::tomlio::{decode_utf8, describe, Ctx, TomlDoc};
 use super::{Dataset, MeasureError, Run, DATASET_FILE, FORMAT, MIN_MESH_CYCLES};
 
-const TOP_KEYS: &[&str] = &["format", "name", "description", "gear_pair", "run"];
-const RUN_KEYS: &[&str] = &["file", "pinion_torque_Nm", "pinion_speed_rpm", "oil_temperature_C", "note"];
+/// The top-level keys of `dataset.toml` the reader knows (others: a warning).
+pub const TOP_KEYS: &[&str] = &["format", "name", "description", "gear_pair", "run"];
+/// The keys of a `[[run]]` entry the reader knows (others: a warning).
+pub const RUN_KEYS: &[&str] = &["file", "pinion_torque_Nm", "pinion_speed_rpm", "oil_temperature_C", "note"];
 
 /// Check that a run file name is a relative path that stays inside the folder:
 /// not empty, not absolute (also no Windows drive or UNC prefix), no `..`.
