@@ -43,6 +43,11 @@ pub fn append_dataset(
     same_pair: &dyn Fn(&str) -> Result<(), String>,
 ) -> Result<Dataset, MeasureError> {
     check_append_target(dir)?;
+    // the pair first, with its own message (a set that does not parse is left to the reader)
+    let text = std::fs::read_to_string(dir.join(DATASET_FILE)).unwrap_or_default();
+    if let Some(gp) = text.parse::<toml::Table>().ok().and_then(|t| t.get("gear_pair")?.as_str().map(str::to_string)) {
+        same_pair(&gp).map_err(|m| invalid(dir, "gear_pair", m))?;
+    }
     let period = |gp: &str, rpm: f64| same_pair(gp).map(|()| mesh_period_s(rpm));
     let mut set = read_dataset(dir, &period)?;
     let mut used: BTreeSet<String> = set.runs.iter().map(|r| r.file.clone()).collect();
