@@ -20,7 +20,26 @@ pub struct ModelArgs {
 
 impl ModelArgs {
     pub fn load(&self) -> Result<PairModel> {
-        Ok(PairModel::load(&self.config, self.stiffness_table.as_deref())?)
+        let m = PairModel::load(&self.config, self.stiffness_table.as_deref())?;
+        warn_all(&m.config.warnings);
+        Ok(m)
+    }
+
+    /// For the commands whose library job reads the config itself: print its warnings
+    /// (an unreadable config is left to the job, which names the error).
+    pub fn warn(&self) {
+        if let Ok(c) = gearopt::config::Config::load(&self.config) {
+            warn_all(&c.warnings);
+        }
+    }
+}
+
+/// Warnings on stderr; a closed stderr is ignored (never a panic).
+pub fn warn_all(warnings: &[String]) {
+    use std::io::Write;
+    let mut e = std::io::stderr().lock();
+    for w in warnings {
+        let _ = writeln!(e, "warning: {w}");
     }
 }
 
@@ -52,6 +71,16 @@ impl DynamicArgs {
         let phi_per_m = self.phi.as_ref().map(|p| super::quantity("phi", p, Dimension::InverseLength)).transpose()?;
         let choice = FrictionChoice { kind: self.friction, mu: self.mu, phi_per_m };
         let d = DynamicSettings::default();
+        if let Some(n) = self.steps_per_cycle {
+            // the product of two flags, each within its own limit, is checked first
+            let out = n as f64 * self.cycles as f64;
+            anyhow::ensure!(
+                out <= gearopt::dynamics::MAX_OUTPUT_SAMPLES,
+                "--steps-per-cycle × --cycles: {n} × {} = {out:.3e} output samples, above the limit {:.0e}: ask for fewer steps per cycle or cycles",
+                self.cycles,
+                gearopt::dynamics::MAX_OUTPUT_SAMPLES
+            );
+        }
         let settings = DynamicSettings {
             steps_per_cycle: self.steps_per_cycle.unwrap_or(d.steps_per_cycle),
             // an explicit --steps-per-cycle is used as given
@@ -122,6 +151,10 @@ pub struct SimulateArgs {
     /// sliding_friction:mu=0.05,model=coulomb or tip_relief:amount=15um,length=4mm.
     #[arg(long)]
     pub effect: Vec<String>,
+    /// Add this run to the existing measurement set of --export-measurement (same gear
+    /// pair; its runs are kept, the new one gets the next free run-NN.csv).
+    #[arg(long, requires = "export_measurement")]
+    pub append: bool,
     /// Mesh cycles in the exported record.
     #[arg(long, default_value_t = 32)]
     pub export_cycles: usize,
@@ -229,7 +262,7 @@ pub struct FrictionSensitivityArgs {
     #[arg(long, default_value = "objectives/balanced.toml")]
     pub objective: PathBuf,
     /// μ_avg values, comma-separated, each 0…0.5, no repeats, at most 50.
-    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', num_args = 1.., default_value = "0,0.02,0.04,0.06,0.08")]
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', default_value = "0,0.02,0.04,0.06,0.08")]
     pub mu: Vec<f64>,
     /// Friction law whose μ_avg is varied: coulomb or smooth (default: the objective's, else the config's).
     #[arg(long, value_enum)]
@@ -264,4 +297,27 @@ pub struct ModesArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// What `gearopt init` writes.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum InitKind {
+    /// A gear-pair config (the NASA pair, every key annotated).
+    Config,
+    /// An objective file (for `optimize`).
+    Objective,
+    /// A relief file (for `--relief FILE`).
+    Relief,
+}
+
+#[derive(clap::Args)]
+pub struct InitArgs {
+    /// config, objective or relief.
+    #[arg(value_enum)]
+    pub kind: InitKind,
+    /// The file to write (refused if it exists, unless --force).
+    pub file: PathBuf,
+    /// Replace an existing file.
+    #[arg(long)]
+    pub force: bool,
 }

@@ -49,10 +49,15 @@ enum Command {
     FrictionSensitivity(FrictionSensitivityArgs),
     /// Natural frequencies and mode shapes (housing DOFs included), Campbell diagram.
     Modes(ModesArgs),
+    /// Write an annotated template that runs as written: a gear-pair config, an objective or a relief file.
+    Init(InitArgs),
 }
 
 mod args;
-use args::{DiagnoseArgs, FrictionSensitivityArgs, ModelArgs, ModesArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs, SweepArgs};
+use args::{
+    DiagnoseArgs, FrictionSensitivityArgs, InitArgs, InitKind, ModelArgs, ModesArgs, OptimizeArgs, PaperArgs, SimulateArgs, StaticArgs,
+    SweepArgs,
+};
 
 /// The binary's progress bar (stderr), hidden with `--json`.
 struct Bar(indicatif::ProgressBar);
@@ -94,8 +99,25 @@ fn emit_json(v: &impl serde::Serialize) -> Result<()> {
 
 fn quantity(flag: &str, v: &str, d: Dimension) -> Result<f64> {
     let x = units::parse(v, d).with_context(|| format!("--{flag}"))?;
-    anyhow::ensure!(x > 0.0 || (d == Dimension::Torque && x == 0.0), "--{flag}: must be > 0, got {v}");
+    if d == Dimension::Torque {
+        torque_sign(&format!("--{flag}"), x, v)?;
+    }
+    anyhow::ensure!(x > 0.0, "--{flag}: must be > 0, got {v}");
     Ok(x)
+}
+
+/// A pinion torque must be > 0: a coast-side (negative) torque is refused with its reason,
+/// and so is 0 N·m (an unloaded mesh has no loaded contact: k_i = N_i/δ is 0/0).
+fn torque_sign(what: &str, x: f64, v: &str) -> Result<()> {
+    anyhow::ensure!(
+        x >= 0.0,
+        "{what}: {v} is a coast-side (negative) torque, which gearopt does not model: the pinion drives the gear on its drive flanks; for the coast flanks give the torque's magnitude with the coast flanks' relief"
+    );
+    anyhow::ensure!(
+        x > 0.0,
+        "{what}: must be > 0 N·m, got {v}: an unloaded mesh has no loaded contact (for the unloaded geometry use `gearopt geometry`)"
+    );
+    Ok(())
 }
 
 /// Refuse torques or speeds outside the pair's physical range, naming the flag.
@@ -152,7 +174,9 @@ fn statics(a: StaticArgs) -> Result<()> {
         Some(t) => vec![quantity("torque", t, Dimension::Torque)?],
         None => range_or("torque-range", &a.torque_range, Dimension::Torque, m.config.operating.torque_range_nm.clone())?,
     };
-    anyhow::ensure!(torques.iter().all(|&t| t >= 0.0), "--torque-range: torques must be ≥ 0 N·m");
+    if let Some(&t) = torques.iter().find(|&&t| t < 0.0) {
+        torque_sign("--torque-range", t, &format!("{t} N·m"))?;
+    }
     let speed = a.speed.map(|s| quantity("speed", &s, Dimension::AngularSpeed)).transpose()?;
     check_operating(
         &m.config.pair,
@@ -187,14 +211,16 @@ fn statics(a: StaticArgs) -> Result<()> {
 fn simulate(a: SimulateArgs) -> Result<()> {
     let m = a.model.load()?;
     let torque = a.torque.as_ref().map_or(Ok(m.config.operating.torque_nm), |t| quantity("torque", t, Dimension::Torque))?;
-    anyhow::ensure!(torque > 0.0, "--torque: must be > 0");
     let speed = a.speed.as_ref().map_or(Ok(m.config.operating.speed_rad_s), |s| quantity("speed", s, Dimension::AngularSpeed))?;
     check_operating(&m.config.pair, &[torque], &[speed], ("--torque", "--speed"))?;
     let designs = m.designs(&a.relief)?;
     anyhow::ensure!(designs.len() == 1, "--relief: simulate takes one design (none|short|medium|long|FILE)");
     let problem = a.dynamic.problem(m)?;
-    // Every input is read: refuse a bad --out before computing, creating nothing.
+    // Every input is read: refuse a bad --out or --export-measurement before computing, creating nothing.
     a.out.iter().try_for_each(|d| gearopt::report::check_output_dir(d, a.force))?;
+    if let Some(dir) = &a.export_measurement {
+        check_export_target(dir, a.force, a.append)?;
+    }
     let sim = Simulation::run(&problem, &designs[0], &OperatingPoint { torque_nm: torque, speed_rad_s: speed })?;
     let mut files = match &a.out {
         Some(dir) => {
@@ -207,22 +233,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         None => vec![],
     };
     if let Some(dir) = &a.export_measurement {
-        anyhow::ensure!(a.noise.is_finite() && a.noise >= 0.0, "--noise: must be ≥ 0, got {}", a.noise);
-        let teeth = problem.pair().pinion.teeth;
-        let mut effects = a
-            .effect
-            .iter()
-            .map(|e| gearopt::diagnose::parse_effect(e, teeth).with_context(|| format!("--effect {e}")))
-            .collect::<Result<Vec<_>>>()?;
-        effects.extend(sim.as_effects(&problem.model.config.friction).context("--export-measurement")?);
-        let opts = gearopt::diagnose::ExportOptions {
-            noise_rel: a.noise,
-            seed: a.seed,
-            cycles: a.export_cycles,
-            steps_per_cycle: problem.plant.settings.steps_per_cycle,
-            ..Default::default()
-        };
-        gearopt::diagnose::export_measurement(&problem.model, &[(torque, speed)], &effects, &opts, dir, a.force)?;
+        export(&a, &problem, &sim, (torque, speed), dir).context("--export-measurement")?;
         files.push(dir.clone());
     }
     if a.json {
@@ -232,10 +243,68 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     files.iter().try_for_each(|f| emit(&format!("wrote {}\n", f.display())))
 }
 
+/// `--export-measurement DIR` before computing: with `--append` an existing measurement
+/// set, else a new path, an empty folder, or (with `--force`) an earlier set.
+fn check_export_target(dir: &std::path::Path, force: bool, append: bool) -> Result<()> {
+    let flag = "--export-measurement";
+    if append {
+        return gearopt::measure::check_append_target(dir).with_context(|| flag.to_string());
+    }
+    gearopt::report::check_not_input(dir).with_context(|| flag.to_string())?;
+    let busy = std::fs::symlink_metadata(dir).is_ok() && !std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_none());
+    anyhow::ensure!(
+        !busy || force,
+        "{flag}: {} already exists and is not empty: pass --force to replace an earlier measurement set, or --append to add this run to it",
+        dir.display()
+    );
+    Ok(())
+}
+
+/// Writes the run "as if measured" into `dir` (a new set, or appended with `--append`).
+fn export(a: &SimulateArgs, problem: &study::Problem, sim: &Simulation, (torque, speed): (f64, f64), dir: &std::path::Path) -> Result<()> {
+    anyhow::ensure!(a.noise.is_finite() && a.noise >= 0.0, "--noise: must be ≥ 0, got {}", a.noise);
+    let teeth = problem.pair().pinion.teeth;
+    let mut effects = a
+        .effect
+        .iter()
+        .map(|e| gearopt::diagnose::parse_effect(e, teeth).with_context(|| format!("--effect {e}")))
+        .collect::<Result<Vec<_>>>()?;
+    effects.extend(sim.as_effects(&problem.model.config.friction)?);
+    let opts = gearopt::diagnose::ExportOptions {
+        noise_rel: a.noise,
+        seed: a.seed,
+        cycles: a.export_cycles,
+        steps_per_cycle: problem.plant.settings.steps_per_cycle,
+        ..Default::default()
+    };
+    if !a.append {
+        gearopt::diagnose::export_measurement(&problem.model, &[(torque, speed)], &effects, &opts, dir, a.force)?;
+        return Ok(());
+    }
+    let new = gearopt::diagnose::export_dataset(&problem.model, &[(torque, speed)], &effects, &opts)?;
+    let pair = problem.pair();
+    let same_pair = |gp: &str| -> std::result::Result<(), String> {
+        gearopt::measure::same_name(gp, &new.gear_pair)?;
+        // a config of the same name must also be the same pair
+        let other = gearopt::diagnose::resolve_config(dir, gp, None).ok().and_then(|p| gearopt::config::Config::load(&p).ok());
+        match other {
+            Some(c) if &c.pair != pair => Err(format!(
+                "the set's gear pair `{gp}` ({}) is not the pair of --config (another geometry under the same name)",
+                c.path.display()
+            )),
+            _ => Ok(()),
+        }
+    };
+    gearopt::measure::append_dataset(dir, &new, &|rpm| pair.mesh_period_s(units::rpm_to_rad_s(rpm)), &same_pair)?;
+    Ok(())
+}
+
 fn sweep(a: SweepArgs) -> Result<()> {
     let m = a.model.load()?;
     let torques = range_or("torque-range", &a.torque_range, Dimension::Torque, m.config.operating.torque_range_nm.clone())?;
-    anyhow::ensure!(torques.iter().all(|&t| t >= 0.0), "--torque-range: torques must be ≥ 0 N·m (a zero torque is skipped)");
+    if let Some(&t) = torques.iter().find(|&&t| t < 0.0) {
+        torque_sign("--torque-range", t, &format!("{t} N·m"))?;
+    }
     let torques: Vec<f64> = torques.into_iter().filter(|&t| t > 0.0).collect();
     anyhow::ensure!(!torques.is_empty(), "--torque-range: needs at least one torque > 0");
     let speeds = match &a.speed {
@@ -267,6 +336,7 @@ fn sweep(a: SweepArgs) -> Result<()> {
 }
 
 fn optimize(a: OptimizeArgs) -> Result<()> {
+    a.model.warn();
     let job = gearopt::optimize::OptimizeJob {
         config: a.model.config,
         stiffness_table: a.model.stiffness_table,
@@ -284,6 +354,7 @@ fn optimize(a: OptimizeArgs) -> Result<()> {
 }
 
 fn friction_sensitivity(a: FrictionSensitivityArgs) -> Result<()> {
+    a.model.warn();
     let job = gearopt::optimize::SensitivityJob {
         config: a.model.config,
         stiffness_table: a.model.stiffness_table,
@@ -310,7 +381,7 @@ fn diagnose(a: DiagnoseArgs) -> Result<()> {
     let bar = Bar::new(!a.json, "{spinner} diagnose {bar:40} {pos}/{len} fits {elapsed_precise}");
     let summary = gearopt::diagnose::diagnose_with_progress(&a.dataset, a.config.as_deref(), a.out.as_deref(), a.force, &opts, &bar)?;
     // The measurement reader's warnings (ignored columns, keys, …) reach the console too.
-    summary.warnings.iter().for_each(|w| eprintln!("warning: {w}"));
+    args::warn_all(&summary.warnings);
     if a.json {
         emit_json(&summary)?;
     } else {
@@ -337,6 +408,7 @@ fn diagnose(a: DiagnoseArgs) -> Result<()> {
 }
 
 fn paper(a: PaperArgs) -> Result<()> {
+    a.model.warn();
     let settings = gearopt::paper::PaperSettings { stiffness_table: a.model.stiffness_table, ..gearopt::paper::PaperSettings::full() };
     if !a.compare.is_empty() {
         let configs: Vec<_> = std::iter::once(a.model.config).chain(a.compare).collect();
@@ -350,6 +422,24 @@ fn paper(a: PaperArgs) -> Result<()> {
     emit(&summary.text(&a.out))
 }
 
+/// `gearopt init config|objective|relief FILE`: an annotated template (the config and relief
+/// templates in `src/templates/`, the objective the shipped `objectives/balanced.toml`).
+fn init(a: InitArgs) -> Result<()> {
+    const OBJECTIVE_HEAD: &str = "# Objective written by `gearopt init objective` (a copy of objectives/balanced.toml);\n\
+        # every key with its unit, default and range: docs/objective.md. Run it with\n\
+        # gearopt optimize --config CONFIG --objective FILE\n";
+    let text = match a.kind {
+        InitKind::Config => include_str!("templates/config.toml").to_string(),
+        InitKind::Relief => include_str!("templates/relief.toml").to_string(),
+        InitKind::Objective => format!("{OBJECTIVE_HEAD}{}", include_str!("../objectives/balanced.toml")),
+    };
+    let exists = std::fs::symlink_metadata(&a.file).is_ok();
+    anyhow::ensure!(!exists || a.force, "{}: already exists; pass --force to replace it", a.file.display());
+    anyhow::ensure!(!exists || a.file.is_file(), "{}: exists and is not a regular file", a.file.display());
+    gearopt::report::write_atomic(&a.file, text.as_bytes()).with_context(|| a.file.display().to_string())?;
+    emit(&format!("wrote {}\n", a.file.display()))
+}
+
 fn run() -> Result<()> {
     match Cli::parse().command {
         Command::Geometry { model, speed, json } => geometry(model, speed, json),
@@ -361,6 +451,7 @@ fn run() -> Result<()> {
         Command::Paper(a) => paper(a),
         Command::FrictionSensitivity(a) => friction_sensitivity(a),
         Command::Modes(a) => modes(a),
+        Command::Init(a) => init(a),
     }
 }
 
@@ -368,7 +459,8 @@ fn run() -> Result<()> {
 const FLAG_OF_FIELD: [(&str, &str); 5] = [
     ("`export.cycles`", "`--export-cycles`"),
     ("`settings.steps_per_cycle`", "`--steps-per-cycle`"),
-    ("`settings.output_cycles`", "`--cycles`"),
+    // the output-sample limit is on the product --cycles × --steps-per-cycle
+    ("`settings.output_cycles`", "`--cycles` × `--steps-per-cycle`"),
     ("`settings.formulation`", "`--formulation`"),
     ("`operating.speed_rad_s`", "`--speed` (or the config's operating.speed)"),
 ];
@@ -409,9 +501,11 @@ fn main() {
         std::process::exit(130);
     });
     if let Err(e) = run() {
-        eprintln!("error: {}", flag_names(&chain_text(&e)));
+        // a closed stderr is ignored: the exit code still tells
+        let mut err = std::io::stderr().lock();
+        let _ = writeln!(err, "error: {}", flag_names(&chain_text(&e)));
         if chain_text(&e).contains("(set force to replace it)") {
-            eprintln!("hint: pass --force to replace it");
+            let _ = writeln!(err, "hint: pass --force to replace it");
         }
         std::process::exit(2);
     }

@@ -11,6 +11,7 @@
 
 use std::collections::BTreeMap;
 
+mod append;
 mod csvio;
 mod error;
 mod read;
@@ -18,8 +19,9 @@ pub mod timeseries;
 mod tomlio;
 mod write;
 
+pub use append::{append_dataset, check_append_target, same_name};
 pub use error::MeasureError;
-pub use read::read_dataset;
+pub use read::{read_dataset, RUN_KEYS, TOP_KEYS};
 pub use write::write_dataset;
 
 /// The exact value of the required `format` key of `dataset.toml`.
