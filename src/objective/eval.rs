@@ -323,24 +323,77 @@ impl<'a> Evaluator<'a> {
         }
     }
 
-    fn violation(&self, design: &ReliefDesign, points: &[PointResult]) -> (f64, Vec<String>) {
-        let mut total = 0.0;
-        let mut which = Vec::new();
-        for c in &self.spec.constraints {
-            let v = self.constraint_value(c, design, points);
-            let scale = match c.metric {
-                ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 | Metric::PowerLoss) => {
-                    c.max.max(1e-3)
+    /// Every constraint checked at `design` (its nominal `points`): value, limit, miss.
+    pub fn constraint_checks(&self, design: &ReliefDesign, points: &[PointResult]) -> Vec<ConstraintCheck> {
+        self.spec
+            .constraints
+            .iter()
+            .map(|c| {
+                let value = self.constraint_value(c, design, points);
+                let scale = match c.metric {
+                    ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 | Metric::PowerLoss) => {
+                        c.max.max(1e-3)
+                    }
+                    _ => c.max.max(1e-9),
+                };
+                let violation = if value.is_finite() { ((value - c.max) / scale).max(0.0) } else { 1.0 };
+                ConstraintCheck {
+                    key: c.key.clone(),
+                    quantity: c.describe(self.spec),
+                    value,
+                    max: c.max,
+                    unit: c.unit(),
+                    holds: value.is_finite() && value <= c.max,
+                    violation,
                 }
-                _ => c.max.max(1e-9),
-            };
-            let viol = if v.is_finite() { ((v - c.max) / scale).max(0.0) } else { 1.0 };
-            if viol > 0.0 {
-                total += viol;
-                which.push(format!("{} ({:.4e} > {:.4e})", c.key, v, c.max));
-            }
-        }
+            })
+            .collect()
+    }
+
+    fn violation(&self, design: &ReliefDesign, points: &[PointResult]) -> (f64, Vec<String>) {
+        let checks = self.constraint_checks(design, points);
+        let total = checks.iter().map(|c| c.violation).sum();
+        let which = checks.iter().filter(|c| c.violation > 0.0).map(|c| format!("{} ({})", c.key, c.comparison())).collect();
         (total, which)
+    }
+}
+
+/// One constraint checked at one design: `value ≤ max` or not, as it came out.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConstraintCheck {
+    /// Key in the objective file, e.g. `constraint[0]`.
+    pub key: String,
+    /// What is bounded and where, in words (e.g. `ste_pp at the duty cycle's largest torque (101.7 N·m)`).
+    pub quantity: String,
+    /// The value (SI; NaN/inf if not computable).
+    pub value: f64,
+    /// The limit (SI).
+    pub max: f64,
+    /// SI unit of value and limit (`m`, `N`, `W`).
+    pub unit: &'static str,
+    /// `value ≤ max`.
+    pub holds: bool,
+    /// Relative violation (value − max)/max, 0 when it holds (1 for a non-finite value).
+    pub violation: f64,
+}
+
+impl ConstraintCheck {
+    /// The comparison as it came out: `6.44e-6 m > 1.00e-7 m (violated by 6.34e-6 m)` or
+    /// `2.10e-6 m ≤ 3.00e-6 m (holds)`.
+    pub fn comparison(&self) -> String {
+        let u = self.unit;
+        if self.holds {
+            format!("{:.3e} {u} ≤ {:.3e} {u} (holds)", self.value, self.max)
+        } else if self.value.is_finite() {
+            format!("{:.3e} {u} > {:.3e} {u} (violated by {:.3e} {u})", self.value, self.max, self.value - self.max)
+        } else {
+            format!("{} > {:.3e} {u} (violated: not computable)", self.value, self.max)
+        }
+    }
+
+    /// `key: quantity = comparison`, one line of the console and report.
+    pub fn line(&self) -> String {
+        format!("{} ({}): {}", self.key, self.quantity, self.comparison())
     }
 }
 

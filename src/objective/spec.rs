@@ -301,12 +301,17 @@ pub enum ConstraintMetric {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LoadSelector {
-    /// The largest torque of the load range (all speeds).
+    /// The duty cycle's largest torque (all speeds): file value `"largest"` (`"peak"` is
+    /// read as its old name).
+    #[serde(rename = "largest")]
     Peak,
     /// Every operating point.
     All,
     /// The operating points with this torque (N·m; must be in the load range).
     Torque(f64),
+    /// A percent of the config's design load, as written (resolved to `Torque` against the
+    /// config by [`ObjectiveSpec::resolve`]).
+    Percent(f64),
 }
 
 /// An inequality constraint `value ≤ max`.
@@ -320,6 +325,36 @@ pub struct Constraint {
     pub load: LoadSelector,
     /// Upper limit (SI: m, N or W).
     pub max: f64,
+}
+
+impl Constraint {
+    /// SI unit of the bounded quantity.
+    pub fn unit(&self) -> &'static str {
+        match self.metric {
+            ConstraintMetric::Amount | ConstraintMetric::Length => "m",
+            ConstraintMetric::Metric(m) => match m.dimension() {
+                Some(Dimension::Force) => "N",
+                Some(_) => "m",
+                None => "W",
+            },
+        }
+    }
+
+    /// What is bounded and where, in words.
+    pub fn describe(&self, spec: &ObjectiveSpec) -> String {
+        match self.metric {
+            ConstraintMetric::Amount => "largest relief amount of the two gears".into(),
+            ConstraintMetric::Length => "largest relief roll length of the two gears".into(),
+            ConstraintMetric::Metric(Metric::ReliefAmount) => "mean relief amount".into(),
+            ConstraintMetric::Metric(m) => match self.load {
+                LoadSelector::All => format!("largest {} over every operating point", m.name()),
+                LoadSelector::Peak => {
+                    format!("{} at the duty cycle's largest torque ({:.4} N·m)", m.name(), spec.largest_duty_torque_nm())
+                }
+                LoadSelector::Torque(t) => format!("{} at {t:.4} N·m", m.name()),
+            },
+        }
+    }
 }
 
 /// Mean or worst case over the tolerance band.
@@ -663,26 +698,78 @@ fn parse_terms(c: &Ctx, t: &RawTerms) -> Result<Vec<Term>> {
     Ok(terms)
 }
 
-type Load = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+/// Duty cycle as parsed: torques (N·m; NaN where given in percent), percent of the design
+/// load per torque (`None` = absolute), torque weights, speeds (rad/s), speed weights.
+type Load = (Vec<f64>, Vec<Option<f64>>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// Allowed percent of the config's design load for a duty-cycle torque.
+pub const PERCENT_RANGE: (f64, f64) = (0.0, 1000.0);
+
+/// A percentage such as `"40 %"` or `"40%"` (the number), `None` if `v` has no `%`.
+fn parse_percent(v: &str) -> Option<std::result::Result<f64, String>> {
+    let num = v.trim().strip_suffix('%')?.trim();
+    Some(num.parse::<f64>().map_err(|_| format!("cannot read {v:?} as a percentage: write a number and %, e.g. \"40 %\"")))
+}
+
+/// One torque of the duty cycle: absolute (N·m) or percent of the design load.
+fn torque_entry(c: &Ctx, field: &str, v: &str) -> Result<(f64, Option<f64>)> {
+    match parse_percent(v) {
+        Some(p) => {
+            let p = p.map_err(|m| c.err(field, m))?;
+            if !(p > PERCENT_RANGE.0 && p <= PERCENT_RANGE.1) {
+                return Err(c.err(field, format!("a percent of the design load must be within (0, 1000] %, got {v:?}")));
+            }
+            Ok((f64::NAN, Some(p)))
+        }
+        None => Ok((c.q(field, v, Dimension::Torque)?, None)),
+    }
+}
+
+/// `load.range` in torque units or in percent of the design load (`"20%:160%:20%"`).
+fn torque_range(c: &Ctx, r: &str) -> Result<Vec<(f64, Option<f64>)>> {
+    if !r.contains('%') {
+        let v = units::Range::parse(r, Dimension::Torque).map_err(|e| c.err("load.range", e.to_string()))?.values();
+        return Ok(v.into_iter().map(|t| (t, None)).collect());
+    }
+    let parts: Vec<&str> = r.split(':').collect();
+    let bad = || c.err("load.range", format!("{r:?}: a percent range is start%:stop%:step%, e.g. \"20%:160%:20%\""));
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let num = |s: &str| parse_percent(s).and_then(|p| p.ok()).filter(|x| x.is_finite()).ok_or_else(bad);
+    let (start, stop, step) = (num(parts[0])?, num(parts[1])?, num(parts[2])?);
+    if step <= 0.0 || stop < start || (stop - start) / step > 10_000.0 {
+        return Err(bad());
+    }
+    let v = units::Range { start, stop, step }.values();
+    v.into_iter()
+        .map(|p| {
+            if p > PERCENT_RANGE.0 && p <= PERCENT_RANGE.1 {
+                Ok((f64::NAN, Some(p)))
+            } else {
+                Err(c.err("load.range", format!("a percent of the design load must be within (0, 1000] %, got {p} %")))
+            }
+        })
+        .collect()
+}
 
 fn parse_load(c: &Ctx, l: &RawLoad) -> Result<Load> {
-    let torques = match (&l.torques, &l.range) {
-        (Some(t), None) => {
-            t.iter().enumerate().map(|(i, s)| c.q(&format!("load.torques[{i}]"), s, Dimension::Torque)).collect::<Result<Vec<_>>>()?
-        }
-        (None, Some(r)) => units::Range::parse(r, Dimension::Torque).map_err(|e| c.err("load.range", e.to_string()))?.values(),
+    let entries = match (&l.torques, &l.range) {
+        (Some(t), None) => t.iter().enumerate().map(|(i, s)| torque_entry(c, &format!("load.torques[{i}]"), s)).collect::<Result<Vec<_>>>()?,
+        (None, Some(r)) => torque_range(c, r)?,
         _ => return Err(c.err("load.torques", "give exactly one of `torques` (a list) and `range` (start:stop:step)")),
     };
-    if torques.is_empty() {
+    if entries.is_empty() {
         return Err(c.err("load.torques", "empty load range: give at least one pinion torque"));
     }
-    for (i, &t) in torques.iter().enumerate() {
-        if t.is_nan() || t <= 0.0 {
+    for (i, &(t, p)) in entries.iter().enumerate() {
+        if p.is_none() && (t.is_nan() || t <= 0.0) {
             // name the key the user wrote: the list entry, or the range that produced it
             let key = if l.range.is_some() { "load.range".to_string() } else { format!("load.torques[{i}]") };
             return Err(c.err(&key, format!("a torque must be > 0 (the dynamics need a mean load), got {t} N·m")));
         }
     }
+    let (torques, percent): (Vec<f64>, Vec<Option<f64>>) = entries.into_iter().unzip();
     let tw = c.weights("load.weights", &l.weights, torques.len())?;
     let (speeds, sw) = match &l.speeds {
         None => {
@@ -709,7 +796,7 @@ fn parse_load(c: &Ctx, l: &RawLoad) -> Result<Load> {
             (v, w)
         }
     };
-    Ok((torques, tw, speeds, sw))
+    Ok((torques, percent, tw, speeds, sw))
 }
 
 fn parse_constraint(c: &Ctx, i: usize, rc: &RawConstraint, torques: &[f64]) -> Result<Constraint> {
@@ -731,18 +818,23 @@ fn parse_constraint(c: &Ctx, i: usize, rc: &RawConstraint, torques: &[f64]) -> R
                 .ok_or_else(|| c.err(&field, format!("cannot read {:?} as a power ≥ 0: write a number and W, kW or mW", rc.max)))?,
         },
     };
+    let field = format!("{key}.load");
     let load = match rc.load.as_deref() {
-        None | Some("peak") => LoadSelector::Peak,
+        None | Some("largest") | Some("peak") => LoadSelector::Peak,
         Some("all") => LoadSelector::All,
-        Some(t) => {
-            let tq = c
-                .q(&format!("{key}.load"), t, Dimension::Torque)
-                .map_err(|_| c.err(&format!("{key}.load"), format!("{t:?} is neither \"peak\", \"all\" nor a torque with its unit")))?;
-            if !torques.iter().any(|&x| (x - tq).abs() <= 1e-9 * x.max(1.0)) {
-                return Err(c.err(&format!("{key}.load"), format!("torque {t:?} is not in the load range")));
+        Some(t) => match parse_percent(t) {
+            Some(p) => LoadSelector::Percent(p.map_err(|m| c.err(&field, m))?),
+            None => {
+                let tq = c.q(&field, t, Dimension::Torque).map_err(|_| {
+                    c.err(&field, format!("{t:?} is neither \"largest\", \"all\", a torque with its unit nor a percent of the design load"))
+                })?;
+                let absolute = torques.iter().all(|x| x.is_finite());
+                if absolute && !torques.iter().any(|&x| (x - tq).abs() <= 1e-9 * x.max(1.0)) {
+                    return Err(c.err(&field, format!("torque {t:?} is not in the load range")));
+                }
+                LoadSelector::Torque(tq)
             }
-            LoadSelector::Torque(tq)
-        }
+        },
     };
     Ok(Constraint { key, metric, load, max })
 }

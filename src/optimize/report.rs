@@ -5,7 +5,7 @@
 use super::{write_log_csv, OptimizeResult};
 use crate::analysis::PairModel;
 use crate::geometry::relief::{Classical, ReliefDesign, ToothRelief};
-use crate::objective::{mean_amount, Evaluation, Evaluator, Metric, Reference, Status};
+use crate::objective::{mean_amount, ConstraintCheck, Evaluation, Evaluator, Metric, Reference, Status};
 use crate::report::{save_figure_default, write_atomic, Figure, Grid, HeatMap, LinePlot, Page, ReportError, Series, StagedDir};
 use crate::study::PointResult;
 use crate::units::rad_s_to_rpm;
@@ -28,18 +28,32 @@ pub struct ToothOut {
 }
 
 impl Summary {
-    /// The text the CLI prints: the objective, the optimum in µm and mm, the recommendation.
+    /// The text the CLI prints: feasibility first, then the objective, the optimum in µm
+    /// and mm, the recommendation (or why there is none) and the constraint checks.
     pub fn text(&self) -> String {
         let tooth = |t: &Option<ToothOut>| {
             t.as_ref().map_or("none".to_string(), |t| format!("{:.2} µm over {:.3} mm", t.amount_m * 1e6, t.length_m * 1e3))
         };
         let (p, g) = (tooth(&self.optimum.pinion), tooth(&self.optimum.gear));
         let design = if p == g { format!("{p} on both gears") } else { format!("pinion {p}, gear {g}") };
+        let mut s = String::new();
+        if !self.any_feasible {
+            s.push_str(&format!(
+                "NO FEASIBLE DESIGN: none of the {} evaluated designs satisfies the constraints; nothing is recommended.\n",
+                self.evaluations
+            ));
+        }
         let feasible = if self.feasible { "" } else { " — INFEASIBLE: violates a constraint" };
-        format!(
-            "objective {:.6} after {} evaluations (optimum: {design}){feasible}\n{}\n",
-            self.objective, self.evaluations, self.recommendation
-        )
+        s.push_str(&format!("objective {:.6} after {} evaluations (optimum: {design}){feasible}\n", self.objective, self.evaluations));
+        s.push_str(&self.recommendation);
+        s.push('\n');
+        for c in &self.constraints {
+            s.push_str(&format!("  {}\n", c.line()));
+        }
+        for w in &self.warnings {
+            s.push_str(&format!("warning: {w}\n"));
+        }
+        s
     }
 }
 
@@ -115,8 +129,16 @@ pub struct Summary {
     pub local_iterations: usize,
     /// Comparison rows: none, short, medium, long, ste-only, optimum.
     pub designs: Vec<DesignRow>,
-    /// Name of the recommended row.
-    pub recommended: String,
+    /// Some evaluated design (of the optimizer or the comparison) satisfies every constraint.
+    pub any_feasible: bool,
+    /// Name of the recommended row; `null` when no evaluated design is feasible.
+    pub recommended: Option<String>,
+    /// Name of the least-violating comparison row when no design is feasible, else `null`.
+    pub least_violating: Option<String>,
+    /// Every constraint checked at the recommended (or least-violating) design, as it came out.
+    pub constraints: Vec<ConstraintCheck>,
+    /// Defaults used and inputs worth a second look (printed in the console and the report).
+    pub warnings: Vec<String>,
     /// Why (written from the numbers).
     pub recommendation: String,
     /// How the terms are normalised.
@@ -204,22 +226,41 @@ pub fn comparison_designs(ev: &Evaluator, result: &OptimizeResult) -> Vec<Relief
     v
 }
 
-/// Build the summary (evaluates the comparison designs).
-pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evaluation>) {
-    let designs = comparison_designs(ev, result);
-    let evals: Vec<Evaluation> = designs.iter().map(|d| ev.evaluate(d)).collect();
-    let mut rows: Vec<DesignRow> = evals.iter().map(|e| row(e, ev)).collect();
-    let rec = rows
-        .iter()
+/// The recommended row: the feasible comparison design of lowest cost (none if none is feasible).
+fn recommended_row(rows: &[DesignRow]) -> Option<usize> {
+    rows.iter()
         .enumerate()
         .filter(|(_, r)| r.status == "ok")
         .fold(None, |b: Option<(usize, f64)>, (i, r)| match b {
             Some((_, c)) if c <= r.cost => b,
             _ => Some((i, r.cost)),
         })
-        .map_or(rows.len() - 1, |b| b.0);
-    rows[rec].recommended = true;
-    let best = result.best();
+        .map(|b| b.0)
+}
+
+/// The comparison design of least summed relative violation (evaluable ones only).
+fn least_violating(evals: &[Evaluation]) -> Option<usize> {
+    (0..evals.len())
+        .filter(|&i| matches!(evals[i].status, Status::Infeasible(_)))
+        .fold(None, |b: Option<usize>, i| match b {
+            Some(j) if evals[j].violation <= evals[i].violation => b,
+            _ => Some(i),
+        })
+}
+
+/// Build the summary (evaluates the comparison designs). Feasibility first: when no
+/// evaluated design satisfies the constraints nothing is recommended, and the summary
+/// names the least-violating design and each constraint's miss.
+pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evaluation>) {
+    let designs = comparison_designs(ev, result);
+    let evals: Vec<Evaluation> = designs.iter().map(|d| ev.evaluate(d)).collect();
+    let mut rows: Vec<DesignRow> = evals.iter().map(|e| row(e, ev)).collect();
+    let rec = recommended_row(&rows);
+    let any_feasible = rec.is_some() || result.records.iter().any(|r| r.eval.status == Status::Ok);
+    let lv = if rec.is_none() { least_violating(&evals) } else { None };
+    if let Some(r) = rec {
+        rows[r].recommended = true;
+    }
     let opt = &evals[evals.len() - 1];
     let terms = ev
         .spec
@@ -234,6 +275,12 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         .collect();
     let (speeds, _) = ev.spec.speeds(&ev.model.config);
     let band = ev.spec.robust.map_or(1, |r| r.offsets().len());
+    let shown = rec.or(lv).unwrap_or(evals.len() - 1);
+    let constraints = ev.checks_over_band(&evals[shown]);
+    let recommendation = match rec {
+        Some(r) => recommendation(ev, &evals, &rows, r),
+        None => infeasible_text(&evals, lv, &constraints, result.records.len()),
+    };
     let summary = Summary {
         objective_name: ev.spec.name.clone(),
         config_name: ev.model.config.name.clone(),
@@ -245,8 +292,12 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         evaluations: result.records.len(),
         analyses_per_evaluation: ev.spec.torques_nm.len() * speeds.len() * band,
         local_iterations: result.local_iterations.len(),
-        recommendation: recommendation(ev, &evals, &rows, rec),
-        recommended: rows[rec].design.name.clone(),
+        recommendation,
+        any_feasible,
+        recommended: rec.map(|r| rows[r].design.name.clone()),
+        least_violating: lv.map(|i| rows[i].design.name.clone()),
+        constraints,
+        warnings: ev.warnings(),
         designs: rows,
         normalisation: normalisation_text(ev),
         load_torques_nm: ev.spec.torques_nm.clone(),
@@ -256,8 +307,29 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         friction_model: ev.friction.name().to_string(),
         convergence: result.best_so_far(),
     };
-    debug_assert!(best.eval.cost.is_finite());
     (summary, evals)
+}
+
+/// Why nothing is recommended: the least-violating design and how far each constraint is missed.
+fn infeasible_text(evals: &[Evaluation], lv: Option<usize>, checks: &[ConstraintCheck], evaluations: usize) -> String {
+    let mut s = format!(
+        "No feasible design: none of the {evaluations} designs the optimizer evaluated, nor the classical and STE-only designs, satisfies the constraints, so nothing is recommended."
+    );
+    match lv {
+        Some(i) => {
+            let e = &evals[i];
+            s.push_str(&format!(
+                " The least-violating design is {} ({}; summed relative violation {:.4}); its constraints: ",
+                e.design.name,
+                describe(&e.design),
+                e.violation
+            ));
+            s.push_str(&checks.iter().map(ConstraintCheck::line).collect::<Vec<_>>().join("; "));
+            s.push_str(". Relax a constraint or widen the design box.");
+        }
+        None => s.push_str(" No comparison design could be evaluated at all."),
+    }
+    s
 }
 
 fn normalisation_text(ev: &Evaluator) -> String {
@@ -417,15 +489,7 @@ fn checks_text(ev: &Evaluator, evals: &[Evaluation], rec: usize, classical_best:
         ));
     }
     if !ev.spec.constraints.is_empty() {
-        let active: Vec<String> = ev
-            .spec
-            .constraints
-            .iter()
-            .map(|c| {
-                let v = ev.constraint_value(c, &r.design, &r.points);
-                format!("{} = {:.4e} ≤ {:.4e}", c.key, v, c.max)
-            })
-            .collect();
+        let active: Vec<String> = ev.checks_over_band(r).iter().map(ConstraintCheck::line).collect();
         s.push_str(&format!(" Constraints: {}.", active.join("; ")));
     }
     let worse: Vec<String> = evals
