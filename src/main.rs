@@ -277,11 +277,21 @@ fn optimize(a: OptimizeArgs) -> Result<()> {
     let bar = Bar::new(!a.json, "{spinner} {bar:40} {pos} evaluations ({per_sec}) {elapsed_precise}");
     let summary = gearopt::optimize::run_job(&job, &bar)?;
     if a.json {
-        return emit_json(&summary);
+        emit_json(&summary)?;
+    } else {
+        emit(&summary.text())?;
+        a.out.iter().try_for_each(|dir| emit(&format!("report: {}\n", dir.join("index.html").display())))?;
     }
-    emit(&summary.text())?;
-    a.out.iter().try_for_each(|dir| emit(&format!("report: {}\n", dir.join("index.html").display())))
+    if !summary.any_feasible {
+        // README "Exit codes": the run worked, but no evaluated design satisfies the constraints.
+        std::process::exit(EXIT_NO_FEASIBLE_DESIGN);
+    }
+    Ok(())
 }
+
+/// Exit code of `optimize` when no evaluated design satisfies the objective's constraints
+/// (the report is written; nothing is recommended). README, "Exit codes".
+const EXIT_NO_FEASIBLE_DESIGN: i32 = 3;
 
 fn friction_sensitivity(a: FrictionSensitivityArgs) -> Result<()> {
     let job = gearopt::optimize::SensitivityJob {

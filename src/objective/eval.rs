@@ -93,8 +93,10 @@ type Nominal = (Vec<PointResult>, Vec<f64>, Vec<TermValue>, f64);
 pub struct Evaluator<'a> {
     /// The pair.
     pub model: &'a PairModel,
-    /// The objective.
-    pub spec: &'a ObjectiveSpec,
+    /// The objective, its percent loads resolved against the config's design load.
+    pub spec: ObjectiveSpec,
+    /// Where the run's speed and friction came from when the objective does not give them.
+    pub sources: Vec<String>,
     /// Friction model of the run.
     pub friction: FrictionModel,
     /// Compute the dynamic metrics at every evaluation (even when no term needs them).
@@ -106,18 +108,56 @@ pub struct Evaluator<'a> {
 
 impl<'a> Evaluator<'a> {
     /// Validate the objective against the pair and compute the involute references.
-    pub fn new(model: &'a PairModel, spec: &'a ObjectiveSpec, all_metrics: bool) -> Result<Evaluator<'a>> {
+    pub fn new(model: &'a PairModel, spec: &ObjectiveSpec, all_metrics: bool) -> Result<Evaluator<'a>> {
+        let mut spec = spec.clone();
+        spec.resolve(&model.config)?;
+        let sources = spec.operating_sources(&model.config, &|section, key| config_gives(&model.config, section, key))?;
         spec.check_against(model.pair())?;
         let friction = spec.friction_model(&model.config)?;
         let problem = Problem::new(model.clone(), friction.clone(), spec.dynamics);
         let (s, w) = spec.speeds(&model.config);
-        let mut ev =
-            Evaluator { model, spec, friction, all_metrics, problem, speeds: s.into_iter().zip(w).collect(), reference: Vec::new() };
+        let speeds = s.into_iter().zip(w).collect();
+        let mut ev = Evaluator { model, spec, sources, friction, all_metrics, problem, speeds, reference: Vec::new() };
         let none = ReliefDesign::none();
-        ev.reference = ev.points(&none, &spec.torques_nm, true).map_err(|m| {
+        ev.reference = ev.points(&none, &ev.spec.torques_nm, true).map_err(|m| {
             Error::invalid("objective", format!("the perfect involute (the reference of every term) cannot be evaluated: {m}"))
         })?;
         Ok(ev)
+    }
+
+    /// Torques of the report's maps (N·m): the config's `operating.torque_range` when it
+    /// gives one, else 0 … 1.25 × the larger of the design load and the duty cycle's
+    /// largest torque in 40 steps (never another pair's range).
+    pub fn map_torques(&self) -> Vec<f64> {
+        if config_gives(&self.model.config, "operating", "torque_range") {
+            return self.model.config.operating.torque_range_nm.clone();
+        }
+        let top = 1.25 * self.model.config.relief_peak_torque_nm.max(self.spec.largest_duty_torque_nm());
+        (0..=40).map(|i| top * i as f64 / 40.0).collect()
+    }
+
+    /// Inputs worth a second look: where speed and friction came from, and a duty cycle
+    /// far from the config's design load (an objective written for another pair).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = self.sources.clone();
+        if !config_gives(&self.model.config, "operating", "torque_range") {
+            let t = self.map_torques();
+            w.push(format!(
+                "the config gives no operating.torque_range: the report's maps run 0 … {:.2} N·m (1.25 × the larger of the design load and the duty cycle's largest torque)",
+                t[t.len() - 1]
+            ));
+        }
+        let design = self.model.config.relief_peak_torque_nm;
+        let largest = self.spec.largest_duty_torque_nm();
+        let absolute = self.spec.torque_percent.iter().all(Option::is_none);
+        let ratio = largest / design;
+        if absolute && !(0.25..=2.0).contains(&ratio) {
+            w.push(format!(
+                "the duty cycle's largest torque {largest:.2} N·m is {:.0} % of the config's design load {design:.2} N·m (relief.peak_torque): was the objective written for another pair? Loads can be written as percent of the design load (\"40 %\")",
+                100.0 * ratio
+            ));
+        }
+        w
     }
 
     /// The perfect involute's results at the run's operating points.
@@ -309,13 +349,14 @@ impl<'a> Evaluator<'a> {
             ConstraintMetric::Length => both(|r| r.length_m),
             ConstraintMetric::Metric(Metric::ReliefAmount) => mean_amount(design),
             ConstraintMetric::Metric(m) => {
-                let peak = self.spec.peak_torque_nm();
+                let peak = self.spec.largest_duty_torque_nm();
                 points
                     .iter()
                     .filter(|p| match c.load {
                         LoadSelector::All => true,
                         LoadSelector::Peak => p.torque_nm == peak,
                         LoadSelector::Torque(t) => (p.torque_nm - t).abs() <= 1e-9 * t.max(1.0),
+                        LoadSelector::Percent(_) => false, // resolved by ObjectiveSpec::resolve
                     })
                     .map(|p| m.at(p))
                     .fold(f64::NEG_INFINITY, f64::max)
@@ -339,7 +380,7 @@ impl<'a> Evaluator<'a> {
                 let violation = if value.is_finite() { ((value - c.max) / scale).max(0.0) } else { 1.0 };
                 ConstraintCheck {
                     key: c.key.clone(),
-                    quantity: c.describe(self.spec),
+                    quantity: c.describe(&self.spec),
                     value,
                     max: c.max,
                     unit: c.unit(),
@@ -348,6 +389,11 @@ impl<'a> Evaluator<'a> {
                 }
             })
             .collect()
+    }
+
+    /// The constraint checks of an evaluation (at its nominal points).
+    pub fn checks_over_band(&self, e: &Evaluation) -> Vec<ConstraintCheck> {
+        self.constraint_checks(&e.design, &e.points)
     }
 
     fn violation(&self, design: &ReliefDesign, points: &[PointResult]) -> (f64, Vec<String>) {
@@ -443,4 +489,12 @@ fn point_failure(p: &PointResult, analysis: Analysis) -> std::result::Result<(),
         return Err(format!("non-finite dynamic metrics at {t:.3} N·m, {w:.2} rad/s"));
     }
     Ok(())
+}
+
+/// Whether the config file writes `section.key` (re-read as plain TOML; a file that cannot
+/// be read again counts as giving it, since the config was read and validated before).
+fn config_gives(config: &crate::config::Config, section: &str, key: &str) -> bool {
+    let Ok(text) = std::fs::read_to_string(&config.path) else { return true };
+    let Ok(v) = text.parse::<toml::Table>() else { return true };
+    v.get(section).and_then(|s| s.get(key)).is_some()
 }

@@ -97,8 +97,8 @@
 mod eval;
 mod spec;
 
-pub use eval::{mean_amount, Evaluation, Evaluator, Status, TermValue, FAILED_COST, INFEASIBLE_COST};
+pub use eval::{mean_amount, ConstraintCheck, Evaluation, Evaluator, Status, TermValue, FAILED_COST, INFEASIBLE_COST};
 pub use spec::{
-    Bounds, Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, OptimizerSettings, Reference, RobustMode,
+    Bounds, Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, OptimizerSettings, Reference, RobustMode, PERCENT_RANGE,
     Robustness, Term, TERM_NAMES,
 };

@@ -352,6 +352,7 @@ impl Constraint {
                     format!("{} at the duty cycle's largest torque ({:.4} N·m)", m.name(), spec.largest_duty_torque_nm())
                 }
                 LoadSelector::Torque(t) => format!("{} at {t:.4} N·m", m.name()),
+                LoadSelector::Percent(p) => format!("{} at {p} % of the design load", m.name()),
             },
         }
     }
@@ -431,6 +432,14 @@ pub struct ObjectiveSpec {
     pub terms: Vec<Term>,
     /// Pinion torques of the duty cycle (N·m), > 0.
     pub torques_nm: Vec<f64>,
+    /// Per duty-cycle torque, the percent of the config's design load (`relief.peak_torque`)
+    /// it was written as; `None` = an absolute torque.
+    pub torque_percent: Vec<Option<f64>>,
+    /// The config's design load the percentages were resolved against (N·m); `None` until
+    /// [`ObjectiveSpec::resolve`].
+    pub design_load_nm: Option<f64>,
+    /// Defaults of this file that were used (key = value), for the report.
+    pub defaults_used: Vec<String>,
     /// Torque weights, normalised to sum 1.
     pub torque_weights: Vec<f64>,
     /// Pinion speeds (rad/s); empty = the config's operating speed.
@@ -526,7 +535,8 @@ impl ObjectiveSpec {
         let c = Ctx { file: path };
         let raw: RawObjective = c.parse_toml(text)?;
         let terms = parse_terms(&c, &raw.terms)?;
-        let (torques_nm, torque_weights, speeds_rad_s, speed_weights) = parse_load(&c, &raw.load)?;
+        let (torques_nm, torque_percent, torque_weights, speeds_rad_s, speed_weights) = parse_load(&c, &raw.load)?;
+        let defaults_used = defaults_used(&raw);
         let friction = match &raw.friction {
             None => None,
             Some(f) => {
@@ -569,6 +579,9 @@ impl ObjectiveSpec {
             description: raw.description,
             terms,
             torques_nm,
+            torque_percent,
+            design_load_nm: None,
+            defaults_used,
             torque_weights,
             speeds_rad_s,
             speed_weights,
@@ -640,9 +653,69 @@ impl ObjectiveSpec {
         }
     }
 
-    /// Largest torque of the load range (N·m).
-    pub fn peak_torque_nm(&self) -> f64 {
+    /// The duty cycle's largest torque (N·m; NaN entries of unresolved percentages skipped).
+    /// Not the config's design load (`relief.peak_torque`, [`ObjectiveSpec::design_load_nm`]).
+    pub fn largest_duty_torque_nm(&self) -> f64 {
         self.torques_nm.iter().cloned().fold(0.0, f64::max)
+    }
+
+    /// Resolve the loads written as percentages against the config's design load
+    /// (`relief.peak_torque`) and check the constraints' torques against the duty cycle.
+    pub fn resolve(&mut self, config: &Config) -> Result<()> {
+        let design = config.relief_peak_torque_nm;
+        if self.torque_percent.len() != self.torques_nm.len() {
+            // torques replaced by a caller: absolute
+            self.torque_percent = vec![None; self.torques_nm.len()];
+        }
+        for (t, p) in self.torques_nm.iter_mut().zip(&self.torque_percent) {
+            if let Some(p) = p {
+                *t = p / 100.0 * design;
+            }
+        }
+        let torques = self.torques_nm.clone();
+        for c in &mut self.constraints {
+            if let LoadSelector::Percent(p) = c.load {
+                c.load = LoadSelector::Torque(p / 100.0 * design);
+            }
+            if let LoadSelector::Torque(t) = c.load {
+                if !torques.iter().any(|&x| (x - t).abs() <= 1e-9 * x.max(1.0)) {
+                    let field = format!("{}.load", c.key);
+                    return Err(self.error(&field, format!("torque {t:.4} N·m is not in the load range")));
+                }
+            }
+        }
+        self.design_load_nm = Some(design);
+        Ok(())
+    }
+
+    /// The run's operating data must come from somewhere explicit: a speed from the file's
+    /// `load.speeds` or the config's `operating.speed`, friction from the file's
+    /// `[friction]` or the config's `[friction]`. `given(section, key)` says whether the
+    /// config file wrote a key. Returns the notes of what was taken from the config.
+    pub fn operating_sources(&self, config: &Config, given: &dyn Fn(&str, &str) -> bool) -> Result<Vec<String>> {
+        let cfg = config.path.display();
+        let mut notes = Vec::new();
+        if self.speeds_rad_s.is_empty() {
+            if !given("operating", "speed") {
+                return Err(self.error(
+                    "load.speeds",
+                    format!("missing: neither this file's load.speeds nor the config's operating.speed ({cfg}) gives a pinion speed"),
+                ));
+            }
+            let rpm = crate::units::rad_s_to_rpm(config.operating.speed_rad_s);
+            notes.push(format!("speed {rpm:.1} rpm from the config's operating.speed (the objective gives no load.speeds)"));
+        }
+        if self.friction.is_none() {
+            if !given("friction", "model") {
+                return Err(self.error(
+                    "friction.model",
+                    format!("missing: neither this file's [friction] nor the config's [friction] ({cfg}) gives a friction model"),
+                ));
+            }
+            let f = &config.friction;
+            notes.push(format!("friction {} (μ = {}) from the config's [friction] (the objective has no [friction])", f.model, f.mu));
+        }
+        Ok(notes)
     }
 
     /// Some term or constraint needs the dynamic model.
@@ -882,4 +955,31 @@ fn parse_dynamics(c: &Ctx, d: Option<&RawDynamics>) -> Result<DynamicSettings> {
         }
     }
     Ok(s)
+}
+
+/// The defaults of an objective file that a run uses, as `key = value (default)`.
+fn defaults_used(raw: &RawObjective) -> Vec<String> {
+    let mut v = Vec::new();
+    let mut note = |missing: bool, text: &str| {
+        if missing {
+            v.push(format!("{text} (default)"));
+        }
+    };
+    note(raw.load.weights.is_none(), "load.weights = equal");
+    if let Some(f) = &raw.friction {
+        note(f.mu.is_none(), "friction.mu = 0.04");
+        note(f.phi.is_none(), "friction.phi = 5000 1/m");
+    }
+    note(raw.design.shape.is_none(), "design.shape = linear");
+    note(raw.design.coupling.is_none(), "design.coupling = together");
+    for (i, c) in raw.constraint.iter().enumerate() {
+        note(c.load.is_none(), &format!("constraint[{i}].load = largest"));
+    }
+    if let Some(r) = &raw.robust {
+        note(r.points.is_none(), "robust.points = 3");
+        note(r.mode.is_none(), "robust.mode = worst");
+    }
+    note(raw.optimizer.is_none(), "[optimizer] = grid 11, random_samples 0, seed 1, starts 2, local_iterations 60, restarts 6, tolerance 1e-7");
+    note(raw.dynamics.is_none(), "[dynamics] = steps_per_cycle 256 (raised by the mode-period rule), formulation linear");
+    v
 }

@@ -77,9 +77,12 @@ pub struct DesignRow {
     pub terms: BTreeMap<String, f64>,
     /// Every metric, duty-cycle mean (SI: N, m, W).
     pub means_si: BTreeMap<String, f64>,
-    /// p-p STE at the peak torque of the load range (m).
+    /// p-p STE at the duty cycle's largest torque (m); old name of
+    /// `ste_pp_at_largest_duty_torque_m`, kept for scripts.
     pub ste_pp_at_peak_m: f64,
-    /// p-p STE at the config's peak design torque of the classical reliefs (m).
+    /// p-p STE at the duty cycle's largest torque (m).
+    pub ste_pp_at_largest_duty_torque_m: f64,
+    /// p-p STE at the config's design load `relief.peak_torque` (m).
     pub ste_pp_at_design_load_m: f64,
     /// Objective J.
     pub objective: f64,
@@ -139,6 +142,17 @@ pub struct Summary {
     pub constraints: Vec<ConstraintCheck>,
     /// Defaults used and inputs worth a second look (printed in the console and the report).
     pub warnings: Vec<String>,
+    /// Defaults of the objective file the run used (`key = value (default)`).
+    pub defaults: Vec<String>,
+    /// The config's design load `relief.peak_torque` (N·m): the classical designs' load and
+    /// the base of percent loads.
+    #[serde(rename = "design_load_Nm")]
+    pub design_load_nm: f64,
+    /// The duty cycle's largest torque (N·m), where `load = "largest"` constraints are checked.
+    #[serde(rename = "largest_duty_torque_Nm")]
+    pub largest_duty_torque_nm: f64,
+    /// Each duty-cycle torque as a percent of the design load (as written, or computed).
+    pub load_percent_of_design_load: Vec<f64>,
     /// Why (written from the numbers).
     pub recommendation: String,
     /// How the terms are normalised.
@@ -176,12 +190,14 @@ fn design_out(d: &ReliefDesign, model: &PairModel) -> DesignOut {
 }
 
 fn row(e: &Evaluation, ev: &Evaluator) -> DesignRow {
-    let peak = ev.spec.peak_torque_nm();
+    let peak = ev.spec.largest_duty_torque_nm();
+    let at_largest = e.points.iter().filter(|p| p.torque_nm == peak).map(|p| p.ste_pp_m).fold(f64::NAN, f64::max);
     DesignRow {
         design: design_out(&e.design, ev.model),
         terms: e.terms.iter().map(|t| (t.metric.name().to_string(), t.normalised)).collect(),
         means_si: e.terms.iter().map(|t| (t.metric.name().to_string(), t.mean_si)).collect(),
-        ste_pp_at_peak_m: e.points.iter().filter(|p| p.torque_nm == peak).map(|p| p.ste_pp_m).fold(f64::NAN, f64::max),
+        ste_pp_at_peak_m: at_largest,
+        ste_pp_at_largest_duty_torque_m: at_largest,
         ste_pp_at_design_load_m: {
             let k = |s: f64| ev.model.k(s);
             ev.model.static_model(&e.design, &k).solve(ev.model.config.relief_peak_torque_nm).ste_pp_m
@@ -205,6 +221,7 @@ pub fn ste_only_optimum(ev: &Evaluator) -> Option<ReliefDesign> {
         Term { metric: M::ReliefAmount, weight: 0.05, reference: Reference::Bound },
     ];
     spec.torques_nm = vec![ev.model.config.relief_peak_torque_nm];
+    spec.torque_percent = vec![None];
     spec.torque_weights = vec![1.0];
     spec.constraints.clear();
     spec.robust = None;
@@ -298,6 +315,10 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         least_violating: lv.map(|i| rows[i].design.name.clone()),
         constraints,
         warnings: ev.warnings(),
+        defaults: ev.spec.defaults_used.clone(),
+        design_load_nm: ev.model.config.relief_peak_torque_nm,
+        largest_duty_torque_nm: ev.spec.largest_duty_torque_nm(),
+        load_percent_of_design_load: ev.spec.torques_nm.iter().map(|t| 100.0 * t / ev.model.config.relief_peak_torque_nm).collect(),
         designs: rows,
         normalisation: normalisation_text(ev),
         load_torques_nm: ev.spec.torques_nm.clone(),
@@ -435,10 +456,10 @@ fn metrics_text(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec: u
         ));
     }
     s.push_str(&format!(
-        "mean p-p STE {} µm (involute {} µm), p-p STE at the peak torque {:.1} N·m {} µm.",
+        "mean p-p STE {} µm (involute {} µm), p-p STE at the duty cycle's largest torque {:.1} N·m {} µm.",
         um(m(r, Metric::StePp)),
         um(m(none, Metric::StePp)),
-        ev.spec.peak_torque_nm(),
+        ev.spec.largest_duty_torque_nm(),
         um(rows[rec].ste_pp_at_peak_m)
     ));
     s
@@ -504,12 +525,9 @@ fn checks_text(ev: &Evaluator, evals: &[Evaluation], rec: usize, classical_best:
     s
 }
 
-/// Torques of the report's sweeps: the config's range without 0, at most 20 points.
-fn sweep_torques(model: &PairModel, spec_peak: f64) -> Vec<f64> {
-    let mut t: Vec<f64> = model.config.operating.torque_range_nm.iter().cloned().filter(|&t| t > 0.0).collect();
-    if t.len() < 3 {
-        t = (1..=12).map(|i| spec_peak * 1.5 * i as f64 / 12.0).collect();
-    }
+/// Torques of the report's sweeps: the map torques without 0, at most 20 points.
+fn sweep_torques(ev: &Evaluator) -> Vec<f64> {
+    let t: Vec<f64> = ev.map_torques().into_iter().filter(|&t| t > 0.0).collect();
     let step = t.len().div_ceil(20);
     t.into_iter().step_by(step.max(1)).collect()
 }
@@ -650,7 +668,7 @@ fn convergence(result: &OptimizeResult) -> FigureOut {
 /// 3. Metrics vs torque: p-p bearing forces, STE and DTE of every design at the first speed.
 fn vs_torque(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
     let model = ev.model;
-    let torques = sweep_torques(model, ev.spec.peak_torque_nm());
+    let torques = sweep_torques(ev);
     let (speeds, _) = ev.spec.speeds(&model.config);
     let speed = speeds[0];
     let sweeps: Vec<Result<Vec<PointResult>, String>> = designs.iter().map(|d| ev.points(d, &torques, true)).collect();
@@ -662,7 +680,7 @@ fn vs_torque(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
                 p = p.with_series(style(i, &d.name, Series::line(d.name.clone(), x, y)));
             }
         }
-        p.with_vline(ev.spec.peak_torque_nm(), "peak of load range")
+        p.with_vline(ev.spec.largest_duty_torque_nm(), "largest duty-cycle torque")
     };
     let grid = Grid::new(format!("p-p responses vs torque at {:.0} rpm ({} friction)", rad_s_to_rpm(speed), ev.friction.name()), 2)
         .with_panel(panel("p-p LOA bearing force", "p-p F_LOA (N)", &|p| Metric::LoaPp.at(p)))
@@ -682,7 +700,7 @@ fn vs_torque(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
 fn harris(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
     let model = ev.model;
     let k = |s: f64| model.k(s);
-    let ht: Vec<f64> = model.config.operating.torque_range_nm.clone();
+    let ht: Vec<f64> = ev.map_torques();
     let mut harris = LinePlot::new("Harris map", "pinion torque (N·m)", "p-p STE (µm)");
     for (i, d) in designs.iter().enumerate() {
         let y: Vec<f64> = model.static_model(d, &k).harris(&ht).iter().map(|v| v * 1e6).collect();
@@ -690,8 +708,8 @@ fn harris(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
         harris = harris.with_series(if d.name == "optimum" { s } else { s.dashed() });
     }
     let harris = harris
-        .with_vline(model.config.relief_peak_torque_nm, "classical peak design load")
-        .with_vline(ev.spec.peak_torque_nm(), "peak of load range");
+        .with_vline(model.config.relief_peak_torque_nm, "design load (relief.peak_torque)")
+        .with_vline(ev.spec.largest_duty_torque_nm(), "largest duty-cycle torque");
     (
         harris.into(),
         "harris",
@@ -763,7 +781,7 @@ fn design_table(summary: &Summary, ev: &Evaluator) -> (Vec<String>, Vec<Vec<Stri
             "mean p-p LOA (N)",
             "mean p-p OLOA (N)",
             "mean p-p STE (µm)",
-            "p-p STE at peak of range (µm)",
+            "p-p STE at largest duty torque (µm)",
             "p-p STE at design load (µm)",
             "mean p-p DTE (µm)",
             "friction loss (W)",
@@ -827,10 +845,14 @@ pub fn write_report(
     write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())?;
     let csv = write_log_csv(result).map_err(|e| ReportError::Render { path: dir.join("evaluations.csv"), message: e.to_string() })?;
     write_atomic(&dir.join("evaluations.csv"), &csv)?;
-    let spec = ev.spec;
+    let spec = &ev.spec;
     let model = ev.model;
     let (speeds, sw) = spec.speeds(&model.config);
-    let mut page = Page::new(format!("Tip-relief optimization: {} on {}", spec.name, model.config.name))
+    let mut page = Page::new(format!("Tip-relief optimization: {} on {}", spec.name, model.config.name));
+    if !summary.any_feasible {
+        page = page.heading(2, "No feasible design").paragraph(summary.recommendation.clone());
+    }
+    page = page
         .paragraph(format!(
             "{} Pair `{}` ({}), objective file `{}`, friction model {}, relief shape {} ({} pinion and gear), {} evaluations of {} static + dynamic analyses each.",
             spec.description.clone().unwrap_or_default(),
@@ -843,9 +865,15 @@ pub fn write_report(
             summary.evaluations,
             summary.analyses_per_evaluation
         ))
-        .heading(2, "Recommendation")
-        .paragraph(summary.recommendation.clone())
-        .heading(2, "Designs");
+        .heading(2, if summary.any_feasible { "Recommendation" } else { "Least-violating design" })
+        .paragraph(summary.recommendation.clone());
+    if !summary.constraints.is_empty() {
+        page = page.heading(2, "Constraints").table(
+            vec!["constraint".into(), "quantity".into(), "comparison (SI)".into()],
+            summary.constraints.iter().map(|c| vec![c.key.clone(), c.quantity.clone(), c.comparison()]).collect(),
+        );
+    }
+    page = page.heading(2, "Designs");
     let (h, rows) = design_table(summary, ev);
     page = page.table(h, rows).paragraph(format!(
         "Amounts at the tip, roll lengths along the line of action from the tip, start roll angle of the relief on each gear. {} Means are duty-cycle weighted; forces are the pinion bearing's; STE from the static model.",
@@ -871,6 +899,7 @@ pub fn write_report(
             r.length_tolerance_m * 1e3
         ))
     ));
+    page = page.heading(2, "Defaults and warnings").paragraph(defaults_text(summary, spec));
     page = page.heading(2, "Figures");
     for (stem, cap) in &figs {
         page = page.figure(stem, cap);
@@ -887,4 +916,21 @@ pub fn write_report(
         files.push(dir.join(format!("{stem}.png")));
     }
     Ok(files)
+}
+
+/// Every default the run used and every warning, as one paragraph of the report.
+fn defaults_text(summary: &Summary, spec: &crate::objective::ObjectiveSpec) -> String {
+    let mut items: Vec<String> = summary.warnings.iter().map(|w| format!("Warning: {w}.")).collect();
+    if summary.defaults.is_empty() {
+        items.push("The objective file sets every key; no default of it is used.".into());
+    } else {
+        items.push(format!("Defaults of the objective file used: {}.", summary.defaults.join("; ")));
+    }
+    if let Some(d) = spec.design_load_nm {
+        items.push(format!(
+            "Design load (the config's relief.peak_torque, the load of the classical designs and of every percent load): {d:.4} N·m; the duty cycle's largest torque: {:.4} N·m.",
+            spec.largest_duty_torque_nm()
+        ));
+    }
+    items.join(" ")
 }

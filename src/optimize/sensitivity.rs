@@ -184,7 +184,7 @@ pub fn run_sensitivity(job: &SensitivityJob, progress: &dyn Progress) -> Result<
         config_file: job.config.clone(),
         friction_model: friction.model.name().to_string(),
         phi_per_m: friction.phi_per_m,
-        load_torques_nm: spec.torques_nm.clone(),
+        load_torques_nm: evs.first().map_or_else(|| spec.torques_nm.clone(), |e| e.spec.torques_nm.clone()),
         speeds_rad_s: speeds,
         amount_bounds_m: spec.bounds.amount_m,
         length_bounds_m: spec.bounds.length_m,
