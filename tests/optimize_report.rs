@@ -61,13 +61,14 @@ fn report_folder_is_complete_and_summary_is_deterministic() {
     for f in ["report.md", "index.html", "evaluations.csv"] {
         assert!(ra.join(f).is_file(), "{f} missing");
     }
-    for stem in ["landscape", "convergence", "vs_torque", "harris", "pareto"] {
+    for stem in ["landscape", "convergence", "vs_torque", "harris", "pareto", "profile-chart"] {
         for ext in ["svg", "png"] {
             assert!(ra.join(format!("{stem}.{ext}")).is_file(), "{stem}.{ext} missing");
         }
     }
     let html = std::fs::read_to_string(ra.join("index.html")).expect("html");
-    assert_eq!(html.matches("<svg").count(), 5, "index.html must inline the five figures");
+    assert_eq!(html.matches("<svg").count(), 6, "index.html must inline the six figures");
+    assert!(ra.join("profile-chart.csv").is_file(), "profile-chart.csv missing");
     assert!(html.contains("recommended") && html.contains("µm"));
     let json: serde_json::Value = serde_json::from_slice(&sa).expect("json");
     for key in ["optimum", "objective", "terms", "evaluations", "designs"] {

@@ -408,6 +408,32 @@ impl GearPair {
     pub fn gear_roll_angle(&self, s: f64) -> f64 {
         (self.l_ya_m - s) / self.gear.base_radius_m
     }
+    /// Radius (m) of the involute point of roll angle ξ on a gear of base radius r_b:
+    /// r = r_b √(1 + ξ²) (the radius of curvature r_b ξ is the tangent from the base circle).
+    pub fn involute_radius(base_radius_m: f64, roll_angle_rad: f64) -> f64 {
+        base_radius_m * (1.0 + roll_angle_rad * roll_angle_rad).sqrt()
+    }
+    /// Roll angle (rad) of the involute point at radius r (≥ r_b): ξ = √((r/r_b)² − 1).
+    pub fn involute_roll_angle(base_radius_m: f64, radius_m: f64) -> f64 {
+        ((radius_m / base_radius_m).powi(2) - 1.0).max(0.0).sqrt()
+    }
+    /// Pinion radius (m) of the contact point at LOA position s.
+    pub fn pinion_radius_at(&self, s: f64) -> f64 {
+        GearPair::involute_radius(self.pinion.base_radius_m, self.pinion_roll_angle(s))
+    }
+    /// Gear radius (m) of the contact point at LOA position s.
+    pub fn gear_radius_at(&self, s: f64) -> f64 {
+        GearPair::involute_radius(self.gear.base_radius_m, self.gear_roll_angle(s))
+    }
+    /// LOA position s of the pinion contact point at radius r (inverse of
+    /// [`GearPair::pinion_radius_at`]): s = r_bp ξ − L_XA.
+    pub fn pinion_s_at_radius(&self, radius_m: f64) -> f64 {
+        self.pinion.base_radius_m * GearPair::involute_roll_angle(self.pinion.base_radius_m, radius_m) - self.l_xa_m
+    }
+    /// LOA position s of the gear contact point at radius r: s = L_YA − r_bg ξ.
+    pub fn gear_s_at_radius(&self, radius_m: f64) -> f64 {
+        self.l_ya_m - self.gear.base_radius_m * GearPair::involute_roll_angle(self.gear.base_radius_m, radius_m)
+    }
 
     /// Hertz pressure at the pitch point under the whole load, p₀ = √(w′E*/(πR′)),
     /// w′ = W/b, W = T_p/r_bp, 1/R′ = 1/ρ_p + 1/ρ_g (line contact; Johnson, *Contact

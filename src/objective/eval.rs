@@ -137,7 +137,8 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Inputs worth a second look: where speed and friction came from, and a duty cycle
-    /// far from the config's design load (an objective written for another pair).
+    /// far from the config's design load (an objective written for another pair: the
+    /// largest absolute torque under 50 % or over 200 % of `relief.peak_torque`).
     pub fn warnings(&self) -> Vec<String> {
         let mut w = self.sources.clone();
         if !config_gives(&self.model.config, "operating", "torque_range") {
@@ -151,7 +152,7 @@ impl<'a> Evaluator<'a> {
         let largest = self.spec.largest_duty_torque_nm();
         let absolute = self.spec.torque_percent.iter().all(Option::is_none);
         let ratio = largest / design;
-        if absolute && !(0.25..=2.0).contains(&ratio) {
+        if absolute && !(0.5..=2.0).contains(&ratio) {
             w.push(format!(
                 "the duty cycle's largest torque {largest:.2} N·m is {:.0} % of the config's design load {design:.2} N·m (relief.peak_torque): was the objective written for another pair? Loads can be written as percent of the design load (\"40 %\")",
                 100.0 * ratio

@@ -99,6 +99,7 @@ mod spec;
 
 pub use eval::{mean_amount, ConstraintCheck, Evaluation, Evaluator, Status, TermValue, FAILED_COST, INFEASIBLE_COST};
 pub use spec::{
-    Bounds, Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, OptimizerSettings, Reference, RobustMode, PERCENT_RANGE,
+    Bounds, Constraint, ConstraintMetric, Coupling, LoadSelector, Manufacturing, Metric, ObjectiveSpec, OptimizerSettings, Reference, RobustMode,
+    MANUFACTURING_RANGES, PERCENT_RANGE,
     Robustness, Term, TERM_NAMES,
 };

@@ -24,6 +24,16 @@ struct RawObjective {
     robust: Option<RawRobust>,
     optimizer: Option<RawOptimizer>,
     dynamics: Option<RawDynamics>,
+    manufacturing: Option<RawManufacturing>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawManufacturing {
+    amount_resolution: Option<String>,
+    diameter_resolution: Option<String>,
+    amount_tolerance: Option<String>,
+    length_tolerance: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -393,6 +403,62 @@ impl Robustness {
     }
 }
 
+/// How the recommendation is written for the grinding shop (`[manufacturing]`): the
+/// resolution it is rounded to and the tolerance band of the profile chart.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Manufacturing {
+    /// Amount resolution (m), default 1 µm, allowed (0, 10 µm].
+    pub amount_resolution_m: f64,
+    /// Start-of-modification diameter resolution (m), default 0.1 mm, allowed (0, 1 mm].
+    pub diameter_resolution_m: f64,
+    /// ± amount tolerance (m): default `robust.amount_tolerance`, else 2 µm; allowed [0, 20 µm].
+    pub amount_tolerance_m: f64,
+    /// ± roll-length tolerance (m): default `robust.length_tolerance`, else 0.5 mm; allowed [0, 5 mm].
+    pub length_tolerance_m: f64,
+}
+
+/// Allowed ranges (m) of `[manufacturing]`: amount and diameter resolution, amount and length tolerance.
+pub const MANUFACTURING_RANGES: [(&str, f64, f64); 4] = [
+    ("manufacturing.amount_resolution", 0.0, 10e-6),
+    ("manufacturing.diameter_resolution", 0.0, 1e-3),
+    ("manufacturing.amount_tolerance", 0.0, 20e-6),
+    ("manufacturing.length_tolerance", 0.0, 5e-3),
+];
+
+fn parse_manufacturing(c: &Ctx, m: Option<&RawManufacturing>, robust: Option<&Robustness>, used: &mut Vec<String>) -> Result<Manufacturing> {
+    let raw = [
+        m.and_then(|m| m.amount_resolution.as_deref()),
+        m.and_then(|m| m.diameter_resolution.as_deref()),
+        m.and_then(|m| m.amount_tolerance.as_deref()),
+        m.and_then(|m| m.length_tolerance.as_deref()),
+    ];
+    let defaults = [
+        (1e-6, "1 µm".to_string()),
+        (0.1e-3, "0.1 mm".to_string()),
+        robust.map_or((2e-6, "2 µm".into()), |r| (r.amount_tolerance_m, "robust.amount_tolerance".into())),
+        robust.map_or((0.5e-3, "0.5 mm".into()), |r| (r.length_tolerance_m, "robust.length_tolerance".into())),
+    ];
+    let mut v = [0.0; 4];
+    for (i, ((field, lo, hi), r)) in MANUFACTURING_RANGES.iter().zip(raw).enumerate() {
+        v[i] = match r {
+            None => {
+                used.push(format!("{field} = {} (default)", defaults[i].1));
+                defaults[i].0
+            }
+            Some(text) => {
+                let x = c.q(field, text, Dimension::Length)?;
+                let ok = if i < 2 { x > *lo && x <= *hi } else { x >= *lo && x <= *hi };
+                if !ok {
+                    let open = if i < 2 { "(" } else { "[" };
+                    return Err(c.err(field, format!("must be within {open}{} µm, {} µm], got {text:?}", lo * 1e6, hi * 1e6)));
+                }
+                x
+            }
+        };
+    }
+    Ok(Manufacturing { amount_resolution_m: v[0], diameter_resolution_m: v[1], amount_tolerance_m: v[2], length_tolerance_m: v[3] })
+}
+
 /// Settings of the optimizer (global grid + Nelder–Mead).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OptimizerSettings {
@@ -462,6 +528,8 @@ pub struct ObjectiveSpec {
     pub optimizer: OptimizerSettings,
     /// Dynamic solver settings.
     pub dynamics: DynamicSettings,
+    /// Rounding and tolerance band of the manufacturing recommendation.
+    pub manufacturing: Manufacturing,
 }
 
 impl Ctx<'_> {
@@ -573,6 +641,8 @@ impl ObjectiveSpec {
         let robust = raw.robust.as_ref().map(|r| parse_robust(&c, r)).transpose()?;
         let optimizer = parse_optimizer(&c, raw.optimizer.as_ref())?;
         let dynamics = parse_dynamics(&c, raw.dynamics.as_ref())?;
+        let mut defaults_used = defaults_used;
+        let manufacturing = parse_manufacturing(&c, raw.manufacturing.as_ref(), robust.as_ref(), &mut defaults_used)?;
         Ok(ObjectiveSpec {
             path: path.to_path_buf(),
             name: raw.name,
@@ -593,6 +663,7 @@ impl ObjectiveSpec {
             robust,
             optimizer,
             dynamics,
+            manufacturing,
         })
     }
 

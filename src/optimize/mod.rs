@@ -14,6 +14,7 @@
 //! optimum re-optimized over a list of μ_avg): [`run_sensitivity`].
 
 mod cli;
+pub mod profile;
 mod report;
 mod sensitivity;
 

@@ -2,6 +2,7 @@
 //! PNG), `summary.json`, `evaluations.csv`, `report.md` and a self-contained
 //! `index.html`, written into a [`StagedDir`] so the folder appears whole or not at all.
 
+use super::profile::{chart_csv, chart_figure, profile_chart, ProfileChart};
 use super::{write_log_csv, OptimizeResult};
 use crate::analysis::PairModel;
 use crate::geometry::relief::{Classical, ReliefDesign, ToothRelief};
@@ -107,6 +108,21 @@ pub struct TermOut {
     pub value: f64,
 }
 
+/// The manufacturing recommendation in the summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct ManufacturingOut {
+    /// The design charted is the recommended one (false: no design is feasible, the
+    /// least-violating one is charted and must not be made).
+    pub recommended: bool,
+    /// The profile chart: start-of-modification diameter and roll angle, tip amount,
+    /// tolerance band and the rounded values, per relieved gear.
+    pub chart: ProfileChart,
+    /// Objective J of the rounded design (NaN if it cannot be evaluated).
+    pub rounded_objective: f64,
+    /// Status of the rounded design (`ok`, `infeasible: …`, `failed: …`).
+    pub rounded_status: String,
+}
+
 /// Results object of `gearopt optimize`; `summary.json` and `--json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
@@ -153,6 +169,9 @@ pub struct Summary {
     pub largest_duty_torque_nm: f64,
     /// Each duty-cycle torque as a percent of the design load (as written, or computed).
     pub load_percent_of_design_load: Vec<f64>,
+    /// The manufacturing recommendation: profile chart of the recommended (else the
+    /// least-violating) design, rounded to the objective's `[manufacturing]` resolution.
+    pub manufacturing: ManufacturingOut,
     /// Why (written from the numbers).
     pub recommendation: String,
     /// How the terms are normalised.
@@ -294,6 +313,7 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
     let band = ev.spec.robust.map_or(1, |r| r.offsets().len());
     let shown = rec.or(lv).unwrap_or(evals.len() - 1);
     let constraints = ev.checks_over_band(&evals[shown]);
+    let manufacturing = manufacturing_out(ev, &evals[shown].design, rec.is_some());
     let recommendation = match rec {
         Some(r) => recommendation(ev, &evals, &rows, r),
         None => infeasible_text(&evals, lv, &constraints, result.records.len()),
@@ -319,6 +339,7 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         design_load_nm: ev.model.config.relief_peak_torque_nm,
         largest_duty_torque_nm: ev.spec.largest_duty_torque_nm(),
         load_percent_of_design_load: ev.spec.torques_nm.iter().map(|t| 100.0 * t / ev.model.config.relief_peak_torque_nm).collect(),
+        manufacturing,
         designs: rows,
         normalisation: normalisation_text(ev),
         load_torques_nm: ev.spec.torques_nm.clone(),
@@ -329,6 +350,93 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         convergence: result.best_so_far(),
     };
     (summary, evals)
+}
+
+/// The profile chart of `design` and the evaluation of its rounded version.
+fn manufacturing_out(ev: &Evaluator, design: &ReliefDesign, recommended: bool) -> ManufacturingOut {
+    let chart = profile_chart(ev.model.pair(), design, &ev.spec.manufacturing);
+    let mut rounded = design.clone();
+    rounded.name = format!("{} (rounded)", design.name);
+    for t in &chart.teeth {
+        let r = Some(ToothRelief { amount_m: t.rounded.amount_m, length_m: t.rounded.length_m, shape: t.shape });
+        if t.gear == "pinion" {
+            rounded.pinion = r;
+        } else {
+            rounded.gear = r;
+        }
+    }
+    let e = ev.evaluate(&rounded);
+    ManufacturingOut { recommended, chart, rounded_objective: e.objective, rounded_status: e.status.text() }
+}
+
+/// The manufacturing section of the report: one row per relieved gear.
+fn manufacturing_table(m: &ManufacturingOut) -> (Vec<String>, Vec<Vec<String>>) {
+    let h = [
+        "gear",
+        "shape",
+        "amount at tip (µm)",
+        "start-of-modification diameter (mm)",
+        "start roll angle (deg)",
+        "roll length (mm)",
+        "tip diameter / roll angle",
+        "tolerance (amount, length)",
+        "start diameter over the band (mm)",
+        "to the shop (rounded)",
+    ];
+    let rows = m
+        .chart
+        .teeth
+        .iter()
+        .map(|t| {
+            vec![
+                t.gear.to_string(),
+                format!("{:?}", t.shape).to_lowercase(),
+                f(t.amount_m * 1e6, 2),
+                f(t.start_diameter_m * 1e3, 3),
+                f(t.start_roll_angle_deg, 2),
+                f(t.length_m * 1e3, 3),
+                format!("{} mm / {} deg", f(t.tip_diameter_m * 1e3, 3), f(t.tip_roll_angle_deg, 2)),
+                format!("±{} µm, ±{} mm", f(t.amount_tolerance_m * 1e6, 1), f(t.length_tolerance_m * 1e3, 2)),
+                format!("{} … {}", f(t.start_diameter_band_m.0 * 1e3, 2), f(t.start_diameter_band_m.1 * 1e3, 2)),
+                format!(
+                    "{} µm at the tip from d = {} mm ({} deg)",
+                    f(t.rounded.amount_m * 1e6, decimals(m.chart.amount_resolution_m * 1e6)),
+                    f(t.rounded.start_diameter_m * 1e3, decimals(m.chart.diameter_resolution_m * 1e3)),
+                    f(t.rounded.start_roll_angle_deg, 2)
+                ),
+            ]
+        })
+        .collect();
+    (h.iter().map(|s| s.to_string()).collect(), rows)
+}
+
+/// Decimals that show a resolution of `step` (in display units): 1 → 0, 0.1 → 1, 0.05 → 2.
+fn decimals(step: f64) -> usize {
+    (0..6).find(|&d| (step * 10f64.powi(d as i32)).fract().abs() < 1e-9 || (step * 10f64.powi(d as i32)).fract() > 1.0 - 1e-9).unwrap_or(6)
+}
+
+/// The paragraph under the manufacturing table.
+fn manufacturing_text(ev: &Evaluator, m: &ManufacturingOut) -> String {
+    let mut s = if m.recommended {
+        format!("The recommended {} design as a grinding instruction.", m.chart.design)
+    } else {
+        format!("NOT A RECOMMENDATION: no design is feasible; this is the least-violating design ({}), for reference only.", m.chart.design)
+    };
+    s.push_str(&format!(
+        " Rounded to {} µm in amount and {} mm in start-of-modification diameter (objective [manufacturing]); the rounded design has J = {} ({}). The tolerance band (dashed in profile-chart) is the envelope of amount ± tolerance and roll length ± tolerance. Deviation from the involute is negative where material is removed; the roll angle is measured from the base circle.",
+        m.chart.amount_resolution_m * 1e6,
+        m.chart.diameter_resolution_m * 1e3,
+        f(m.rounded_objective, 4),
+        m.rounded_status
+    ));
+    if ev.spec.shape != ev.model.config.relief_shape {
+        s.push_str(&format!(
+            " Note: this run's relief shape is {}, while the classical comparison designs (short, medium, long) are {} (the config's relief.shape).",
+            format!("{:?}", ev.spec.shape).to_lowercase(),
+            format!("{:?}", ev.model.config.relief_shape).to_lowercase()
+        ));
+    }
+    s
 }
 
 /// Why nothing is recommended: the least-violating design and how far each constraint is missed.
@@ -575,7 +683,13 @@ pub fn pareto_front(pts: &[(f64, f64)]) -> Vec<usize> {
 type FigureOut = (Figure, &'static str, String);
 
 /// Draws and saves the report's figures; returns the stem and caption of each, in order.
-fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &Path) -> Result<Vec<(String, String)>, ReportError> {
+fn figures(
+    ev: &Evaluator,
+    result: &OptimizeResult,
+    summary: &Summary,
+    evals: &[Evaluation],
+    dir: &Path,
+) -> Result<Vec<(String, String)>, ReportError> {
     let mut out = Vec::new();
     let mut save = |(fig, stem, caption): FigureOut| -> Result<(), ReportError> {
         save_figure_default(&fig, &dir.join(stem))?;
@@ -589,6 +703,14 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
     save(harris(ev, &designs))?;
     if let Some(f) = pareto(result, evals) {
         save(f)?;
+    }
+    let chart = &summary.manufacturing.chart;
+    if !chart.teeth.is_empty() {
+        let caption = format!(
+            "Profile chart (K-chart) of the {} design: deviation from the involute vs roll angle and vs diameter per gear, start of modification marked, tolerance band dashed.",
+            chart.design
+        );
+        save((chart_figure(ev.model.pair(), chart).into(), "profile-chart", caption))?;
     }
     Ok(out)
 }
@@ -839,7 +961,10 @@ pub fn write_report(
     staged: &StagedDir,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let dir = staged.path();
-    let figs = figures(ev, result, evals, dir)?;
+    let figs = figures(ev, result, summary, evals, dir)?;
+    let pcsv = chart_csv(ev.model.pair(), &summary.manufacturing.chart)
+        .map_err(|e| ReportError::Render { path: dir.join("profile-chart.csv"), message: e.to_string() })?;
+    write_atomic(&dir.join("profile-chart.csv"), &pcsv)?;
     let json = serde_json::to_string_pretty(summary)
         .map_err(|e| ReportError::Render { path: dir.join("summary.json"), message: e.to_string() })?;
     write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())?;
@@ -873,6 +998,8 @@ pub fn write_report(
             summary.constraints.iter().map(|c| vec![c.key.clone(), c.quantity.clone(), c.comparison()]).collect(),
         );
     }
+    let (mh, mrows) = manufacturing_table(&summary.manufacturing);
+    page = page.heading(2, "Manufacturing recommendation").table(mh, mrows).paragraph(manufacturing_text(ev, &summary.manufacturing));
     page = page.heading(2, "Designs");
     let (h, rows) = design_table(summary, ev);
     page = page.table(h, rows).paragraph(format!(
@@ -905,12 +1032,18 @@ pub fn write_report(
         page = page.figure(stem, cap);
     }
     page = page.heading(2, "Files").paragraph(
-        "summary.json (this report's numbers), evaluations.csv (every evaluation: design in µm and mm, every term normalised and as a duty-cycle mean in SI units, objective, cost, status), and the figures as SVG and PNG.",
+        "summary.json (this report's numbers), evaluations.csv (every evaluation: design in µm and mm, every term normalised and as a duty-cycle mean in SI units, objective, cost, status), profile-chart.csv (the K-chart per gear: roll angle, diameter, deviation from the involute and tolerance band, SI), and the figures as SVG and PNG.",
     );
     let html = page.to_html(dir)?;
     write_atomic(&dir.join("report.md"), page.to_markdown().as_bytes())?;
     write_atomic(&dir.join("index.html"), html.as_bytes())?;
-    let mut files = vec![dir.join("summary.json"), dir.join("evaluations.csv"), dir.join("report.md"), dir.join("index.html")];
+    let mut files = vec![
+        dir.join("summary.json"),
+        dir.join("evaluations.csv"),
+        dir.join("profile-chart.csv"),
+        dir.join("report.md"),
+        dir.join("index.html"),
+    ];
     for (stem, _) in &figs {
         files.push(dir.join(format!("{stem}.svg")));
         files.push(dir.join(format!("{stem}.png")));

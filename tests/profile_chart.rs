@@ -1,0 +1,116 @@
+//! Issue 11, item 3: the manufacturing-ready recommendation (profile chart / K-chart).
+//!
+//! A known linear relief's start-of-modification diameter equals the geometry's
+//! roll-angle conversion (d = 2 r_b √(1 + ξ²), ξ from the LOA position of the relief
+//! start) within 1e-6 relative; the chart ends at the tip diameter of the config; the
+//! deviation is linear in roll angle and reaches the amount at the tip; the rounded
+//! recommendation is on the stated resolution grid and consistent with the geometry.
+
+use gearopt::analysis::PairModel;
+use gearopt::geometry::relief::{ReliefDesign, Shape, ToothRelief};
+use gearopt::geometry::GearPair;
+use gearopt::objective::{Manufacturing, ObjectiveSpec};
+use gearopt::optimize::profile::{chart_csv, profile_chart, tooth_profile};
+use std::path::Path;
+
+fn nasa() -> PairModel {
+    PairModel::load(Path::new("configs/nasa-28t.toml"), None).expect("config")
+}
+
+const MFG: Manufacturing =
+    Manufacturing { amount_resolution_m: 1e-6, diameter_resolution_m: 0.1e-3, amount_tolerance_m: 2e-6, length_tolerance_m: 0.5e-3 };
+
+#[test]
+fn start_diameter_is_the_roll_angle_conversion() {
+    let model = nasa();
+    let pair = model.pair();
+    let (a, l) = (15e-6, 5e-3);
+    let r = ToothRelief { amount_m: a, length_m: l, shape: Shape::Linear };
+    let z = pair.path_length_m;
+    // Pinion: the relief starts at s = Z − L; gear: at s = L.
+    let p = tooth_profile(pair, true, &r, &MFG);
+    let xi_p = pair.pinion_roll_angle(z - l);
+    let want_p = 2.0 * pair.pinion.base_radius_m * (1.0 + xi_p * xi_p).sqrt();
+    assert!((p.start_diameter_m - want_p).abs() <= 1e-6 * want_p, "{} vs {want_p}", p.start_diameter_m);
+    assert!((p.start_roll_angle_rad - xi_p).abs() <= 1e-12);
+    let g = tooth_profile(pair, false, &r, &MFG);
+    let xi_g = pair.gear_roll_angle(l);
+    let want_g = 2.0 * pair.gear.base_radius_m * (1.0 + xi_g * xi_g).sqrt();
+    assert!((g.start_diameter_m - want_g).abs() <= 1e-6 * want_g, "{} vs {want_g}", g.start_diameter_m);
+    // Independent of the conversion: the chart ends at the config's tip circle (D is
+    // where the pinion tip leaves contact, A where the gear tip enters it).
+    assert!((p.tip_diameter_m - 2.0 * pair.pinion.tip_radius_m).abs() < 1e-9, "{} vs tip {}", p.tip_diameter_m, pair.pinion.tip_radius_m);
+    assert!((g.tip_diameter_m - 2.0 * pair.gear.tip_radius_m).abs() < 1e-9);
+    // And the start lies between the pitch and the tip diameters.
+    assert!(p.start_diameter_m > 2.0 * pair.pinion.pitch_radius_m && p.start_diameter_m < p.tip_diameter_m);
+}
+
+#[test]
+fn radius_conversions_agree_with_the_line_of_action() {
+    // ρ_p + ρ_g = L_XY = a sin α_w at every contact point, and the inverse conversion
+    // returns the LOA position.
+    let model = nasa();
+    let pair = model.pair();
+    let lxy = pair.center_distance_m * pair.operating_pressure_angle_rad.sin();
+    for i in 0..=10 {
+        let s = pair.path_length_m * i as f64 / 10.0;
+        let rho = |r: f64, rb: f64| (r * r - rb * rb).sqrt();
+        let sum = rho(pair.pinion_radius_at(s), pair.pinion.base_radius_m) + rho(pair.gear_radius_at(s), pair.gear.base_radius_m);
+        assert!((sum - lxy).abs() < 1e-9 * lxy, "s = {s}: {sum} vs {lxy}");
+        assert!((pair.pinion_s_at_radius(pair.pinion_radius_at(s)) - s).abs() < 1e-9);
+        assert!((pair.gear_s_at_radius(pair.gear_radius_at(s)) - s).abs() < 1e-9);
+    }
+    let r = GearPair::involute_radius(0.04, 0.3);
+    assert!((GearPair::involute_roll_angle(0.04, r) - 0.3).abs() < 1e-12);
+}
+
+#[test]
+fn chart_is_linear_in_roll_angle_and_rounding_is_on_the_grid() {
+    let model = nasa();
+    let pair = model.pair();
+    let (a, l) = (16.29e-6, 5.91e-3);
+    let design = ReliefDesign::symmetric("known", a, l, Shape::Linear);
+    let chart = profile_chart(pair, &design, &MFG);
+    assert_eq!(chart.teeth.len(), 2);
+    let csv = String::from_utf8(chart_csv(pair, &chart).expect("csv")).expect("utf8");
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .filter(|r| r.split(',').nth(1) == Some("pinion"))
+        .map(|r| r.split(',').skip(2).map(|v| v.parse::<f64>().expect("number")).collect())
+        .collect();
+    let t = &chart.teeth[0];
+    let (xi0, xi_tip) = (t.start_roll_angle_rad, t.tip_roll_angle_deg.to_radians());
+    for r in &rows {
+        let (xi, dev) = (r[0], r[3]);
+        // Linear relief: −a (ξ − ξ0)/(ξ_tip − ξ0) after the start, zero before.
+        let want = if xi <= xi0 { 0.0 } else { -a * (xi - xi0) / (xi_tip - xi0) };
+        assert!((dev - want).abs() < 1e-12, "ξ = {xi}: {dev} vs {want}");
+        assert!(r[4] <= dev + 1e-15 && dev <= r[5] + 1e-15, "the design lies inside its band");
+        assert!(dev <= 0.0, "material removed is negative");
+    }
+    assert!((rows[rows.len() - 1][3] + a).abs() < 1e-12, "the full amount at the tip");
+    // Rounded to the grid, within half a step, and self-consistent.
+    let q = t.rounded;
+    assert!(((q.amount_m / 1e-6).round() * 1e-6 - q.amount_m).abs() < 1e-15 && (q.amount_m - a).abs() <= 0.5e-6);
+    let steps = q.start_diameter_m / 0.1e-3;
+    assert!((steps - steps.round()).abs() < 1e-6 && (q.start_diameter_m - t.start_diameter_m).abs() <= 0.05e-3 + 1e-12);
+    let s_start = pair.path_length_m - q.length_m;
+    assert!((2.0 * pair.pinion_radius_at(s_start) - q.start_diameter_m).abs() < 1e-9);
+}
+
+#[test]
+fn manufacturing_section_defaults_and_ranges() {
+    let base = std::fs::read_to_string("objectives/balanced.toml").expect("read");
+    let spec = ObjectiveSpec::from_str(&base, Path::new("b.toml")).expect("parses");
+    assert_eq!(spec.manufacturing, MFG);
+    assert!(spec.defaults_used.iter().any(|d| d.starts_with("manufacturing.amount_resolution = 1 µm")));
+    let robust = std::fs::read_to_string("objectives/robust.toml").expect("read");
+    let spec = ObjectiveSpec::from_str(&robust, Path::new("r.toml")).expect("parses");
+    assert_eq!(spec.manufacturing.amount_tolerance_m, 3e-6, "the band defaults to the robust tolerance");
+    for (key, bad) in [("amount_resolution", "0 um"), ("amount_resolution", "11 um"), ("diameter_resolution", "2 mm"), ("length_tolerance", "-1 mm")] {
+        let text = format!("{base}\n[manufacturing]\n{key} = \"{bad}\"\n");
+        let e = ObjectiveSpec::from_str(&text, Path::new("b.toml")).expect_err("refused").to_string();
+        assert!(e.contains(&format!("manufacturing.{key}")) && e.contains("b.toml"), "{e}");
+    }
+}
