@@ -2,7 +2,7 @@
 //! every operating point (rayon over torques, results in order), normalised terms,
 //! constraints, robustness band, penalties.
 
-use super::spec::{Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, Reference, RobustMode};
+use super::spec::{BandOffset, Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, Reference, RobustMode};
 use crate::analysis::PairModel;
 use crate::dynamics::friction::FrictionModel;
 use crate::dynamics::SteadyStatus;
@@ -75,6 +75,8 @@ pub struct Evaluation {
     pub points: Vec<PointResult>,
     /// Duty-cycle weight of each point (sums to 1).
     pub weights: Vec<f64>,
+    /// The design over the tolerance band (empty without `[robust]`).
+    pub band: Vec<BandSample>,
 }
 
 impl Evaluation {
@@ -271,15 +273,9 @@ impl<'a> Evaluator<'a> {
         Ok((points, weights, terms, j))
     }
 
-    /// The design of `x` moved by (Δamount, Δlength) on both gears, clipped to the tooth.
+    /// The design moved by (Δamount, Δlength) on both gears together, clipped to the tooth.
     pub fn perturbed(&self, design: &ReliefDesign, da: f64, dl: f64) -> ReliefDesign {
-        let pair = self.model.pair();
-        let max_p = pair.path_length_m - pair.s_p();
-        let max_g = pair.s_p();
-        let f = |r: Option<ToothRelief>, max_len: f64| {
-            r.map(|r| ToothRelief { amount_m: (r.amount_m + da).max(0.0), length_m: (r.length_m + dl).clamp(0.0, max_len), ..r })
-        };
-        ReliefDesign { name: design.name.clone(), pinion: f(design.pinion, max_p), gear: f(design.gear, max_g) }
+        self.perturbed4(design, [da, dl, da, dl])
     }
 
     /// Evaluate a design: nominal, tolerance band (if any), constraints, cost.
@@ -297,30 +293,25 @@ impl<'a> Evaluator<'a> {
             status: Status::Failed(msg),
             points: Vec::new(),
             weights: Vec::new(),
+            band: Vec::new(),
         };
         let (points, weights, terms, j) = match self.nominal(design) {
             Ok(v) => v,
             Err(m) => return failed(m),
         };
+        let band = self.band(design, j, &terms, &points);
         let (objective, worst) = match &self.spec.robust {
             None => (j, j),
             Some(rb) => {
-                let offsets = rb.offsets();
-                let band: Vec<f64> = offsets
-                    .par_iter()
-                    .map(|&(da, dl)| {
-                        if da == 0.0 && dl == 0.0 {
-                            return j;
-                        }
-                        self.nominal(&self.perturbed(design, da, dl)).map(|v| v.3).unwrap_or(FAILED_COST)
-                    })
-                    .collect();
-                let worst = band.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-                let mean = band.iter().sum::<f64>() / band.len() as f64;
+                let js: Vec<f64> = band.iter().map(|b| b.objective).collect();
+                let worst = js.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                let mean = js.iter().sum::<f64>() / js.len() as f64;
                 (if rb.mode == RobustMode::Worst { worst } else { mean }, worst)
             }
         };
-        let (violation, which) = self.violation(design, &points);
+        let checks = self.worst_checks(&self.constraint_checks(design, &points), &band);
+        let violation: f64 = checks.iter().map(|c| c.violation).sum();
+        let which: Vec<String> = checks.iter().filter(|c| c.violation > 0.0).map(|c| format!("{} ({})", c.key, c.comparison())).collect();
         let (cost, status) = if objective >= FAILED_COST {
             (FAILED_COST, Status::Failed("a point of the tolerance band cannot be evaluated".into()))
         } else if violation > 0.0 {
@@ -339,6 +330,74 @@ impl<'a> Evaluator<'a> {
             status,
             points,
             weights,
+            band,
+        }
+    }
+
+    /// The design evaluated at every point of the tolerance band (empty without
+    /// `[robust]`): J, every term and every constraint value per band point. A band point
+    /// the model cannot evaluate has J = [`FAILED_COST`] and NaN terms and constraints.
+    fn band(&self, design: &ReliefDesign, j: f64, terms: &[TermValue], points: &[PointResult]) -> Vec<BandSample> {
+        let Some(rb) = &self.spec.robust else { return Vec::new() };
+        rb.offsets()
+            .par_iter()
+            .map(|&offset| {
+                if offset.iter().all(|&x| x == 0.0) {
+                    let constraints = self.constraint_checks(design, points).iter().map(|c| c.value).collect();
+                    return BandSample { offset, objective: j, terms: terms.to_vec(), constraints };
+                }
+                let d = self.perturbed4(design, offset);
+                match self.nominal(&d) {
+                    Ok((pts, _, t, jj)) => {
+                        let constraints = self.constraint_checks(&d, &pts).iter().map(|c| c.value).collect();
+                        BandSample { offset, objective: jj, terms: t, constraints }
+                    }
+                    Err(_) => BandSample {
+                        offset,
+                        objective: FAILED_COST,
+                        terms: Metric::ALL.iter().map(|&m| TermValue { metric: m, normalised: f64::NAN, mean_si: f64::NAN }).collect(),
+                        constraints: vec![f64::NAN; self.spec.constraints.len()],
+                    },
+                }
+            })
+            .collect()
+    }
+
+    /// The nominal checks made worst over the band: each constraint's largest value at
+    /// any band point (a band point that cannot be evaluated violates every constraint).
+    fn worst_checks(&self, nominal: &[ConstraintCheck], band: &[BandSample]) -> Vec<ConstraintCheck> {
+        nominal
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if band.is_empty() {
+                    return c.clone();
+                }
+                let worst = band.iter().map(|b| b.constraints[i]).fold(c.value, |a, v| if v.is_nan() || a.is_nan() { f64::NAN } else { a.max(v) });
+                let con = &self.spec.constraints[i];
+                self.check(con, worst, true)
+            })
+            .collect()
+    }
+
+    /// The constraint checks of an evaluation: at the nominal design, and worst over the
+    /// tolerance band when the objective has `[robust]`.
+    pub fn checks_over_band(&self, e: &Evaluation) -> Vec<ConstraintCheck> {
+        self.worst_checks(&self.constraint_checks(&e.design, &e.points), &e.band)
+    }
+
+    /// `design` with pinion and gear moved independently by `offset` = (Δa_p, ΔL_p,
+    /// Δa_g, ΔL_g), clipped to the tooth (amount ≥ 0, length within the path of contact).
+    pub fn perturbed4(&self, design: &ReliefDesign, offset: BandOffset) -> ReliefDesign {
+        let pair = self.model.pair();
+        let (max_p, max_g) = (pair.path_length_m - pair.s_p(), pair.s_p());
+        let f = |r: Option<ToothRelief>, da: f64, dl: f64, max_len: f64| {
+            r.map(|r| ToothRelief { amount_m: (r.amount_m + da).max(0.0), length_m: (r.length_m + dl).clamp(0.0, max_len), ..r })
+        };
+        ReliefDesign {
+            name: design.name.clone(),
+            pinion: f(design.pinion, offset[0], offset[1], max_p),
+            gear: f(design.gear, offset[2], offset[3], max_g),
         }
     }
 
@@ -367,41 +426,21 @@ impl<'a> Evaluator<'a> {
 
     /// Every constraint checked at `design` (its nominal `points`): value, limit, miss.
     pub fn constraint_checks(&self, design: &ReliefDesign, points: &[PointResult]) -> Vec<ConstraintCheck> {
-        self.spec
-            .constraints
-            .iter()
-            .map(|c| {
-                let value = self.constraint_value(c, design, points);
-                let scale = match c.metric {
-                    ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 | Metric::PowerLoss) => {
-                        c.max.max(1e-3)
-                    }
-                    _ => c.max.max(1e-9),
-                };
-                let violation = if value.is_finite() { ((value - c.max) / scale).max(0.0) } else { 1.0 };
-                ConstraintCheck {
-                    key: c.key.clone(),
-                    quantity: c.describe(&self.spec),
-                    value,
-                    max: c.max,
-                    unit: c.unit(),
-                    holds: value.is_finite() && value <= c.max,
-                    violation,
-                }
-            })
-            .collect()
+        self.spec.constraints.iter().map(|c| self.check(c, self.constraint_value(c, design, points), false)).collect()
     }
 
-    /// The constraint checks of an evaluation (at its nominal points).
-    pub fn checks_over_band(&self, e: &Evaluation) -> Vec<ConstraintCheck> {
-        self.constraint_checks(&e.design, &e.points)
-    }
-
-    fn violation(&self, design: &ReliefDesign, points: &[PointResult]) -> (f64, Vec<String>) {
-        let checks = self.constraint_checks(design, points);
-        let total = checks.iter().map(|c| c.violation).sum();
-        let which = checks.iter().filter(|c| c.violation > 0.0).map(|c| format!("{} ({})", c.key, c.comparison())).collect();
-        (total, which)
+    /// Constraint `c` checked for `value` (the nominal value, or the worst over the band).
+    fn check(&self, c: &Constraint, value: f64, over_band: bool) -> ConstraintCheck {
+        let scale = match c.metric {
+            ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 | Metric::PowerLoss) => c.max.max(1e-3),
+            _ => c.max.max(1e-9),
+        };
+        let violation = if value.is_finite() { ((value - c.max) / scale).max(0.0) } else { 1.0 };
+        let mut quantity = c.describe(&self.spec);
+        if over_band {
+            quantity.push_str(", worst over the tolerance band");
+        }
+        ConstraintCheck { key: c.key.clone(), quantity, value, max: c.max, unit: c.unit(), holds: value.is_finite() && value <= c.max, violation, over_band }
     }
 }
 
@@ -422,6 +461,21 @@ pub struct ConstraintCheck {
     pub holds: bool,
     /// Relative violation (value − max)/max, 0 when it holds (1 for a non-finite value).
     pub violation: f64,
+    /// `value` is the worst over the tolerance band (not only the nominal design).
+    pub over_band: bool,
+}
+
+/// One point of the tolerance band of an evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BandSample {
+    /// Deviations (Δa_pinion, ΔL_pinion, Δa_gear, ΔL_gear) (m).
+    pub offset: BandOffset,
+    /// J there ([`FAILED_COST`] if not evaluable).
+    pub objective: f64,
+    /// Every metric there (in [`Metric::ALL`] order).
+    pub terms: Vec<TermValue>,
+    /// Every constraint's value there (SI, in the objective's order; NaN if not evaluable).
+    pub constraints: Vec<f64>,
 }
 
 impl ConstraintCheck {

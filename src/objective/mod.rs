@@ -32,10 +32,16 @@
 //! Deb 2000). Designs the model cannot evaluate (invalid relief, no stable periodic
 //! solution) get the finite penalty 10⁴ and are logged with their status.
 //!
-//! Robustness: with a `[robust]` section every design is evaluated on a grid of
-//! `points` × `points` perturbations (amount ± tolerance, length ± tolerance, applied to
-//! both gears together, clipped to ≥ 0) and the objective is the mean or the worst case
-//! over the band. Constraints are checked at the nominal design.
+//! Robustness: with a `[robust]` section every design is evaluated over a tolerance band in
+//! which pinion and gear deviate independently (Δa_p, ΔL_p, Δa_g, ΔL_g; a `points`⁴ grid
+//! or seeded Monte Carlo draws, uniform or normal within the band, clipped to ≥ 0) and
+//! the objective is the mean or the worst case over the band. Constraints are checked at
+//! every band point.
+//!
+//! Loads: `load.torques` are absolute torques or percentages of the config's design load
+//! `relief.peak_torque` (`"40 %"`), resolved by [`ObjectiveSpec::resolve`] when the
+//! [`Evaluator`] is built. The duty cycle's largest torque (`load = "largest"`, old name
+//! `"peak"`) is not the design load. Every key: docs/objective.md.
 //!
 //! # File format
 //!
@@ -50,7 +56,7 @@
 //! weight = 1.0
 //!
 //! [load]
-//! torques = ["100 lbin", "300 lbin", "550 lbin"]   # or range = "100lbin:900lbin:100lbin"
+//! torques = ["100 lbin", "300 lbin", "550 lbin"]   # or "40 %" of relief.peak_torque; or range = "100lbin:900lbin:100lbin"
 //! weights = [1, 2, 1]             # optional, ≥ 0, one per torque (default: equal)
 //! speeds = ["4875 rpm"]           # optional (default: the config's operating speed)
 //! speed_weights = [1]             # optional
@@ -68,14 +74,21 @@
 //!
 //! [[constraint]]                  # optional, any number
 //! metric = "ste_pp"               # any term metric, or "amount", "length"
-//! load = "peak"                   # "peak" (largest torque), "all", or a torque "400 lbin"
+//! load = "largest"                # the duty cycle's largest torque ("peak": old name), "all", a torque "400 lbin" or "100 %"
 //! max = "1.5 um"                  # with units (length, force "N"/"lb", power "W")
 //!
 //! [robust]                        # optional
 //! amount_tolerance = "3 um"
 //! length_tolerance = "0.5 mm"
-//! points = 3                      # per axis (2: corners only, 3: −, 0, +)
+//! points = 3                      # levels per deviation, points⁴ band points (2: corners, 3: −, 0, +)
 //! mode = "worst"                  # or "mean"
+//! sampling = "grid"               # or "monte-carlo" with samples = 32, distribution = "uniform" | "normal", seed = 1
+//!
+//! [manufacturing]                 # optional: rounding and tolerance band of the profile chart
+//! amount_resolution = "1 um"
+//! diameter_resolution = "0.1 mm"
+//! amount_tolerance = "2 um"       # default: robust.amount_tolerance, else 2 µm
+//! length_tolerance = "0.5 mm"     # default: robust.length_tolerance, else 0.5 mm
 //!
 //! [optimizer]                     # optional
 //! grid = 11                       # global stage: points per design axis (parallel)
@@ -97,9 +110,10 @@
 mod eval;
 mod spec;
 
-pub use eval::{mean_amount, ConstraintCheck, Evaluation, Evaluator, Status, TermValue, FAILED_COST, INFEASIBLE_COST};
+pub use eval::{mean_amount, BandSample, ConstraintCheck, Evaluation, Evaluator, Status, TermValue, FAILED_COST, INFEASIBLE_COST};
 pub use spec::{
-    Bounds, Constraint, ConstraintMetric, Coupling, LoadSelector, Manufacturing, Metric, ObjectiveSpec, OptimizerSettings, Reference, RobustMode,
+    BandOffset, Bounds, Constraint, ConstraintMetric, Coupling, Distribution, LoadSelector, Manufacturing, Metric, ObjectiveSpec, OptimizerSettings,
+    Reference, RobustMode, Sampling,
     MANUFACTURING_RANGES, PERCENT_RANGE,
     Robustness, Term, TERM_NAMES,
 };

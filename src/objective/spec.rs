@@ -98,6 +98,10 @@ struct RawRobust {
     length_tolerance: String,
     points: Option<i64>,
     mode: Option<String>,
+    sampling: Option<String>,
+    samples: Option<i64>,
+    distribution: Option<String>,
+    seed: Option<u64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -378,28 +382,82 @@ pub enum RobustMode {
     Worst,
 }
 
-/// Manufacturing tolerance band.
+/// How the points of the tolerance band are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case", tag = "kind")]
+pub enum Sampling {
+    /// Full factorial grid of `points` levels on each of the four deviations.
+    Grid,
+    /// Seeded Monte Carlo: `samples` draws, the same for every design (common random
+    /// numbers, so designs are compared on the same perturbations).
+    MonteCarlo {
+        /// Number of draws.
+        samples: usize,
+        /// Distribution within the band.
+        distribution: Distribution,
+        /// Seed (ChaCha8).
+        seed: u64,
+    },
+}
+
+/// Distribution of a Monte Carlo deviation within its band ±t.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Distribution {
+    /// Uniform on [−t, t].
+    Uniform,
+    /// Normal with σ = t/3 (the band is ±3σ), clipped to [−t, t].
+    Normal,
+}
+
+/// Manufacturing tolerance band: pinion and gear deviate independently, each in amount
+/// and roll length (four deviations).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Robustness {
     /// ± tolerance of the amount (m).
     pub amount_tolerance_m: f64,
     /// ± tolerance of the length (m).
     pub length_tolerance_m: f64,
-    /// Points per axis (2 or more).
+    /// Grid levels per deviation (2 or more).
     pub points: usize,
     /// Aggregation.
     pub mode: RobustMode,
+    /// Grid or Monte Carlo.
+    pub sampling: Sampling,
 }
 
+/// One point of the band: deviations (Δa_pinion, ΔL_pinion, Δa_gear, ΔL_gear) (m).
+pub type BandOffset = [f64; 4];
+
 impl Robustness {
-    /// Offsets (Δamount, Δlength) of the band points, row-major, the nominal first
-    /// when `points` is odd.
-    pub fn offsets(&self) -> Vec<(f64, f64)> {
-        let n = self.points.max(2);
-        let f = |i: usize| -1.0 + 2.0 * i as f64 / (n - 1) as f64;
-        let mut v: Vec<(f64, f64)> = (0..n).flat_map(|i| (0..n).map(move |j| (f(i), f(j)))).collect();
-        v.sort_by(|a, b| (a.0.abs() + a.1.abs()).total_cmp(&(b.0.abs() + b.1.abs())));
-        v.into_iter().map(|(a, l)| (a * self.amount_tolerance_m, l * self.length_tolerance_m)).collect()
+    /// Offsets of the band points. Grid: the `points`⁴ full factorial, ordered by
+    /// distance from the nominal (the nominal first when `points` is odd). Monte Carlo:
+    /// the seeded draws, in draw order.
+    pub fn offsets(&self) -> Vec<BandOffset> {
+        let t = [self.amount_tolerance_m, self.length_tolerance_m, self.amount_tolerance_m, self.length_tolerance_m];
+        match self.sampling {
+            Sampling::Grid => {
+                let n = self.points.max(2);
+                let f = |i: usize| -1.0 + 2.0 * i as f64 / (n - 1) as f64;
+                let mut v: Vec<[f64; 4]> = (0..n.pow(4)).map(|k| [f(k % n), f(k / n % n), f(k / n / n % n), f(k / n / n / n)]).collect();
+                v.sort_by(|a, b| a.iter().map(|x| x.abs()).sum::<f64>().total_cmp(&b.iter().map(|x| x.abs()).sum::<f64>()));
+                v.into_iter().map(|u| [u[0] * t[0], u[1] * t[1], u[2] * t[2], u[3] * t[3]]).collect()
+            }
+            Sampling::MonteCarlo { samples, distribution, seed } => {
+                use rand::{Rng, SeedableRng};
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+                let mut draw = |tol: f64| match distribution {
+                    Distribution::Uniform => tol * (2.0 * rng.random::<f64>() - 1.0),
+                    Distribution::Normal => {
+                        // Box–Muller, σ = tol/3, clipped to the band
+                        let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-300), rng.random::<f64>());
+                        let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+                        (z * tol / 3.0).clamp(-tol, tol)
+                    }
+                };
+                (0..samples).map(|_| [draw(t[0]), draw(t[1]), draw(t[2]), draw(t[3])]).collect()
+            }
+        }
     }
 }
 
@@ -984,15 +1042,41 @@ fn parse_constraint(c: &Ctx, i: usize, rc: &RawConstraint, torques: &[f64]) -> R
 }
 
 fn parse_robust(c: &Ctx, r: &RawRobust) -> Result<Robustness> {
+    let sampling = match r.sampling.as_deref().unwrap_or("grid") {
+        "grid" => {
+            for (key, given) in [("robust.samples", r.samples.is_some()), ("robust.distribution", r.distribution.is_some()), ("robust.seed", r.seed.is_some())] {
+                if given {
+                    return Err(c.err(key, "only with sampling = \"monte-carlo\""));
+                }
+            }
+            Sampling::Grid
+        }
+        "monte-carlo" => {
+            if r.points.is_some() {
+                return Err(c.err("robust.points", "only with sampling = \"grid\" (Monte Carlo takes robust.samples)"));
+            }
+            Sampling::MonteCarlo {
+                samples: c.count("robust.samples", r.samples, 32, 2, 10_000)?,
+                distribution: match r.distribution.as_deref().unwrap_or("uniform") {
+                    "uniform" => Distribution::Uniform,
+                    "normal" => Distribution::Normal,
+                    other => return Err(c.err("robust.distribution", format!("unknown distribution {other:?}; allowed: uniform, normal"))),
+                },
+                seed: r.seed.unwrap_or(1),
+            }
+        }
+        other => return Err(c.err("robust.sampling", format!("unknown sampling {other:?}; allowed: grid, monte-carlo"))),
+    };
     Ok(Robustness {
         amount_tolerance_m: c.nonneg("robust.amount_tolerance", &r.amount_tolerance, Dimension::Length)?,
         length_tolerance_m: c.nonneg("robust.length_tolerance", &r.length_tolerance, Dimension::Length)?,
-        points: c.count("robust.points", r.points, 3, 2, 9)?,
+        points: c.count("robust.points", r.points, 3, 2, 5)?,
         mode: match r.mode.as_deref().unwrap_or("worst") {
             "worst" => RobustMode::Worst,
             "mean" => RobustMode::Mean,
             other => return Err(c.err("robust.mode", format!("unknown mode {other:?}; allowed: worst, mean"))),
         },
+        sampling,
     })
 }
 
@@ -1047,7 +1131,14 @@ fn defaults_used(raw: &RawObjective) -> Vec<String> {
         note(c.load.is_none(), &format!("constraint[{i}].load = largest"));
     }
     if let Some(r) = &raw.robust {
-        note(r.points.is_none(), "robust.points = 3");
+        note(r.sampling.is_none(), "robust.sampling = grid");
+        if r.sampling.as_deref() == Some("monte-carlo") {
+            note(r.samples.is_none(), "robust.samples = 32");
+            note(r.distribution.is_none(), "robust.distribution = uniform");
+            note(r.seed.is_none(), "robust.seed = 1");
+        } else {
+            note(r.points.is_none(), "robust.points = 3");
+        }
         note(r.mode.is_none(), "robust.mode = worst");
     }
     note(raw.optimizer.is_none(), "[optimizer] = grid 11, random_samples 0, seed 1, starts 2, local_iterations 60, restarts 6, tolerance 1e-7");

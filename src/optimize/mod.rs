@@ -19,7 +19,9 @@ mod report;
 mod sensitivity;
 
 pub use cli::{run_job, OptimizeError, OptimizeJob};
-pub use report::{comparison_designs, pareto_front, summarize, write_report, DesignOut, DesignRow, Summary, TermOut, ToothOut};
+pub use report::{
+    comparison_designs, pareto_front, summarize, write_report, BandSpread, DesignOut, DesignRow, ManufacturingOut, Summary, TermOut, ToothOut,
+};
 pub use sensitivity::{run_sensitivity, validate_mu_list, Sensitivity, SensitivityJob, SensitivityRow, MAX_MU_VALUES, MU_RANGE};
 
 use crate::objective::{Coupling, Evaluation, Evaluator, Metric};

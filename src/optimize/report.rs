@@ -169,6 +169,9 @@ pub struct Summary {
     pub largest_duty_torque_nm: f64,
     /// Each duty-cycle torque as a percent of the design load (as written, or computed).
     pub load_percent_of_design_load: Vec<f64>,
+    /// Spread of J, of each term and each constraint over the tolerance band, for the
+    /// recommended (else the least-violating) design; empty without `[robust]`.
+    pub band_spread: Vec<BandSpread>,
     /// The manufacturing recommendation: profile chart of the recommended (else the
     /// least-violating) design, rounded to the objective's `[manufacturing]` resolution.
     pub manufacturing: ManufacturingOut,
@@ -340,6 +343,7 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         largest_duty_torque_nm: ev.spec.largest_duty_torque_nm(),
         load_percent_of_design_load: ev.spec.torques_nm.iter().map(|t| 100.0 * t / ev.model.config.relief_peak_torque_nm).collect(),
         manufacturing,
+        band_spread: band_spread(ev, &evals[shown]),
         designs: rows,
         normalisation: normalisation_text(ev),
         load_torques_nm: ev.spec.torques_nm.clone(),
@@ -610,9 +614,8 @@ fn checks_text(ev: &Evaluator, evals: &[Evaluation], rec: usize, classical_best:
     let mut s = String::new();
     if let Some(rb) = ev.spec.robust {
         s.push_str(&format!(
-            " Over the manufacturing band (±{} µm, ±{:.2} mm) its worst case is J = {:.4}, against {:.4} for the best classical design.",
-            um(rb.amount_tolerance_m),
-            rb.length_tolerance_m * 1e3,
+            " Over the manufacturing band ({}) its worst case is J = {:.4}, against {:.4} for the best classical design.",
+            band_text(&rb),
             r.worst_objective,
             classical_best.map_or(f64::NAN, |c| evals[c].worst_objective)
         ));
@@ -1017,15 +1020,19 @@ pub fn write_report(
         um(spec.bounds.amount_m.1),
         spec.bounds.length_m.0 * 1e3,
         spec.bounds.length_m.1 * 1e3,
-        spec.robust.map_or(String::new(), |r| format!(
-            " Robustness: {:?} case over a {}×{} band of ±{} µm, ±{:.2} mm.",
-            r.mode,
-            r.points,
-            r.points,
-            um(r.amount_tolerance_m),
-            r.length_tolerance_m * 1e3
-        ))
+        spec.robust.map_or(String::new(), |r| format!(" Robustness: {}.", band_text(&r)))
     ));
+    if !summary.band_spread.is_empty() {
+        page = page.heading(2, "Spread over the tolerance band").table(
+            ["quantity", "nominal", "smallest over the band", "largest over the band"].iter().map(|s| s.to_string()).collect(),
+            summary.band_spread.iter().map(|b| vec![b.quantity.clone(), f(b.nominal, 4), f(b.min, 4), f(b.max, 4)]).collect(),
+        );
+        page = page.paragraph(format!(
+            "The {} design with pinion and gear deviating independently over the band ({}). Terms are duty-cycle means in the unit shown; constraints are checked at every band point.",
+            summary.recommended.clone().or(summary.least_violating.clone()).unwrap_or_default(),
+            spec.robust.map_or(String::new(), |r| band_text(&r))
+        ));
+    }
     page = page.heading(2, "Defaults and warnings").paragraph(defaults_text(summary, spec));
     page = page.heading(2, "Figures");
     for (stem, cap) in &figs {
@@ -1066,4 +1073,67 @@ fn defaults_text(summary: &Summary, spec: &crate::objective::ObjectiveSpec) -> S
         ));
     }
     items.join(" ")
+}
+
+/// The tolerance band in words: tolerances, independence, grid or Monte Carlo, aggregation.
+fn band_text(r: &crate::objective::Robustness) -> String {
+    use crate::objective::Sampling;
+    let how = match r.sampling {
+        Sampling::Grid => format!("a {}⁴ grid", r.points),
+        Sampling::MonteCarlo { samples, distribution, seed } => {
+            format!("{samples} seeded Monte Carlo draws ({distribution:?}, seed {seed})").to_lowercase()
+        }
+    };
+    format!(
+        "±{} µm in amount and ±{:.2} mm in roll length, pinion and gear independently, on {how}; the objective is the {:?} case",
+        um(r.amount_tolerance_m),
+        r.length_tolerance_m * 1e3,
+        r.mode
+    )
+    .replace("Worst", "worst")
+    .replace("Mean", "mean")
+}
+
+/// One row of the band spread: a quantity at the nominal design and its range over the band.
+#[derive(Debug, Clone, Serialize)]
+pub struct BandSpread {
+    /// What (with its unit).
+    pub quantity: String,
+    /// Value at the nominal design.
+    pub nominal: f64,
+    /// Smallest over the band.
+    pub min: f64,
+    /// Largest over the band.
+    pub max: f64,
+}
+
+/// The spread of J, of every weighted term (normalised) and of every metric (display unit)
+/// over the tolerance band of evaluation `e` (empty without a band).
+fn band_spread(ev: &Evaluator, e: &Evaluation) -> Vec<BandSpread> {
+    if e.band.is_empty() {
+        return Vec::new();
+    }
+    let range = |f: &dyn Fn(&crate::objective::BandSample) -> f64| {
+        e.band.iter().map(f).filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)))
+    };
+    let (lo, hi) = range(&|b| if b.objective < crate::objective::FAILED_COST { b.objective } else { f64::NAN });
+    let mut v = vec![BandSpread { quantity: "objective J (–)".into(), nominal: e.nominal_objective, min: lo, max: hi }];
+    for t in &ev.spec.terms {
+        let i = t.metric.index();
+        let (lo, hi) = range(&|b| b.terms[i].normalised);
+        v.push(BandSpread { quantity: format!("{} / reference (–)", t.metric.name()), nominal: e.terms[i].normalised, min: lo, max: hi });
+    }
+    for m in Metric::ALL {
+        let (i, k) = (m.index(), m.display_factor());
+        let (lo, hi) = range(&|b| b.terms[i].mean_si * k);
+        if e.terms[i].mean_si.is_finite() {
+            v.push(BandSpread { quantity: format!("mean {}", m.label()), nominal: e.terms[i].mean_si * k, min: lo, max: hi });
+        }
+    }
+    for (i, c) in ev.spec.constraints.iter().enumerate() {
+        let (lo, hi) = range(&|b| b.constraints[i]);
+        let nominal = ev.constraint_value(c, &e.design, &e.points);
+        v.push(BandSpread { quantity: format!("{} ({}, {})", c.key, c.describe(&ev.spec), c.unit()), nominal, min: lo, max: hi });
+    }
+    v
 }
