@@ -79,11 +79,7 @@ fn parser_keys() -> BTreeSet<String> {
 /// Keys of docs/objective.md: the backticked first cell of every table row.
 fn documented_keys() -> BTreeSet<String> {
     let doc = std::fs::read_to_string("docs/objective.md").expect("docs/objective.md");
-    doc.lines()
-        .filter_map(|l| l.strip_prefix("| `"))
-        .filter_map(|l| l.split('`').next())
-        .map(str::to_string)
-        .collect()
+    doc.lines().filter_map(|l| l.strip_prefix("| `")).filter_map(|l| l.split('`').next()).map(str::to_string).collect()
 }
 
 #[test]
@@ -99,8 +95,11 @@ fn every_parsed_key_is_documented_and_every_documented_key_is_parsed() {
 
 #[test]
 fn documented_defaults_of_manufacturing_are_the_parsers() {
-    let spec = ObjectiveSpec::from_str(PROBE.replace("[robust]\namount_tolerance = \"1 um\"\nlength_tolerance = \"0.1 mm\"\n", "").as_str(), Path::new("p.toml"))
-        .expect("valid");
+    let spec = ObjectiveSpec::from_str(
+        PROBE.replace("[robust]\namount_tolerance = \"1 um\"\nlength_tolerance = \"0.1 mm\"\n", "").as_str(),
+        Path::new("p.toml"),
+    )
+    .expect("valid");
     let doc = std::fs::read_to_string("docs/objective.md").expect("docs");
     let row = |key: &str| doc.lines().find(|l| l.starts_with(&format!("| `{key}`"))).unwrap_or_default().to_string();
     let m = spec.manufacturing;

@@ -79,7 +79,7 @@ fn infeasible_objective_exits_3_and_recommends_nothing() {
     let row = json["designs"].as_array().and_then(|d| d.iter().find(|r| r["design"]["name"] == lv)).expect("its row");
     assert!(row["status"].as_str().is_some_and(|s| s.starts_with("infeasible")), "{row}");
     let md = std::fs::read_to_string(out_dir.join("report.md")).expect("report.md");
-    let first_heading = md.lines().filter(|l| l.starts_with("## ")).next().expect("a heading");
+    let first_heading = md.lines().find(|l| l.starts_with("## ")).expect("a heading");
     assert_eq!(first_heading, "## No feasible design", "{md}");
     assert!(!md.contains("Recommended:") && !md.contains("(recommended)"), "{md}");
 }

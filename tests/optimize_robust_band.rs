@@ -132,7 +132,13 @@ fn report_shows_each_terms_spread_over_the_band() {
     let obj = tmp.path().join("rb.toml");
     std::fs::write(&obj, objective("points = 3", "")).expect("write");
     let out = tmp.path().join("r");
-    let job = OptimizeJob { config: PathBuf::from("configs/nasa-28t.toml"), stiffness_table: None, objective: obj, out: Some(out.clone()), force: false };
+    let job = OptimizeJob {
+        config: PathBuf::from("configs/nasa-28t.toml"),
+        stiffness_table: None,
+        objective: obj,
+        out: Some(out.clone()),
+        force: false,
+    };
     let summary = run_job(&job, &()).expect("run");
     let rec = summary.recommended.clone().expect("a feasible design");
     let spread = &summary.band_spread;

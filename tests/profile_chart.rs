@@ -108,7 +108,9 @@ fn manufacturing_section_defaults_and_ranges() {
     let robust = std::fs::read_to_string("objectives/robust.toml").expect("read");
     let spec = ObjectiveSpec::from_str(&robust, Path::new("r.toml")).expect("parses");
     assert_eq!(spec.manufacturing.amount_tolerance_m, 3e-6, "the band defaults to the robust tolerance");
-    for (key, bad) in [("amount_resolution", "0 um"), ("amount_resolution", "11 um"), ("diameter_resolution", "2 mm"), ("length_tolerance", "-1 mm")] {
+    for (key, bad) in
+        [("amount_resolution", "0 um"), ("amount_resolution", "11 um"), ("diameter_resolution", "2 mm"), ("length_tolerance", "-1 mm")]
+    {
         let text = format!("{base}\n[manufacturing]\n{key} = \"{bad}\"\n");
         let e = ObjectiveSpec::from_str(&text, Path::new("b.toml")).expect_err("refused").to_string();
         assert!(e.contains(&format!("manufacturing.{key}")) && e.contains("b.toml"), "{e}");

@@ -373,7 +373,8 @@ impl<'a> Evaluator<'a> {
                 if band.is_empty() {
                     return c.clone();
                 }
-                let worst = band.iter().map(|b| b.constraints[i]).fold(c.value, |a, v| if v.is_nan() || a.is_nan() { f64::NAN } else { a.max(v) });
+                let worst =
+                    band.iter().map(|b| b.constraints[i]).fold(c.value, |a, v| if v.is_nan() || a.is_nan() { f64::NAN } else { a.max(v) });
                 let con = &self.spec.constraints[i];
                 self.check(con, worst, true)
             })
@@ -432,7 +433,9 @@ impl<'a> Evaluator<'a> {
     /// Constraint `c` checked for `value` (the nominal value, or the worst over the band).
     fn check(&self, c: &Constraint, value: f64, over_band: bool) -> ConstraintCheck {
         let scale = match c.metric {
-            ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 | Metric::PowerLoss) => c.max.max(1e-3),
+            ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 | Metric::PowerLoss) => {
+                c.max.max(1e-3)
+            }
             _ => c.max.max(1e-9),
         };
         let violation = if value.is_finite() { ((value - c.max) / scale).max(0.0) } else { 1.0 };
@@ -440,7 +443,16 @@ impl<'a> Evaluator<'a> {
         if over_band {
             quantity.push_str(", worst over the tolerance band");
         }
-        ConstraintCheck { key: c.key.clone(), quantity, value, max: c.max, unit: c.unit(), holds: value.is_finite() && value <= c.max, violation, over_band }
+        ConstraintCheck {
+            key: c.key.clone(),
+            quantity,
+            value,
+            max: c.max,
+            unit: c.unit(),
+            holds: value.is_finite() && value <= c.max,
+            violation,
+            over_band,
+        }
     }
 }
 

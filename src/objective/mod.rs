@@ -112,8 +112,6 @@ mod spec;
 
 pub use eval::{mean_amount, BandSample, ConstraintCheck, Evaluation, Evaluator, Status, TermValue, FAILED_COST, INFEASIBLE_COST};
 pub use spec::{
-    BandOffset, Bounds, Constraint, ConstraintMetric, Coupling, Distribution, LoadSelector, Manufacturing, Metric, ObjectiveSpec, OptimizerSettings,
-    Reference, RobustMode, Sampling,
-    MANUFACTURING_RANGES, PERCENT_RANGE,
-    Robustness, Term, TERM_NAMES,
+    BandOffset, Bounds, Constraint, ConstraintMetric, Coupling, Distribution, LoadSelector, Manufacturing, Metric, ObjectiveSpec,
+    OptimizerSettings, Reference, RobustMode, Robustness, Sampling, Term, MANUFACTURING_RANGES, PERCENT_RANGE, TERM_NAMES,
 };

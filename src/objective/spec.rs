@@ -483,7 +483,12 @@ pub const MANUFACTURING_RANGES: [(&str, f64, f64); 4] = [
     ("manufacturing.length_tolerance", 0.0, 5e-3),
 ];
 
-fn parse_manufacturing(c: &Ctx, m: Option<&RawManufacturing>, robust: Option<&Robustness>, used: &mut Vec<String>) -> Result<Manufacturing> {
+fn parse_manufacturing(
+    c: &Ctx,
+    m: Option<&RawManufacturing>,
+    robust: Option<&Robustness>,
+    used: &mut Vec<String>,
+) -> Result<Manufacturing> {
     let raw = [
         m.and_then(|m| m.amount_resolution.as_deref()),
         m.and_then(|m| m.diameter_resolution.as_deref()),
@@ -957,7 +962,9 @@ fn torque_range(c: &Ctx, r: &str) -> Result<Vec<(f64, Option<f64>)>> {
 
 fn parse_load(c: &Ctx, l: &RawLoad) -> Result<Load> {
     let entries = match (&l.torques, &l.range) {
-        (Some(t), None) => t.iter().enumerate().map(|(i, s)| torque_entry(c, &format!("load.torques[{i}]"), s)).collect::<Result<Vec<_>>>()?,
+        (Some(t), None) => {
+            t.iter().enumerate().map(|(i, s)| torque_entry(c, &format!("load.torques[{i}]"), s)).collect::<Result<Vec<_>>>()?
+        }
         (None, Some(r)) => torque_range(c, r)?,
         _ => return Err(c.err("load.torques", "give exactly one of `torques` (a list) and `range` (start:stop:step)")),
     };
@@ -1044,7 +1051,11 @@ fn parse_constraint(c: &Ctx, i: usize, rc: &RawConstraint, torques: &[f64]) -> R
 fn parse_robust(c: &Ctx, r: &RawRobust) -> Result<Robustness> {
     let sampling = match r.sampling.as_deref().unwrap_or("grid") {
         "grid" => {
-            for (key, given) in [("robust.samples", r.samples.is_some()), ("robust.distribution", r.distribution.is_some()), ("robust.seed", r.seed.is_some())] {
+            for (key, given) in [
+                ("robust.samples", r.samples.is_some()),
+                ("robust.distribution", r.distribution.is_some()),
+                ("robust.seed", r.seed.is_some()),
+            ] {
                 if given {
                     return Err(c.err(key, "only with sampling = \"monte-carlo\""));
                 }
@@ -1141,7 +1152,10 @@ fn defaults_used(raw: &RawObjective) -> Vec<String> {
         }
         note(r.mode.is_none(), "robust.mode = worst");
     }
-    note(raw.optimizer.is_none(), "[optimizer] = grid 11, random_samples 0, seed 1, starts 2, local_iterations 60, restarts 6, tolerance 1e-7");
+    note(
+        raw.optimizer.is_none(),
+        "[optimizer] = grid 11, random_samples 0, seed 1, starts 2, local_iterations 60, restarts 6, tolerance 1e-7",
+    );
     note(raw.dynamics.is_none(), "[dynamics] = steps_per_cycle 256 (raised by the mode-period rule), formulation linear");
     v
 }

@@ -20,7 +20,8 @@ mod sensitivity;
 
 pub use cli::{run_job, OptimizeError, OptimizeJob};
 pub use report::{
-    comparison_designs, pareto_front, summarize, write_report, BandSpread, DesignOut, DesignRow, ManufacturingOut, Summary, TermOut, ToothOut,
+    comparison_designs, pareto_front, summarize, write_report, BandSpread, DesignOut, DesignRow, ManufacturingOut, Summary, TermOut,
+    ToothOut,
 };
 pub use sensitivity::{run_sensitivity, validate_mu_list, Sensitivity, SensitivityJob, SensitivityRow, MAX_MU_VALUES, MU_RANGE};
 

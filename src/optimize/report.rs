@@ -279,12 +279,10 @@ fn recommended_row(rows: &[DesignRow]) -> Option<usize> {
 
 /// The comparison design of least summed relative violation (evaluable ones only).
 fn least_violating(evals: &[Evaluation]) -> Option<usize> {
-    (0..evals.len())
-        .filter(|&i| matches!(evals[i].status, Status::Infeasible(_)))
-        .fold(None, |b: Option<usize>, i| match b {
-            Some(j) if evals[j].violation <= evals[i].violation => b,
-            _ => Some(i),
-        })
+    (0..evals.len()).filter(|&i| matches!(evals[i].status, Status::Infeasible(_))).fold(None, |b: Option<usize>, i| match b {
+        Some(j) if evals[j].violation <= evals[i].violation => b,
+        _ => Some(i),
+    })
 }
 
 /// Build the summary (evaluates the comparison designs). Feasibility first: when no
