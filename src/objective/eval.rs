@@ -310,7 +310,7 @@ impl<'a> Evaluator<'a> {
             }
         };
         let checks = self.worst_checks(&self.constraint_checks(design, &points), &band);
-        let violation: f64 = checks.iter().map(|c| c.violation).sum();
+        let violation = checks.iter().map(|c| c.violation).fold(0.0, |a, v| a + v); // not sum(): -0 when empty
         let which: Vec<String> = checks.iter().filter(|c| c.violation > 0.0).map(|c| format!("{} ({})", c.key, c.comparison())).collect();
         let (cost, status) = if objective >= FAILED_COST {
             (FAILED_COST, Status::Failed("a point of the tolerance band cannot be evaluated".into()))

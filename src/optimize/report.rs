@@ -618,6 +618,14 @@ fn checks_text(ev: &Evaluator, evals: &[Evaluation], rec: usize, classical_best:
             classical_best.map_or(f64::NAN, |c| evals[c].worst_objective)
         ));
     }
+    if ev.spec.shape != ev.model.config.relief_shape {
+        let name = |s: crate::geometry::relief::Shape| format!("{s:?}").to_lowercase();
+        s.push_str(&format!(
+            " The run's relief shape is {}; the classical designs (short, medium, long) are {}, the config's relief.shape.",
+            name(ev.spec.shape),
+            name(ev.model.config.relief_shape)
+        ));
+    }
     if !ev.spec.constraints.is_empty() {
         let active: Vec<String> = ev.checks_over_band(r).iter().map(ConstraintCheck::line).collect();
         s.push_str(&format!(" Constraints: {}.", active.join("; ")));
