@@ -2,7 +2,7 @@
 //! every operating point (rayon over torques, results in order), normalised terms,
 //! constraints, robustness band, penalties.
 
-use super::spec::{Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, Reference, RobustMode};
+use super::spec::{BandOffset, Constraint, ConstraintMetric, Coupling, LoadSelector, Metric, ObjectiveSpec, Reference, RobustMode};
 use crate::analysis::PairModel;
 use crate::dynamics::friction::FrictionModel;
 use crate::dynamics::SteadyStatus;
@@ -75,6 +75,8 @@ pub struct Evaluation {
     pub points: Vec<PointResult>,
     /// Duty-cycle weight of each point (sums to 1).
     pub weights: Vec<f64>,
+    /// The design over the tolerance band (empty without `[robust]`).
+    pub band: Vec<BandSample>,
 }
 
 impl Evaluation {
@@ -93,8 +95,10 @@ type Nominal = (Vec<PointResult>, Vec<f64>, Vec<TermValue>, f64);
 pub struct Evaluator<'a> {
     /// The pair.
     pub model: &'a PairModel,
-    /// The objective.
-    pub spec: &'a ObjectiveSpec,
+    /// The objective, its percent loads resolved against the config's design load.
+    pub spec: ObjectiveSpec,
+    /// Where the run's speed and friction came from when the objective does not give them.
+    pub sources: Vec<String>,
     /// Friction model of the run.
     pub friction: FrictionModel,
     /// Compute the dynamic metrics at every evaluation (even when no term needs them).
@@ -106,18 +110,57 @@ pub struct Evaluator<'a> {
 
 impl<'a> Evaluator<'a> {
     /// Validate the objective against the pair and compute the involute references.
-    pub fn new(model: &'a PairModel, spec: &'a ObjectiveSpec, all_metrics: bool) -> Result<Evaluator<'a>> {
+    pub fn new(model: &'a PairModel, spec: &ObjectiveSpec, all_metrics: bool) -> Result<Evaluator<'a>> {
+        let mut spec = spec.clone();
+        spec.resolve(&model.config)?;
+        let sources = spec.operating_sources(&model.config, &|section, key| config_gives(&model.config, section, key))?;
         spec.check_against(model.pair())?;
         let friction = spec.friction_model(&model.config)?;
         let problem = Problem::new(model.clone(), friction.clone(), spec.dynamics);
         let (s, w) = spec.speeds(&model.config);
-        let mut ev =
-            Evaluator { model, spec, friction, all_metrics, problem, speeds: s.into_iter().zip(w).collect(), reference: Vec::new() };
+        let speeds = s.into_iter().zip(w).collect();
+        let mut ev = Evaluator { model, spec, sources, friction, all_metrics, problem, speeds, reference: Vec::new() };
         let none = ReliefDesign::none();
-        ev.reference = ev.points(&none, &spec.torques_nm, true).map_err(|m| {
+        ev.reference = ev.points(&none, &ev.spec.torques_nm, true).map_err(|m| {
             Error::invalid("objective", format!("the perfect involute (the reference of every term) cannot be evaluated: {m}"))
         })?;
         Ok(ev)
+    }
+
+    /// Torques of the report's maps (N·m): the config's `operating.torque_range` when it
+    /// gives one, else 0 … 1.25 × the larger of the design load and the duty cycle's
+    /// largest torque in 40 steps (never another pair's range).
+    pub fn map_torques(&self) -> Vec<f64> {
+        if config_gives(&self.model.config, "operating", "torque_range") {
+            return self.model.config.operating.torque_range_nm.clone();
+        }
+        let top = 1.25 * self.model.config.relief_peak_torque_nm.max(self.spec.largest_duty_torque_nm());
+        (0..=40).map(|i| top * i as f64 / 40.0).collect()
+    }
+
+    /// Inputs worth a second look: where speed and friction came from, and a duty cycle
+    /// far from the config's design load (an objective written for another pair: the
+    /// largest absolute torque under 50 % or over 200 % of `relief.peak_torque`).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = self.sources.clone();
+        if !config_gives(&self.model.config, "operating", "torque_range") {
+            let t = self.map_torques();
+            w.push(format!(
+                "the config gives no operating.torque_range: the report's maps run 0 … {:.2} N·m (1.25 × the larger of the design load and the duty cycle's largest torque)",
+                t[t.len() - 1]
+            ));
+        }
+        let design = self.model.config.relief_peak_torque_nm;
+        let largest = self.spec.largest_duty_torque_nm();
+        let absolute = self.spec.torque_percent.iter().all(Option::is_none);
+        let ratio = largest / design;
+        if absolute && !(0.5..=2.0).contains(&ratio) {
+            w.push(format!(
+                "the duty cycle's largest torque {largest:.2} N·m is {:.0} % of the config's design load {design:.2} N·m (relief.peak_torque): was the objective written for another pair? Loads can be written as percent of the design load (\"40 %\")",
+                100.0 * ratio
+            ));
+        }
+        w
     }
 
     /// The perfect involute's results at the run's operating points.
@@ -230,15 +273,9 @@ impl<'a> Evaluator<'a> {
         Ok((points, weights, terms, j))
     }
 
-    /// The design of `x` moved by (Δamount, Δlength) on both gears, clipped to the tooth.
+    /// The design moved by (Δamount, Δlength) on both gears together, clipped to the tooth.
     pub fn perturbed(&self, design: &ReliefDesign, da: f64, dl: f64) -> ReliefDesign {
-        let pair = self.model.pair();
-        let max_p = pair.path_length_m - pair.s_p();
-        let max_g = pair.s_p();
-        let f = |r: Option<ToothRelief>, max_len: f64| {
-            r.map(|r| ToothRelief { amount_m: (r.amount_m + da).max(0.0), length_m: (r.length_m + dl).clamp(0.0, max_len), ..r })
-        };
-        ReliefDesign { name: design.name.clone(), pinion: f(design.pinion, max_p), gear: f(design.gear, max_g) }
+        self.perturbed4(design, [da, dl, da, dl])
     }
 
     /// Evaluate a design: nominal, tolerance band (if any), constraints, cost.
@@ -256,30 +293,25 @@ impl<'a> Evaluator<'a> {
             status: Status::Failed(msg),
             points: Vec::new(),
             weights: Vec::new(),
+            band: Vec::new(),
         };
         let (points, weights, terms, j) = match self.nominal(design) {
             Ok(v) => v,
             Err(m) => return failed(m),
         };
+        let band = self.band(design, j, &terms, &points);
         let (objective, worst) = match &self.spec.robust {
             None => (j, j),
             Some(rb) => {
-                let offsets = rb.offsets();
-                let band: Vec<f64> = offsets
-                    .par_iter()
-                    .map(|&(da, dl)| {
-                        if da == 0.0 && dl == 0.0 {
-                            return j;
-                        }
-                        self.nominal(&self.perturbed(design, da, dl)).map(|v| v.3).unwrap_or(FAILED_COST)
-                    })
-                    .collect();
-                let worst = band.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-                let mean = band.iter().sum::<f64>() / band.len() as f64;
+                let js: Vec<f64> = band.iter().map(|b| b.objective).collect();
+                let worst = js.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                let mean = js.iter().sum::<f64>() / js.len() as f64;
                 (if rb.mode == RobustMode::Worst { worst } else { mean }, worst)
             }
         };
-        let (violation, which) = self.violation(design, &points);
+        let checks = self.worst_checks(&self.constraint_checks(design, &points), &band);
+        let violation = checks.iter().map(|c| c.violation).fold(0.0, |a, v| a + v); // not sum(): -0 when empty
+        let which: Vec<String> = checks.iter().filter(|c| c.violation > 0.0).map(|c| format!("{} ({})", c.key, c.comparison())).collect();
         let (cost, status) = if objective >= FAILED_COST {
             (FAILED_COST, Status::Failed("a point of the tolerance band cannot be evaluated".into()))
         } else if violation > 0.0 {
@@ -298,6 +330,75 @@ impl<'a> Evaluator<'a> {
             status,
             points,
             weights,
+            band,
+        }
+    }
+
+    /// The design evaluated at every point of the tolerance band (empty without
+    /// `[robust]`): J, every term and every constraint value per band point. A band point
+    /// the model cannot evaluate has J = [`FAILED_COST`] and NaN terms and constraints.
+    fn band(&self, design: &ReliefDesign, j: f64, terms: &[TermValue], points: &[PointResult]) -> Vec<BandSample> {
+        let Some(rb) = &self.spec.robust else { return Vec::new() };
+        rb.offsets()
+            .par_iter()
+            .map(|&offset| {
+                if offset.iter().all(|&x| x == 0.0) {
+                    let constraints = self.constraint_checks(design, points).iter().map(|c| c.value).collect();
+                    return BandSample { offset, objective: j, terms: terms.to_vec(), constraints };
+                }
+                let d = self.perturbed4(design, offset);
+                match self.nominal(&d) {
+                    Ok((pts, _, t, jj)) => {
+                        let constraints = self.constraint_checks(&d, &pts).iter().map(|c| c.value).collect();
+                        BandSample { offset, objective: jj, terms: t, constraints }
+                    }
+                    Err(_) => BandSample {
+                        offset,
+                        objective: FAILED_COST,
+                        terms: Metric::ALL.iter().map(|&m| TermValue { metric: m, normalised: f64::NAN, mean_si: f64::NAN }).collect(),
+                        constraints: vec![f64::NAN; self.spec.constraints.len()],
+                    },
+                }
+            })
+            .collect()
+    }
+
+    /// The nominal checks made worst over the band: each constraint's largest value at
+    /// any band point (a band point that cannot be evaluated violates every constraint).
+    fn worst_checks(&self, nominal: &[ConstraintCheck], band: &[BandSample]) -> Vec<ConstraintCheck> {
+        nominal
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if band.is_empty() {
+                    return c.clone();
+                }
+                let worst =
+                    band.iter().map(|b| b.constraints[i]).fold(c.value, |a, v| if v.is_nan() || a.is_nan() { f64::NAN } else { a.max(v) });
+                let con = &self.spec.constraints[i];
+                self.check(con, worst, true)
+            })
+            .collect()
+    }
+
+    /// The constraint checks of an evaluation: at the nominal design, and worst over the
+    /// tolerance band when the objective has `[robust]`.
+    pub fn checks_over_band(&self, e: &Evaluation) -> Vec<ConstraintCheck> {
+        self.worst_checks(&self.constraint_checks(&e.design, &e.points), &e.band)
+    }
+
+    /// `design` with pinion and gear moved independently by `offset` = (Δa_p, ΔL_p,
+    /// Δa_g, ΔL_g), clipped to the tooth (amount ≥ 0, length within the path of contact).
+    pub fn perturbed4(&self, design: &ReliefDesign, offset: BandOffset) -> ReliefDesign {
+        let pair = self.model.pair();
+        let (max_p, max_g) = (pair.path_length_m - pair.s_p(), pair.s_p());
+        let f = |r: Option<ToothRelief>, da: f64, dl: f64, max_len: f64| {
+            r.map(|r| ToothRelief { amount_m: (r.amount_m + da).max(0.0), length_m: (r.length_m + dl).clamp(0.0, max_len), ..r })
+        };
+        ReliefDesign {
+            name: design.name.clone(),
+            pinion: f(design.pinion, offset[0], offset[1], max_p),
+            gear: f(design.gear, offset[2], offset[3], max_g),
         }
     }
 
@@ -309,13 +410,14 @@ impl<'a> Evaluator<'a> {
             ConstraintMetric::Length => both(|r| r.length_m),
             ConstraintMetric::Metric(Metric::ReliefAmount) => mean_amount(design),
             ConstraintMetric::Metric(m) => {
-                let peak = self.spec.peak_torque_nm();
+                let peak = self.spec.largest_duty_torque_nm();
                 points
                     .iter()
                     .filter(|p| match c.load {
                         LoadSelector::All => true,
                         LoadSelector::Peak => p.torque_nm == peak,
                         LoadSelector::Torque(t) => (p.torque_nm - t).abs() <= 1e-9 * t.max(1.0),
+                        LoadSelector::Percent(_) => false, // resolved by ObjectiveSpec::resolve
                     })
                     .map(|p| m.at(p))
                     .fold(f64::NEG_INFINITY, f64::max)
@@ -323,24 +425,88 @@ impl<'a> Evaluator<'a> {
         }
     }
 
-    fn violation(&self, design: &ReliefDesign, points: &[PointResult]) -> (f64, Vec<String>) {
-        let mut total = 0.0;
-        let mut which = Vec::new();
-        for c in &self.spec.constraints {
-            let v = self.constraint_value(c, design, points);
-            let scale = match c.metric {
-                ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 | Metric::PowerLoss) => {
-                    c.max.max(1e-3)
-                }
-                _ => c.max.max(1e-9),
-            };
-            let viol = if v.is_finite() { ((v - c.max) / scale).max(0.0) } else { 1.0 };
-            if viol > 0.0 {
-                total += viol;
-                which.push(format!("{} ({:.4e} > {:.4e})", c.key, v, c.max));
+    /// Every constraint checked at `design` (its nominal `points`): value, limit, miss.
+    pub fn constraint_checks(&self, design: &ReliefDesign, points: &[PointResult]) -> Vec<ConstraintCheck> {
+        self.spec.constraints.iter().map(|c| self.check(c, self.constraint_value(c, design, points), false)).collect()
+    }
+
+    /// Constraint `c` checked for `value` (the nominal value, or the worst over the band).
+    fn check(&self, c: &Constraint, value: f64, over_band: bool) -> ConstraintCheck {
+        let scale = match c.metric {
+            ConstraintMetric::Metric(Metric::LoaPp | Metric::OloaPp | Metric::LoaH1 | Metric::OloaH1 | Metric::PowerLoss) => {
+                c.max.max(1e-3)
             }
+            _ => c.max.max(1e-9),
+        };
+        let violation = if value.is_finite() { ((value - c.max) / scale).max(0.0) } else { 1.0 };
+        let mut quantity = c.describe(&self.spec);
+        if over_band {
+            quantity.push_str(", worst over the tolerance band");
         }
-        (total, which)
+        ConstraintCheck {
+            key: c.key.clone(),
+            quantity,
+            value,
+            max: c.max,
+            unit: c.unit(),
+            holds: value.is_finite() && value <= c.max,
+            violation,
+            over_band,
+        }
+    }
+}
+
+/// One constraint checked at one design: `value ≤ max` or not, as it came out.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConstraintCheck {
+    /// Key in the objective file, e.g. `constraint[0]`.
+    pub key: String,
+    /// What is bounded and where, in words (e.g. `ste_pp at the duty cycle's largest torque (101.7 N·m)`).
+    pub quantity: String,
+    /// The value (SI; NaN/inf if not computable).
+    pub value: f64,
+    /// The limit (SI).
+    pub max: f64,
+    /// SI unit of value and limit (`m`, `N`, `W`).
+    pub unit: &'static str,
+    /// `value ≤ max`.
+    pub holds: bool,
+    /// Relative violation (value − max)/max, 0 when it holds (1 for a non-finite value).
+    pub violation: f64,
+    /// `value` is the worst over the tolerance band (not only the nominal design).
+    pub over_band: bool,
+}
+
+/// One point of the tolerance band of an evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BandSample {
+    /// Deviations (Δa_pinion, ΔL_pinion, Δa_gear, ΔL_gear) (m).
+    pub offset: BandOffset,
+    /// J there ([`FAILED_COST`] if not evaluable).
+    pub objective: f64,
+    /// Every metric there (in [`Metric::ALL`] order).
+    pub terms: Vec<TermValue>,
+    /// Every constraint's value there (SI, in the objective's order; NaN if not evaluable).
+    pub constraints: Vec<f64>,
+}
+
+impl ConstraintCheck {
+    /// The comparison as it came out: `6.44e-6 m > 1.00e-7 m (violated by 6.34e-6 m)` or
+    /// `2.10e-6 m ≤ 3.00e-6 m (holds)`.
+    pub fn comparison(&self) -> String {
+        let u = self.unit;
+        if self.holds {
+            format!("{:.3e} {u} ≤ {:.3e} {u} (holds)", self.value, self.max)
+        } else if self.value.is_finite() {
+            format!("{:.3e} {u} > {:.3e} {u} (violated by {:.3e} {u})", self.value, self.max, self.value - self.max)
+        } else {
+            format!("{} > {:.3e} {u} (violated: not computable)", self.value, self.max)
+        }
+    }
+
+    /// `key: quantity = comparison`, one line of the console and report.
+    pub fn line(&self) -> String {
+        format!("{} ({}): {}", self.key, self.quantity, self.comparison())
     }
 }
 
@@ -390,4 +556,12 @@ fn point_failure(p: &PointResult, analysis: Analysis) -> std::result::Result<(),
         return Err(format!("non-finite dynamic metrics at {t:.3} N·m, {w:.2} rad/s"));
     }
     Ok(())
+}
+
+/// Whether the config file writes `section.key` (re-read as plain TOML; a file that cannot
+/// be read again counts as giving it, since the config was read and validated before).
+fn config_gives(config: &crate::config::Config, section: &str, key: &str) -> bool {
+    let Ok(text) = std::fs::read_to_string(&config.path) else { return true };
+    let Ok(v) = text.parse::<toml::Table>() else { return true };
+    v.get(section).and_then(|s| s.get(key)).is_some()
 }

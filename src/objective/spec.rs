@@ -24,6 +24,16 @@ struct RawObjective {
     robust: Option<RawRobust>,
     optimizer: Option<RawOptimizer>,
     dynamics: Option<RawDynamics>,
+    manufacturing: Option<RawManufacturing>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawManufacturing {
+    amount_resolution: Option<String>,
+    diameter_resolution: Option<String>,
+    amount_tolerance: Option<String>,
+    length_tolerance: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -88,6 +98,10 @@ struct RawRobust {
     length_tolerance: String,
     points: Option<i64>,
     mode: Option<String>,
+    sampling: Option<String>,
+    samples: Option<i64>,
+    distribution: Option<String>,
+    seed: Option<u64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -301,12 +315,17 @@ pub enum ConstraintMetric {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LoadSelector {
-    /// The largest torque of the load range (all speeds).
+    /// The duty cycle's largest torque (all speeds): file value `"largest"` (`"peak"` is
+    /// read as its old name).
+    #[serde(rename = "largest")]
     Peak,
     /// Every operating point.
     All,
     /// The operating points with this torque (N·m; must be in the load range).
     Torque(f64),
+    /// A percent of the config's design load, as written (resolved to `Torque` against the
+    /// config by [`ObjectiveSpec::resolve`]).
+    Percent(f64),
 }
 
 /// An inequality constraint `value ≤ max`.
@@ -322,6 +341,37 @@ pub struct Constraint {
     pub max: f64,
 }
 
+impl Constraint {
+    /// SI unit of the bounded quantity.
+    pub fn unit(&self) -> &'static str {
+        match self.metric {
+            ConstraintMetric::Amount | ConstraintMetric::Length => "m",
+            ConstraintMetric::Metric(m) => match m.dimension() {
+                Some(Dimension::Force) => "N",
+                Some(_) => "m",
+                None => "W",
+            },
+        }
+    }
+
+    /// What is bounded and where, in words.
+    pub fn describe(&self, spec: &ObjectiveSpec) -> String {
+        match self.metric {
+            ConstraintMetric::Amount => "largest relief amount of the two gears".into(),
+            ConstraintMetric::Length => "largest relief roll length of the two gears".into(),
+            ConstraintMetric::Metric(Metric::ReliefAmount) => "mean relief amount".into(),
+            ConstraintMetric::Metric(m) => match self.load {
+                LoadSelector::All => format!("largest {} over every operating point", m.name()),
+                LoadSelector::Peak => {
+                    format!("{} at the duty cycle's largest torque ({:.4} N·m)", m.name(), spec.largest_duty_torque_nm())
+                }
+                LoadSelector::Torque(t) => format!("{} at {t:.4} N·m", m.name()),
+                LoadSelector::Percent(p) => format!("{} at {p} % of the design load", m.name()),
+            },
+        }
+    }
+}
+
 /// Mean or worst case over the tolerance band.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -332,29 +382,144 @@ pub enum RobustMode {
     Worst,
 }
 
-/// Manufacturing tolerance band.
+/// How the points of the tolerance band are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case", tag = "kind")]
+pub enum Sampling {
+    /// Full factorial grid of `points` levels on each of the four deviations.
+    Grid,
+    /// Seeded Monte Carlo: `samples` draws, the same for every design (common random
+    /// numbers, so designs are compared on the same perturbations).
+    MonteCarlo {
+        /// Number of draws.
+        samples: usize,
+        /// Distribution within the band.
+        distribution: Distribution,
+        /// Seed (ChaCha8).
+        seed: u64,
+    },
+}
+
+/// Distribution of a Monte Carlo deviation within its band ±t.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Distribution {
+    /// Uniform on [−t, t].
+    Uniform,
+    /// Normal with σ = t/3 (the band is ±3σ), clipped to [−t, t].
+    Normal,
+}
+
+/// Manufacturing tolerance band: pinion and gear deviate independently, each in amount
+/// and roll length (four deviations).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Robustness {
     /// ± tolerance of the amount (m).
     pub amount_tolerance_m: f64,
     /// ± tolerance of the length (m).
     pub length_tolerance_m: f64,
-    /// Points per axis (2 or more).
+    /// Grid levels per deviation (2 or more).
     pub points: usize,
     /// Aggregation.
     pub mode: RobustMode,
+    /// Grid or Monte Carlo.
+    pub sampling: Sampling,
 }
 
+/// One point of the band: deviations (Δa_pinion, ΔL_pinion, Δa_gear, ΔL_gear) (m).
+pub type BandOffset = [f64; 4];
+
 impl Robustness {
-    /// Offsets (Δamount, Δlength) of the band points, row-major, the nominal first
-    /// when `points` is odd.
-    pub fn offsets(&self) -> Vec<(f64, f64)> {
-        let n = self.points.max(2);
-        let f = |i: usize| -1.0 + 2.0 * i as f64 / (n - 1) as f64;
-        let mut v: Vec<(f64, f64)> = (0..n).flat_map(|i| (0..n).map(move |j| (f(i), f(j)))).collect();
-        v.sort_by(|a, b| (a.0.abs() + a.1.abs()).total_cmp(&(b.0.abs() + b.1.abs())));
-        v.into_iter().map(|(a, l)| (a * self.amount_tolerance_m, l * self.length_tolerance_m)).collect()
+    /// Offsets of the band points. Grid: the `points`⁴ full factorial, ordered by
+    /// distance from the nominal (the nominal first when `points` is odd). Monte Carlo:
+    /// the seeded draws, in draw order.
+    pub fn offsets(&self) -> Vec<BandOffset> {
+        let t = [self.amount_tolerance_m, self.length_tolerance_m, self.amount_tolerance_m, self.length_tolerance_m];
+        match self.sampling {
+            Sampling::Grid => {
+                let n = self.points.max(2);
+                let f = |i: usize| -1.0 + 2.0 * i as f64 / (n - 1) as f64;
+                let mut v: Vec<[f64; 4]> = (0..n.pow(4)).map(|k| [f(k % n), f(k / n % n), f(k / n / n % n), f(k / n / n / n)]).collect();
+                v.sort_by(|a, b| a.iter().map(|x| x.abs()).sum::<f64>().total_cmp(&b.iter().map(|x| x.abs()).sum::<f64>()));
+                v.into_iter().map(|u| [u[0] * t[0], u[1] * t[1], u[2] * t[2], u[3] * t[3]]).collect()
+            }
+            Sampling::MonteCarlo { samples, distribution, seed } => {
+                use rand::{Rng, SeedableRng};
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+                let mut draw = |tol: f64| match distribution {
+                    Distribution::Uniform => tol * (2.0 * rng.random::<f64>() - 1.0),
+                    Distribution::Normal => {
+                        // Box–Muller, σ = tol/3, clipped to the band
+                        let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-300), rng.random::<f64>());
+                        let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+                        (z * tol / 3.0).clamp(-tol, tol)
+                    }
+                };
+                (0..samples).map(|_| [draw(t[0]), draw(t[1]), draw(t[2]), draw(t[3])]).collect()
+            }
+        }
     }
+}
+
+/// How the recommendation is written for the grinding shop (`[manufacturing]`): the
+/// resolution it is rounded to and the tolerance band of the profile chart.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Manufacturing {
+    /// Amount resolution (m), default 1 µm, allowed (0, 10 µm].
+    pub amount_resolution_m: f64,
+    /// Start-of-modification diameter resolution (m), default 0.1 mm, allowed (0, 1 mm].
+    pub diameter_resolution_m: f64,
+    /// ± amount tolerance (m): default `robust.amount_tolerance`, else 2 µm; allowed [0, 20 µm].
+    pub amount_tolerance_m: f64,
+    /// ± roll-length tolerance (m): default `robust.length_tolerance`, else 0.5 mm; allowed [0, 5 mm].
+    pub length_tolerance_m: f64,
+}
+
+/// Allowed ranges (m) of `[manufacturing]`: amount and diameter resolution, amount and length tolerance.
+pub const MANUFACTURING_RANGES: [(&str, f64, f64); 4] = [
+    ("manufacturing.amount_resolution", 0.0, 10e-6),
+    ("manufacturing.diameter_resolution", 0.0, 1e-3),
+    ("manufacturing.amount_tolerance", 0.0, 20e-6),
+    ("manufacturing.length_tolerance", 0.0, 5e-3),
+];
+
+fn parse_manufacturing(
+    c: &Ctx,
+    m: Option<&RawManufacturing>,
+    robust: Option<&Robustness>,
+    used: &mut Vec<String>,
+) -> Result<Manufacturing> {
+    let raw = [
+        m.and_then(|m| m.amount_resolution.as_deref()),
+        m.and_then(|m| m.diameter_resolution.as_deref()),
+        m.and_then(|m| m.amount_tolerance.as_deref()),
+        m.and_then(|m| m.length_tolerance.as_deref()),
+    ];
+    let defaults = [
+        (1e-6, "1 µm".to_string()),
+        (0.1e-3, "0.1 mm".to_string()),
+        robust.map_or((2e-6, "2 µm".into()), |r| (r.amount_tolerance_m, "robust.amount_tolerance".into())),
+        robust.map_or((0.5e-3, "0.5 mm".into()), |r| (r.length_tolerance_m, "robust.length_tolerance".into())),
+    ];
+    let mut v = [0.0; 4];
+    for (i, ((field, lo, hi), r)) in MANUFACTURING_RANGES.iter().zip(raw).enumerate() {
+        v[i] = match r {
+            None => {
+                used.push(format!("{field} = {} (default)", defaults[i].1));
+                defaults[i].0
+            }
+            Some(text) => {
+                let x = c.q(field, text, Dimension::Length)?;
+                let ok = if i < 2 { x > *lo && x <= *hi } else { x >= *lo && x <= *hi };
+                if !ok {
+                    let open = if i < 2 { "(" } else { "[" };
+                    return Err(c.err(field, format!("must be within {open}{} µm, {} µm], got {text:?}", lo * 1e6, hi * 1e6)));
+                }
+                x
+            }
+        };
+    }
+    Ok(Manufacturing { amount_resolution_m: v[0], diameter_resolution_m: v[1], amount_tolerance_m: v[2], length_tolerance_m: v[3] })
 }
 
 /// Settings of the optimizer (global grid + Nelder–Mead).
@@ -396,6 +561,14 @@ pub struct ObjectiveSpec {
     pub terms: Vec<Term>,
     /// Pinion torques of the duty cycle (N·m), > 0.
     pub torques_nm: Vec<f64>,
+    /// Per duty-cycle torque, the percent of the config's design load (`relief.peak_torque`)
+    /// it was written as; `None` = an absolute torque.
+    pub torque_percent: Vec<Option<f64>>,
+    /// The config's design load the percentages were resolved against (N·m); `None` until
+    /// [`ObjectiveSpec::resolve`].
+    pub design_load_nm: Option<f64>,
+    /// Defaults of this file that were used (key = value), for the report.
+    pub defaults_used: Vec<String>,
     /// Torque weights, normalised to sum 1.
     pub torque_weights: Vec<f64>,
     /// Pinion speeds (rad/s); empty = the config's operating speed.
@@ -418,6 +591,8 @@ pub struct ObjectiveSpec {
     pub optimizer: OptimizerSettings,
     /// Dynamic solver settings.
     pub dynamics: DynamicSettings,
+    /// Rounding and tolerance band of the manufacturing recommendation.
+    pub manufacturing: Manufacturing,
 }
 
 impl Ctx<'_> {
@@ -491,7 +666,8 @@ impl ObjectiveSpec {
         let c = Ctx { file: path };
         let raw: RawObjective = c.parse_toml(text)?;
         let terms = parse_terms(&c, &raw.terms)?;
-        let (torques_nm, torque_weights, speeds_rad_s, speed_weights) = parse_load(&c, &raw.load)?;
+        let (torques_nm, torque_percent, torque_weights, speeds_rad_s, speed_weights) = parse_load(&c, &raw.load)?;
+        let defaults_used = defaults_used(&raw);
         let friction = match &raw.friction {
             None => None,
             Some(f) => {
@@ -528,12 +704,17 @@ impl ObjectiveSpec {
         let robust = raw.robust.as_ref().map(|r| parse_robust(&c, r)).transpose()?;
         let optimizer = parse_optimizer(&c, raw.optimizer.as_ref())?;
         let dynamics = parse_dynamics(&c, raw.dynamics.as_ref())?;
+        let mut defaults_used = defaults_used;
+        let manufacturing = parse_manufacturing(&c, raw.manufacturing.as_ref(), robust.as_ref(), &mut defaults_used)?;
         Ok(ObjectiveSpec {
             path: path.to_path_buf(),
             name: raw.name,
             description: raw.description,
             terms,
             torques_nm,
+            torque_percent,
+            design_load_nm: None,
+            defaults_used,
             torque_weights,
             speeds_rad_s,
             speed_weights,
@@ -545,6 +726,7 @@ impl ObjectiveSpec {
             robust,
             optimizer,
             dynamics,
+            manufacturing,
         })
     }
 
@@ -605,9 +787,69 @@ impl ObjectiveSpec {
         }
     }
 
-    /// Largest torque of the load range (N·m).
-    pub fn peak_torque_nm(&self) -> f64 {
+    /// The duty cycle's largest torque (N·m; NaN entries of unresolved percentages skipped).
+    /// Not the config's design load (`relief.peak_torque`, [`ObjectiveSpec::design_load_nm`]).
+    pub fn largest_duty_torque_nm(&self) -> f64 {
         self.torques_nm.iter().cloned().fold(0.0, f64::max)
+    }
+
+    /// Resolve the loads written as percentages against the config's design load
+    /// (`relief.peak_torque`) and check the constraints' torques against the duty cycle.
+    pub fn resolve(&mut self, config: &Config) -> Result<()> {
+        let design = config.relief_peak_torque_nm;
+        if self.torque_percent.len() != self.torques_nm.len() {
+            // torques replaced by a caller: absolute
+            self.torque_percent = vec![None; self.torques_nm.len()];
+        }
+        for (t, p) in self.torques_nm.iter_mut().zip(&self.torque_percent) {
+            if let Some(p) = p {
+                *t = p / 100.0 * design;
+            }
+        }
+        let torques = self.torques_nm.clone();
+        for c in &mut self.constraints {
+            if let LoadSelector::Percent(p) = c.load {
+                c.load = LoadSelector::Torque(p / 100.0 * design);
+            }
+            if let LoadSelector::Torque(t) = c.load {
+                if !torques.iter().any(|&x| (x - t).abs() <= 1e-9 * x.max(1.0)) {
+                    let field = format!("{}.load", c.key);
+                    return Err(self.error(&field, format!("torque {t:.4} N·m is not in the load range")));
+                }
+            }
+        }
+        self.design_load_nm = Some(design);
+        Ok(())
+    }
+
+    /// The run's operating data must come from somewhere explicit: a speed from the file's
+    /// `load.speeds` or the config's `operating.speed`, friction from the file's
+    /// `[friction]` or the config's `[friction]`. `given(section, key)` says whether the
+    /// config file wrote a key. Returns the notes of what was taken from the config.
+    pub fn operating_sources(&self, config: &Config, given: &dyn Fn(&str, &str) -> bool) -> Result<Vec<String>> {
+        let cfg = config.path.display();
+        let mut notes = Vec::new();
+        if self.speeds_rad_s.is_empty() {
+            if !given("operating", "speed") {
+                return Err(self.error(
+                    "load.speeds",
+                    format!("missing: neither this file's load.speeds nor the config's operating.speed ({cfg}) gives a pinion speed"),
+                ));
+            }
+            let rpm = crate::units::rad_s_to_rpm(config.operating.speed_rad_s);
+            notes.push(format!("speed {rpm:.1} rpm from the config's operating.speed (the objective gives no load.speeds)"));
+        }
+        if self.friction.is_none() {
+            if !given("friction", "model") {
+                return Err(self.error(
+                    "friction.model",
+                    format!("missing: neither this file's [friction] nor the config's [friction] ({cfg}) gives a friction model"),
+                ));
+            }
+            let f = &config.friction;
+            notes.push(format!("friction {} (μ = {}) from the config's [friction] (the objective has no [friction])", f.model, f.mu));
+        }
+        Ok(notes)
     }
 
     /// Some term or constraint needs the dynamic model.
@@ -663,26 +905,80 @@ fn parse_terms(c: &Ctx, t: &RawTerms) -> Result<Vec<Term>> {
     Ok(terms)
 }
 
-type Load = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+/// Duty cycle as parsed: torques (N·m; NaN where given in percent), percent of the design
+/// load per torque (`None` = absolute), torque weights, speeds (rad/s), speed weights.
+type Load = (Vec<f64>, Vec<Option<f64>>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// Allowed percent of the config's design load for a duty-cycle torque.
+pub const PERCENT_RANGE: (f64, f64) = (0.0, 1000.0);
+
+/// A percentage such as `"40 %"` or `"40%"` (the number), `None` if `v` has no `%`.
+fn parse_percent(v: &str) -> Option<std::result::Result<f64, String>> {
+    let num = v.trim().strip_suffix('%')?.trim();
+    Some(num.parse::<f64>().map_err(|_| format!("cannot read {v:?} as a percentage: write a number and %, e.g. \"40 %\"")))
+}
+
+/// One torque of the duty cycle: absolute (N·m) or percent of the design load.
+fn torque_entry(c: &Ctx, field: &str, v: &str) -> Result<(f64, Option<f64>)> {
+    match parse_percent(v) {
+        Some(p) => {
+            let p = p.map_err(|m| c.err(field, m))?;
+            if !(p > PERCENT_RANGE.0 && p <= PERCENT_RANGE.1) {
+                return Err(c.err(field, format!("a percent of the design load must be within (0, 1000] %, got {v:?}")));
+            }
+            Ok((f64::NAN, Some(p)))
+        }
+        None => Ok((c.q(field, v, Dimension::Torque)?, None)),
+    }
+}
+
+/// `load.range` in torque units or in percent of the design load (`"20%:160%:20%"`).
+fn torque_range(c: &Ctx, r: &str) -> Result<Vec<(f64, Option<f64>)>> {
+    if !r.contains('%') {
+        let v = units::Range::parse(r, Dimension::Torque).map_err(|e| c.err("load.range", e.to_string()))?.values();
+        return Ok(v.into_iter().map(|t| (t, None)).collect());
+    }
+    let parts: Vec<&str> = r.split(':').collect();
+    let bad = || c.err("load.range", format!("{r:?}: a percent range is start%:stop%:step%, e.g. \"20%:160%:20%\""));
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let num = |s: &str| parse_percent(s).and_then(|p| p.ok()).filter(|x| x.is_finite()).ok_or_else(bad);
+    let (start, stop, step) = (num(parts[0])?, num(parts[1])?, num(parts[2])?);
+    if step <= 0.0 || stop < start || (stop - start) / step > 10_000.0 {
+        return Err(bad());
+    }
+    let v = units::Range { start, stop, step }.values();
+    v.into_iter()
+        .map(|p| {
+            if p > PERCENT_RANGE.0 && p <= PERCENT_RANGE.1 {
+                Ok((f64::NAN, Some(p)))
+            } else {
+                Err(c.err("load.range", format!("a percent of the design load must be within (0, 1000] %, got {p} %")))
+            }
+        })
+        .collect()
+}
 
 fn parse_load(c: &Ctx, l: &RawLoad) -> Result<Load> {
-    let torques = match (&l.torques, &l.range) {
+    let entries = match (&l.torques, &l.range) {
         (Some(t), None) => {
-            t.iter().enumerate().map(|(i, s)| c.q(&format!("load.torques[{i}]"), s, Dimension::Torque)).collect::<Result<Vec<_>>>()?
+            t.iter().enumerate().map(|(i, s)| torque_entry(c, &format!("load.torques[{i}]"), s)).collect::<Result<Vec<_>>>()?
         }
-        (None, Some(r)) => units::Range::parse(r, Dimension::Torque).map_err(|e| c.err("load.range", e.to_string()))?.values(),
+        (None, Some(r)) => torque_range(c, r)?,
         _ => return Err(c.err("load.torques", "give exactly one of `torques` (a list) and `range` (start:stop:step)")),
     };
-    if torques.is_empty() {
+    if entries.is_empty() {
         return Err(c.err("load.torques", "empty load range: give at least one pinion torque"));
     }
-    for (i, &t) in torques.iter().enumerate() {
-        if t.is_nan() || t <= 0.0 {
+    for (i, &(t, p)) in entries.iter().enumerate() {
+        if p.is_none() && (t.is_nan() || t <= 0.0) {
             // name the key the user wrote: the list entry, or the range that produced it
             let key = if l.range.is_some() { "load.range".to_string() } else { format!("load.torques[{i}]") };
             return Err(c.err(&key, format!("a torque must be > 0 (the dynamics need a mean load), got {t} N·m")));
         }
     }
+    let (torques, percent): (Vec<f64>, Vec<Option<f64>>) = entries.into_iter().unzip();
     let tw = c.weights("load.weights", &l.weights, torques.len())?;
     let (speeds, sw) = match &l.speeds {
         None => {
@@ -709,7 +1005,7 @@ fn parse_load(c: &Ctx, l: &RawLoad) -> Result<Load> {
             (v, w)
         }
     };
-    Ok((torques, tw, speeds, sw))
+    Ok((torques, percent, tw, speeds, sw))
 }
 
 fn parse_constraint(c: &Ctx, i: usize, rc: &RawConstraint, torques: &[f64]) -> Result<Constraint> {
@@ -731,32 +1027,67 @@ fn parse_constraint(c: &Ctx, i: usize, rc: &RawConstraint, torques: &[f64]) -> R
                 .ok_or_else(|| c.err(&field, format!("cannot read {:?} as a power ≥ 0: write a number and W, kW or mW", rc.max)))?,
         },
     };
+    let field = format!("{key}.load");
     let load = match rc.load.as_deref() {
-        None | Some("peak") => LoadSelector::Peak,
+        None | Some("largest") | Some("peak") => LoadSelector::Peak,
         Some("all") => LoadSelector::All,
-        Some(t) => {
-            let tq = c
-                .q(&format!("{key}.load"), t, Dimension::Torque)
-                .map_err(|_| c.err(&format!("{key}.load"), format!("{t:?} is neither \"peak\", \"all\" nor a torque with its unit")))?;
-            if !torques.iter().any(|&x| (x - tq).abs() <= 1e-9 * x.max(1.0)) {
-                return Err(c.err(&format!("{key}.load"), format!("torque {t:?} is not in the load range")));
+        Some(t) => match parse_percent(t) {
+            Some(p) => LoadSelector::Percent(p.map_err(|m| c.err(&field, m))?),
+            None => {
+                let tq = c.q(&field, t, Dimension::Torque).map_err(|_| {
+                    c.err(&field, format!("{t:?} is neither \"largest\", \"all\", a torque with its unit nor a percent of the design load"))
+                })?;
+                let absolute = torques.iter().all(|x| x.is_finite());
+                if absolute && !torques.iter().any(|&x| (x - tq).abs() <= 1e-9 * x.max(1.0)) {
+                    return Err(c.err(&field, format!("torque {t:?} is not in the load range")));
+                }
+                LoadSelector::Torque(tq)
             }
-            LoadSelector::Torque(tq)
-        }
+        },
     };
     Ok(Constraint { key, metric, load, max })
 }
 
 fn parse_robust(c: &Ctx, r: &RawRobust) -> Result<Robustness> {
+    let sampling = match r.sampling.as_deref().unwrap_or("grid") {
+        "grid" => {
+            for (key, given) in [
+                ("robust.samples", r.samples.is_some()),
+                ("robust.distribution", r.distribution.is_some()),
+                ("robust.seed", r.seed.is_some()),
+            ] {
+                if given {
+                    return Err(c.err(key, "only with sampling = \"monte-carlo\""));
+                }
+            }
+            Sampling::Grid
+        }
+        "monte-carlo" => {
+            if r.points.is_some() {
+                return Err(c.err("robust.points", "only with sampling = \"grid\" (Monte Carlo takes robust.samples)"));
+            }
+            Sampling::MonteCarlo {
+                samples: c.count("robust.samples", r.samples, 32, 2, 10_000)?,
+                distribution: match r.distribution.as_deref().unwrap_or("uniform") {
+                    "uniform" => Distribution::Uniform,
+                    "normal" => Distribution::Normal,
+                    other => return Err(c.err("robust.distribution", format!("unknown distribution {other:?}; allowed: uniform, normal"))),
+                },
+                seed: r.seed.unwrap_or(1),
+            }
+        }
+        other => return Err(c.err("robust.sampling", format!("unknown sampling {other:?}; allowed: grid, monte-carlo"))),
+    };
     Ok(Robustness {
         amount_tolerance_m: c.nonneg("robust.amount_tolerance", &r.amount_tolerance, Dimension::Length)?,
         length_tolerance_m: c.nonneg("robust.length_tolerance", &r.length_tolerance, Dimension::Length)?,
-        points: c.count("robust.points", r.points, 3, 2, 9)?,
+        points: c.count("robust.points", r.points, 3, 2, 5)?,
         mode: match r.mode.as_deref().unwrap_or("worst") {
             "worst" => RobustMode::Worst,
             "mean" => RobustMode::Mean,
             other => return Err(c.err("robust.mode", format!("unknown mode {other:?}; allowed: worst, mean"))),
         },
+        sampling,
     })
 }
 
@@ -790,4 +1121,41 @@ fn parse_dynamics(c: &Ctx, d: Option<&RawDynamics>) -> Result<DynamicSettings> {
         }
     }
     Ok(s)
+}
+
+/// The defaults of an objective file that a run uses, as `key = value (default)`.
+fn defaults_used(raw: &RawObjective) -> Vec<String> {
+    let mut v = Vec::new();
+    let mut note = |missing: bool, text: &str| {
+        if missing {
+            v.push(format!("{text} (default)"));
+        }
+    };
+    note(raw.load.weights.is_none(), "load.weights = equal");
+    if let Some(f) = &raw.friction {
+        note(f.mu.is_none(), "friction.mu = 0.04");
+        note(f.phi.is_none(), "friction.phi = 5000 1/m");
+    }
+    note(raw.design.shape.is_none(), "design.shape = linear");
+    note(raw.design.coupling.is_none(), "design.coupling = together");
+    for (i, c) in raw.constraint.iter().enumerate() {
+        note(c.load.is_none(), &format!("constraint[{i}].load = largest"));
+    }
+    if let Some(r) = &raw.robust {
+        note(r.sampling.is_none(), "robust.sampling = grid");
+        if r.sampling.as_deref() == Some("monte-carlo") {
+            note(r.samples.is_none(), "robust.samples = 32");
+            note(r.distribution.is_none(), "robust.distribution = uniform");
+            note(r.seed.is_none(), "robust.seed = 1");
+        } else {
+            note(r.points.is_none(), "robust.points = 3");
+        }
+        note(r.mode.is_none(), "robust.mode = worst");
+    }
+    note(
+        raw.optimizer.is_none(),
+        "[optimizer] = grid 11, random_samples 0, seed 1, starts 2, local_iterations 60, restarts 6, tolerance 1e-7",
+    );
+    note(raw.dynamics.is_none(), "[dynamics] = steps_per_cycle 256 (raised by the mode-period rule), formulation linear");
+    v
 }

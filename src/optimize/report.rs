@@ -2,10 +2,11 @@
 //! PNG), `summary.json`, `evaluations.csv`, `report.md` and a self-contained
 //! `index.html`, written into a [`StagedDir`] so the folder appears whole or not at all.
 
+use super::profile::{chart_csv, chart_figure, profile_chart, ProfileChart};
 use super::{write_log_csv, OptimizeResult};
 use crate::analysis::PairModel;
 use crate::geometry::relief::{Classical, ReliefDesign, ToothRelief};
-use crate::objective::{mean_amount, Evaluation, Evaluator, Metric, Reference, Status};
+use crate::objective::{mean_amount, ConstraintCheck, Evaluation, Evaluator, Metric, Reference, Status};
 use crate::report::{save_figure_default, write_atomic, Figure, Grid, HeatMap, LinePlot, Page, ReportError, Series, StagedDir};
 use crate::study::PointResult;
 use crate::units::rad_s_to_rpm;
@@ -28,18 +29,32 @@ pub struct ToothOut {
 }
 
 impl Summary {
-    /// The text the CLI prints: the objective, the optimum in µm and mm, the recommendation.
+    /// The text the CLI prints: feasibility first, then the objective, the optimum in µm
+    /// and mm, the recommendation (or why there is none) and the constraint checks.
     pub fn text(&self) -> String {
         let tooth = |t: &Option<ToothOut>| {
             t.as_ref().map_or("none".to_string(), |t| format!("{:.2} µm over {:.3} mm", t.amount_m * 1e6, t.length_m * 1e3))
         };
         let (p, g) = (tooth(&self.optimum.pinion), tooth(&self.optimum.gear));
         let design = if p == g { format!("{p} on both gears") } else { format!("pinion {p}, gear {g}") };
+        let mut s = String::new();
+        if !self.any_feasible {
+            s.push_str(&format!(
+                "NO FEASIBLE DESIGN: none of the {} evaluated designs satisfies the constraints; nothing is recommended.\n",
+                self.evaluations
+            ));
+        }
         let feasible = if self.feasible { "" } else { " — INFEASIBLE: violates a constraint" };
-        format!(
-            "objective {:.6} after {} evaluations (optimum: {design}){feasible}\n{}\n",
-            self.objective, self.evaluations, self.recommendation
-        )
+        s.push_str(&format!("objective {:.6} after {} evaluations (optimum: {design}){feasible}\n", self.objective, self.evaluations));
+        s.push_str(&self.recommendation);
+        s.push('\n');
+        for c in &self.constraints {
+            s.push_str(&format!("  {}\n", c.line()));
+        }
+        for w in &self.warnings {
+            s.push_str(&format!("warning: {w}\n"));
+        }
+        s
     }
 }
 
@@ -63,9 +78,12 @@ pub struct DesignRow {
     pub terms: BTreeMap<String, f64>,
     /// Every metric, duty-cycle mean (SI: N, m, W).
     pub means_si: BTreeMap<String, f64>,
-    /// p-p STE at the peak torque of the load range (m).
+    /// p-p STE at the duty cycle's largest torque (m); old name of
+    /// `ste_pp_at_largest_duty_torque_m`, kept for scripts.
     pub ste_pp_at_peak_m: f64,
-    /// p-p STE at the config's peak design torque of the classical reliefs (m).
+    /// p-p STE at the duty cycle's largest torque (m).
+    pub ste_pp_at_largest_duty_torque_m: f64,
+    /// p-p STE at the config's design load `relief.peak_torque` (m).
     pub ste_pp_at_design_load_m: f64,
     /// Objective J.
     pub objective: f64,
@@ -88,6 +106,21 @@ pub struct TermOut {
     pub reference: String,
     /// Value at the optimum (normalised, duty-cycle mean).
     pub value: f64,
+}
+
+/// The manufacturing recommendation in the summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct ManufacturingOut {
+    /// The design charted is the recommended one (false: no design is feasible, the
+    /// least-violating one is charted and must not be made).
+    pub recommended: bool,
+    /// The profile chart: start-of-modification diameter and roll angle, tip amount,
+    /// tolerance band and the rounded values, per relieved gear.
+    pub chart: ProfileChart,
+    /// Objective J of the rounded design (NaN if it cannot be evaluated).
+    pub rounded_objective: f64,
+    /// Status of the rounded design (`ok`, `infeasible: …`, `failed: …`).
+    pub rounded_status: String,
 }
 
 /// Results object of `gearopt optimize`; `summary.json` and `--json`.
@@ -115,8 +148,33 @@ pub struct Summary {
     pub local_iterations: usize,
     /// Comparison rows: none, short, medium, long, ste-only, optimum.
     pub designs: Vec<DesignRow>,
-    /// Name of the recommended row.
-    pub recommended: String,
+    /// Some evaluated design (of the optimizer or the comparison) satisfies every constraint.
+    pub any_feasible: bool,
+    /// Name of the recommended row; `null` when no evaluated design is feasible.
+    pub recommended: Option<String>,
+    /// Name of the least-violating comparison row when no design is feasible, else `null`.
+    pub least_violating: Option<String>,
+    /// Every constraint checked at the recommended (or least-violating) design, as it came out.
+    pub constraints: Vec<ConstraintCheck>,
+    /// Defaults used and inputs worth a second look (printed in the console and the report).
+    pub warnings: Vec<String>,
+    /// Defaults of the objective file the run used (`key = value (default)`).
+    pub defaults: Vec<String>,
+    /// The config's design load `relief.peak_torque` (N·m): the classical designs' load and
+    /// the base of percent loads.
+    #[serde(rename = "design_load_Nm")]
+    pub design_load_nm: f64,
+    /// The duty cycle's largest torque (N·m), where `load = "largest"` constraints are checked.
+    #[serde(rename = "largest_duty_torque_Nm")]
+    pub largest_duty_torque_nm: f64,
+    /// Each duty-cycle torque as a percent of the design load (as written, or computed).
+    pub load_percent_of_design_load: Vec<f64>,
+    /// Spread of J, of each term and each constraint over the tolerance band, for the
+    /// recommended (else the least-violating) design; empty without `[robust]`.
+    pub band_spread: Vec<BandSpread>,
+    /// The manufacturing recommendation: profile chart of the recommended (else the
+    /// least-violating) design, rounded to the objective's `[manufacturing]` resolution.
+    pub manufacturing: ManufacturingOut,
     /// Why (written from the numbers).
     pub recommendation: String,
     /// How the terms are normalised.
@@ -154,12 +212,14 @@ fn design_out(d: &ReliefDesign, model: &PairModel) -> DesignOut {
 }
 
 fn row(e: &Evaluation, ev: &Evaluator) -> DesignRow {
-    let peak = ev.spec.peak_torque_nm();
+    let peak = ev.spec.largest_duty_torque_nm();
+    let at_largest = e.points.iter().filter(|p| p.torque_nm == peak).map(|p| p.ste_pp_m).fold(f64::NAN, f64::max);
     DesignRow {
         design: design_out(&e.design, ev.model),
         terms: e.terms.iter().map(|t| (t.metric.name().to_string(), t.normalised)).collect(),
         means_si: e.terms.iter().map(|t| (t.metric.name().to_string(), t.mean_si)).collect(),
-        ste_pp_at_peak_m: e.points.iter().filter(|p| p.torque_nm == peak).map(|p| p.ste_pp_m).fold(f64::NAN, f64::max),
+        ste_pp_at_peak_m: at_largest,
+        ste_pp_at_largest_duty_torque_m: at_largest,
         ste_pp_at_design_load_m: {
             let k = |s: f64| ev.model.k(s);
             ev.model.static_model(&e.design, &k).solve(ev.model.config.relief_peak_torque_nm).ste_pp_m
@@ -183,6 +243,7 @@ pub fn ste_only_optimum(ev: &Evaluator) -> Option<ReliefDesign> {
         Term { metric: M::ReliefAmount, weight: 0.05, reference: Reference::Bound },
     ];
     spec.torques_nm = vec![ev.model.config.relief_peak_torque_nm];
+    spec.torque_percent = vec![None];
     spec.torque_weights = vec![1.0];
     spec.constraints.clear();
     spec.robust = None;
@@ -204,22 +265,39 @@ pub fn comparison_designs(ev: &Evaluator, result: &OptimizeResult) -> Vec<Relief
     v
 }
 
-/// Build the summary (evaluates the comparison designs).
-pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evaluation>) {
-    let designs = comparison_designs(ev, result);
-    let evals: Vec<Evaluation> = designs.iter().map(|d| ev.evaluate(d)).collect();
-    let mut rows: Vec<DesignRow> = evals.iter().map(|e| row(e, ev)).collect();
-    let rec = rows
-        .iter()
+/// The recommended row: the feasible comparison design of lowest cost (none if none is feasible).
+fn recommended_row(rows: &[DesignRow]) -> Option<usize> {
+    rows.iter()
         .enumerate()
         .filter(|(_, r)| r.status == "ok")
         .fold(None, |b: Option<(usize, f64)>, (i, r)| match b {
             Some((_, c)) if c <= r.cost => b,
             _ => Some((i, r.cost)),
         })
-        .map_or(rows.len() - 1, |b| b.0);
-    rows[rec].recommended = true;
-    let best = result.best();
+        .map(|b| b.0)
+}
+
+/// The comparison design of least summed relative violation (evaluable ones only).
+fn least_violating(evals: &[Evaluation]) -> Option<usize> {
+    (0..evals.len()).filter(|&i| matches!(evals[i].status, Status::Infeasible(_))).fold(None, |b: Option<usize>, i| match b {
+        Some(j) if evals[j].violation <= evals[i].violation => b,
+        _ => Some(i),
+    })
+}
+
+/// Build the summary (evaluates the comparison designs). Feasibility first: when no
+/// evaluated design satisfies the constraints nothing is recommended, and the summary
+/// names the least-violating design and each constraint's miss.
+pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evaluation>) {
+    let designs = comparison_designs(ev, result);
+    let evals: Vec<Evaluation> = designs.iter().map(|d| ev.evaluate(d)).collect();
+    let mut rows: Vec<DesignRow> = evals.iter().map(|e| row(e, ev)).collect();
+    let rec = recommended_row(&rows);
+    let any_feasible = rec.is_some() || result.records.iter().any(|r| r.eval.status == Status::Ok);
+    let lv = if rec.is_none() { least_violating(&evals) } else { None };
+    if let Some(r) = rec {
+        rows[r].recommended = true;
+    }
     let opt = &evals[evals.len() - 1];
     let terms = ev
         .spec
@@ -234,6 +312,13 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         .collect();
     let (speeds, _) = ev.spec.speeds(&ev.model.config);
     let band = ev.spec.robust.map_or(1, |r| r.offsets().len());
+    let shown = rec.or(lv).unwrap_or(evals.len() - 1);
+    let constraints = ev.checks_over_band(&evals[shown]);
+    let manufacturing = manufacturing_out(ev, &evals[shown].design, rec.is_some());
+    let recommendation = match rec {
+        Some(r) => recommendation(ev, &evals, &rows, r),
+        None => infeasible_text(&evals, lv, &constraints, result.records.len()),
+    };
     let summary = Summary {
         objective_name: ev.spec.name.clone(),
         config_name: ev.model.config.name.clone(),
@@ -245,8 +330,18 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         evaluations: result.records.len(),
         analyses_per_evaluation: ev.spec.torques_nm.len() * speeds.len() * band,
         local_iterations: result.local_iterations.len(),
-        recommendation: recommendation(ev, &evals, &rows, rec),
-        recommended: rows[rec].design.name.clone(),
+        recommendation,
+        any_feasible,
+        recommended: rec.map(|r| rows[r].design.name.clone()),
+        least_violating: lv.map(|i| rows[i].design.name.clone()),
+        constraints,
+        warnings: ev.warnings(),
+        defaults: ev.spec.defaults_used.clone(),
+        design_load_nm: ev.model.config.relief_peak_torque_nm,
+        largest_duty_torque_nm: ev.spec.largest_duty_torque_nm(),
+        load_percent_of_design_load: ev.spec.torques_nm.iter().map(|t| 100.0 * t / ev.model.config.relief_peak_torque_nm).collect(),
+        manufacturing,
+        band_spread: band_spread(ev, &evals[shown]),
         designs: rows,
         normalisation: normalisation_text(ev),
         load_torques_nm: ev.spec.torques_nm.clone(),
@@ -256,8 +351,116 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         friction_model: ev.friction.name().to_string(),
         convergence: result.best_so_far(),
     };
-    debug_assert!(best.eval.cost.is_finite());
     (summary, evals)
+}
+
+/// The profile chart of `design` and the evaluation of its rounded version.
+fn manufacturing_out(ev: &Evaluator, design: &ReliefDesign, recommended: bool) -> ManufacturingOut {
+    let chart = profile_chart(ev.model.pair(), design, &ev.spec.manufacturing);
+    let mut rounded = design.clone();
+    rounded.name = format!("{} (rounded)", design.name);
+    for t in &chart.teeth {
+        let r = Some(ToothRelief { amount_m: t.rounded.amount_m, length_m: t.rounded.length_m, shape: t.shape });
+        if t.gear == "pinion" {
+            rounded.pinion = r;
+        } else {
+            rounded.gear = r;
+        }
+    }
+    let e = ev.evaluate(&rounded);
+    ManufacturingOut { recommended, chart, rounded_objective: e.objective, rounded_status: e.status.text() }
+}
+
+/// The manufacturing section of the report: one row per relieved gear.
+fn manufacturing_table(m: &ManufacturingOut) -> (Vec<String>, Vec<Vec<String>>) {
+    let h = [
+        "gear",
+        "shape",
+        "amount at tip (µm)",
+        "start-of-modification diameter (mm)",
+        "start roll angle (deg)",
+        "roll length (mm)",
+        "tip diameter / roll angle",
+        "tolerance (amount, length)",
+        "start diameter over the band (mm)",
+        "to the shop (rounded)",
+    ];
+    let rows = m
+        .chart
+        .teeth
+        .iter()
+        .map(|t| {
+            vec![
+                t.gear.to_string(),
+                format!("{:?}", t.shape).to_lowercase(),
+                f(t.amount_m * 1e6, 2),
+                f(t.start_diameter_m * 1e3, 3),
+                f(t.start_roll_angle_deg, 2),
+                f(t.length_m * 1e3, 3),
+                format!("{} mm / {} deg", f(t.tip_diameter_m * 1e3, 3), f(t.tip_roll_angle_deg, 2)),
+                format!("±{} µm, ±{} mm", f(t.amount_tolerance_m * 1e6, 1), f(t.length_tolerance_m * 1e3, 2)),
+                format!("{} … {}", f(t.start_diameter_band_m.0 * 1e3, 2), f(t.start_diameter_band_m.1 * 1e3, 2)),
+                format!(
+                    "{} µm at the tip from d = {} mm ({} deg)",
+                    f(t.rounded.amount_m * 1e6, decimals(m.chart.amount_resolution_m * 1e6)),
+                    f(t.rounded.start_diameter_m * 1e3, decimals(m.chart.diameter_resolution_m * 1e3)),
+                    f(t.rounded.start_roll_angle_deg, 2)
+                ),
+            ]
+        })
+        .collect();
+    (h.iter().map(|s| s.to_string()).collect(), rows)
+}
+
+/// Decimals that show a resolution of `step` (in display units): 1 → 0, 0.1 → 1, 0.05 → 2.
+fn decimals(step: f64) -> usize {
+    (0..6).find(|&d| (step * 10f64.powi(d as i32)).fract().abs() < 1e-9 || (step * 10f64.powi(d as i32)).fract() > 1.0 - 1e-9).unwrap_or(6)
+}
+
+/// The paragraph under the manufacturing table.
+fn manufacturing_text(ev: &Evaluator, m: &ManufacturingOut) -> String {
+    let mut s = if m.recommended {
+        format!("The recommended {} design as a grinding instruction.", m.chart.design)
+    } else {
+        format!("NOT A RECOMMENDATION: no design is feasible; this is the least-violating design ({}), for reference only.", m.chart.design)
+    };
+    s.push_str(&format!(
+        " Rounded to {} µm in amount and {} mm in start-of-modification diameter (objective [manufacturing]); the rounded design has J = {} ({}). The tolerance band (dashed in profile-chart) is the envelope of amount ± tolerance and roll length ± tolerance. Deviation from the involute is negative where material is removed; the roll angle is measured from the base circle.",
+        m.chart.amount_resolution_m * 1e6,
+        m.chart.diameter_resolution_m * 1e3,
+        f(m.rounded_objective, 4),
+        m.rounded_status
+    ));
+    if ev.spec.shape != ev.model.config.relief_shape {
+        s.push_str(&format!(
+            " Note: this run's relief shape is {}, while the classical comparison designs (short, medium, long) are {} (the config's relief.shape).",
+            format!("{:?}", ev.spec.shape).to_lowercase(),
+            format!("{:?}", ev.model.config.relief_shape).to_lowercase()
+        ));
+    }
+    s
+}
+
+/// Why nothing is recommended: the least-violating design and how far each constraint is missed.
+fn infeasible_text(evals: &[Evaluation], lv: Option<usize>, checks: &[ConstraintCheck], evaluations: usize) -> String {
+    let mut s = format!(
+        "No feasible design: none of the {evaluations} designs the optimizer evaluated, nor the classical and STE-only designs, satisfies the constraints, so nothing is recommended."
+    );
+    match lv {
+        Some(i) => {
+            let e = &evals[i];
+            s.push_str(&format!(
+                " The least-violating design is {} ({}; summed relative violation {:.4}); its constraints: ",
+                e.design.name,
+                describe(&e.design),
+                e.violation
+            ));
+            s.push_str(&checks.iter().map(ConstraintCheck::line).collect::<Vec<_>>().join("; "));
+            s.push_str(". Relax a constraint or widen the design box.");
+        }
+        None => s.push_str(" No comparison design could be evaluated at all."),
+    }
+    s
 }
 
 fn normalisation_text(ev: &Evaluator) -> String {
@@ -363,10 +566,10 @@ fn metrics_text(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec: u
         ));
     }
     s.push_str(&format!(
-        "mean p-p STE {} µm (involute {} µm), p-p STE at the peak torque {:.1} N·m {} µm.",
+        "mean p-p STE {} µm (involute {} µm), p-p STE at the duty cycle's largest torque {:.1} N·m {} µm.",
         um(m(r, Metric::StePp)),
         um(m(none, Metric::StePp)),
-        ev.spec.peak_torque_nm(),
+        ev.spec.largest_duty_torque_nm(),
         um(rows[rec].ste_pp_at_peak_m)
     ));
     s
@@ -409,23 +612,22 @@ fn checks_text(ev: &Evaluator, evals: &[Evaluation], rec: usize, classical_best:
     let mut s = String::new();
     if let Some(rb) = ev.spec.robust {
         s.push_str(&format!(
-            " Over the manufacturing band (±{} µm, ±{:.2} mm) its worst case is J = {:.4}, against {:.4} for the best classical design.",
-            um(rb.amount_tolerance_m),
-            rb.length_tolerance_m * 1e3,
+            " Over the manufacturing band ({}) its worst case is J = {:.4}, against {:.4} for the best classical design.",
+            band_text(&rb),
             r.worst_objective,
             classical_best.map_or(f64::NAN, |c| evals[c].worst_objective)
         ));
     }
+    if ev.spec.shape != ev.model.config.relief_shape {
+        let name = |s: crate::geometry::relief::Shape| format!("{s:?}").to_lowercase();
+        s.push_str(&format!(
+            " The run's relief shape is {}; the classical designs (short, medium, long) are {}, the config's relief.shape.",
+            name(ev.spec.shape),
+            name(ev.model.config.relief_shape)
+        ));
+    }
     if !ev.spec.constraints.is_empty() {
-        let active: Vec<String> = ev
-            .spec
-            .constraints
-            .iter()
-            .map(|c| {
-                let v = ev.constraint_value(c, &r.design, &r.points);
-                format!("{} = {:.4e} ≤ {:.4e}", c.key, v, c.max)
-            })
-            .collect();
+        let active: Vec<String> = ev.checks_over_band(r).iter().map(ConstraintCheck::line).collect();
         s.push_str(&format!(" Constraints: {}.", active.join("; ")));
     }
     let worse: Vec<String> = evals
@@ -440,12 +642,9 @@ fn checks_text(ev: &Evaluator, evals: &[Evaluation], rec: usize, classical_best:
     s
 }
 
-/// Torques of the report's sweeps: the config's range without 0, at most 20 points.
-fn sweep_torques(model: &PairModel, spec_peak: f64) -> Vec<f64> {
-    let mut t: Vec<f64> = model.config.operating.torque_range_nm.iter().cloned().filter(|&t| t > 0.0).collect();
-    if t.len() < 3 {
-        t = (1..=12).map(|i| spec_peak * 1.5 * i as f64 / 12.0).collect();
-    }
+/// Torques of the report's sweeps: the map torques without 0, at most 20 points.
+fn sweep_torques(ev: &Evaluator) -> Vec<f64> {
+    let t: Vec<f64> = ev.map_torques().into_iter().filter(|&t| t > 0.0).collect();
     let step = t.len().div_ceil(20);
     t.into_iter().step_by(step.max(1)).collect()
 }
@@ -493,7 +692,13 @@ pub fn pareto_front(pts: &[(f64, f64)]) -> Vec<usize> {
 type FigureOut = (Figure, &'static str, String);
 
 /// Draws and saves the report's figures; returns the stem and caption of each, in order.
-fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &Path) -> Result<Vec<(String, String)>, ReportError> {
+fn figures(
+    ev: &Evaluator,
+    result: &OptimizeResult,
+    summary: &Summary,
+    evals: &[Evaluation],
+    dir: &Path,
+) -> Result<Vec<(String, String)>, ReportError> {
     let mut out = Vec::new();
     let mut save = |(fig, stem, caption): FigureOut| -> Result<(), ReportError> {
         save_figure_default(&fig, &dir.join(stem))?;
@@ -507,6 +712,14 @@ fn figures(ev: &Evaluator, result: &OptimizeResult, evals: &[Evaluation], dir: &
     save(harris(ev, &designs))?;
     if let Some(f) = pareto(result, evals) {
         save(f)?;
+    }
+    let chart = &summary.manufacturing.chart;
+    if !chart.teeth.is_empty() {
+        let caption = format!(
+            "Profile chart (K-chart) of the {} design: deviation from the involute vs roll angle and vs diameter per gear, start of modification marked, tolerance band dashed.",
+            chart.design
+        );
+        save((chart_figure(ev.model.pair(), chart).into(), "profile-chart", caption))?;
     }
     Ok(out)
 }
@@ -586,7 +799,7 @@ fn convergence(result: &OptimizeResult) -> FigureOut {
 /// 3. Metrics vs torque: p-p bearing forces, STE and DTE of every design at the first speed.
 fn vs_torque(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
     let model = ev.model;
-    let torques = sweep_torques(model, ev.spec.peak_torque_nm());
+    let torques = sweep_torques(ev);
     let (speeds, _) = ev.spec.speeds(&model.config);
     let speed = speeds[0];
     let sweeps: Vec<Result<Vec<PointResult>, String>> = designs.iter().map(|d| ev.points(d, &torques, true)).collect();
@@ -598,7 +811,7 @@ fn vs_torque(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
                 p = p.with_series(style(i, &d.name, Series::line(d.name.clone(), x, y)));
             }
         }
-        p.with_vline(ev.spec.peak_torque_nm(), "peak of load range")
+        p.with_vline(ev.spec.largest_duty_torque_nm(), "largest duty-cycle torque")
     };
     let grid = Grid::new(format!("p-p responses vs torque at {:.0} rpm ({} friction)", rad_s_to_rpm(speed), ev.friction.name()), 2)
         .with_panel(panel("p-p LOA bearing force", "p-p F_LOA (N)", &|p| Metric::LoaPp.at(p)))
@@ -618,7 +831,7 @@ fn vs_torque(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
 fn harris(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
     let model = ev.model;
     let k = |s: f64| model.k(s);
-    let ht: Vec<f64> = model.config.operating.torque_range_nm.clone();
+    let ht: Vec<f64> = ev.map_torques();
     let mut harris = LinePlot::new("Harris map", "pinion torque (N·m)", "p-p STE (µm)");
     for (i, d) in designs.iter().enumerate() {
         let y: Vec<f64> = model.static_model(d, &k).harris(&ht).iter().map(|v| v * 1e6).collect();
@@ -626,8 +839,8 @@ fn harris(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
         harris = harris.with_series(if d.name == "optimum" { s } else { s.dashed() });
     }
     let harris = harris
-        .with_vline(model.config.relief_peak_torque_nm, "classical peak design load")
-        .with_vline(ev.spec.peak_torque_nm(), "peak of load range");
+        .with_vline(model.config.relief_peak_torque_nm, "design load (relief.peak_torque)")
+        .with_vline(ev.spec.largest_duty_torque_nm(), "largest duty-cycle torque");
     (
         harris.into(),
         "harris",
@@ -699,7 +912,7 @@ fn design_table(summary: &Summary, ev: &Evaluator) -> (Vec<String>, Vec<Vec<Stri
             "mean p-p LOA (N)",
             "mean p-p OLOA (N)",
             "mean p-p STE (µm)",
-            "p-p STE at peak of range (µm)",
+            "p-p STE at largest duty torque (µm)",
             "p-p STE at design load (µm)",
             "mean p-p DTE (µm)",
             "friction loss (W)",
@@ -757,16 +970,23 @@ pub fn write_report(
     staged: &StagedDir,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let dir = staged.path();
-    let figs = figures(ev, result, evals, dir)?;
+    let figs = figures(ev, result, summary, evals, dir)?;
+    let pcsv = chart_csv(ev.model.pair(), &summary.manufacturing.chart)
+        .map_err(|e| ReportError::Render { path: dir.join("profile-chart.csv"), message: e.to_string() })?;
+    write_atomic(&dir.join("profile-chart.csv"), &pcsv)?;
     let json = serde_json::to_string_pretty(summary)
         .map_err(|e| ReportError::Render { path: dir.join("summary.json"), message: e.to_string() })?;
     write_atomic(&dir.join("summary.json"), (json + "\n").as_bytes())?;
     let csv = write_log_csv(result).map_err(|e| ReportError::Render { path: dir.join("evaluations.csv"), message: e.to_string() })?;
     write_atomic(&dir.join("evaluations.csv"), &csv)?;
-    let spec = ev.spec;
+    let spec = &ev.spec;
     let model = ev.model;
     let (speeds, sw) = spec.speeds(&model.config);
-    let mut page = Page::new(format!("Tip-relief optimization: {} on {}", spec.name, model.config.name))
+    let mut page = Page::new(format!("Tip-relief optimization: {} on {}", spec.name, model.config.name));
+    if !summary.any_feasible {
+        page = page.heading(2, "No feasible design").paragraph(summary.recommendation.clone());
+    }
+    page = page
         .paragraph(format!(
             "{} Pair `{}` ({}), objective file `{}`, friction model {}, relief shape {} ({} pinion and gear), {} evaluations of {} static + dynamic analyses each.",
             spec.description.clone().unwrap_or_default(),
@@ -779,9 +999,17 @@ pub fn write_report(
             summary.evaluations,
             summary.analyses_per_evaluation
         ))
-        .heading(2, "Recommendation")
-        .paragraph(summary.recommendation.clone())
-        .heading(2, "Designs");
+        .heading(2, if summary.any_feasible { "Recommendation" } else { "Least-violating design" })
+        .paragraph(summary.recommendation.clone());
+    if !summary.constraints.is_empty() {
+        page = page.heading(2, "Constraints").table(
+            vec!["constraint".into(), "quantity".into(), "comparison (SI)".into()],
+            summary.constraints.iter().map(|c| vec![c.key.clone(), c.quantity.clone(), c.comparison()]).collect(),
+        );
+    }
+    let (mh, mrows) = manufacturing_table(&summary.manufacturing);
+    page = page.heading(2, "Manufacturing recommendation").table(mh, mrows).paragraph(manufacturing_text(ev, &summary.manufacturing));
+    page = page.heading(2, "Designs");
     let (h, rows) = design_table(summary, ev);
     page = page.table(h, rows).paragraph(format!(
         "Amounts at the tip, roll lengths along the line of action from the tip, start roll angle of the relief on each gear. {} Means are duty-cycle weighted; forces are the pinion bearing's; STE from the static model.",
@@ -798,29 +1026,120 @@ pub fn write_report(
         um(spec.bounds.amount_m.1),
         spec.bounds.length_m.0 * 1e3,
         spec.bounds.length_m.1 * 1e3,
-        spec.robust.map_or(String::new(), |r| format!(
-            " Robustness: {:?} case over a {}×{} band of ±{} µm, ±{:.2} mm.",
-            r.mode,
-            r.points,
-            r.points,
-            um(r.amount_tolerance_m),
-            r.length_tolerance_m * 1e3
-        ))
+        spec.robust.map_or(String::new(), |r| format!(" Robustness: {}.", band_text(&r)))
     ));
+    if !summary.band_spread.is_empty() {
+        page = page.heading(2, "Spread over the tolerance band").table(
+            ["quantity", "nominal", "smallest over the band", "largest over the band"].iter().map(|s| s.to_string()).collect(),
+            summary.band_spread.iter().map(|b| vec![b.quantity.clone(), f(b.nominal, 4), f(b.min, 4), f(b.max, 4)]).collect(),
+        );
+        page = page.paragraph(format!(
+            "The {} design with pinion and gear deviating independently over the band ({}). Terms are duty-cycle means in the unit shown; constraints are checked at every band point.",
+            summary.recommended.clone().or(summary.least_violating.clone()).unwrap_or_default(),
+            spec.robust.map_or(String::new(), |r| band_text(&r))
+        ));
+    }
+    page = page.heading(2, "Defaults and warnings").paragraph(defaults_text(summary, spec));
     page = page.heading(2, "Figures");
     for (stem, cap) in &figs {
         page = page.figure(stem, cap);
     }
     page = page.heading(2, "Files").paragraph(
-        "summary.json (this report's numbers), evaluations.csv (every evaluation: design in µm and mm, every term normalised and as a duty-cycle mean in SI units, objective, cost, status), and the figures as SVG and PNG.",
+        "summary.json (this report's numbers), evaluations.csv (every evaluation: design in µm and mm, every term normalised and as a duty-cycle mean in SI units, objective, cost, status), profile-chart.csv (the K-chart per gear: roll angle, diameter, deviation from the involute and tolerance band, SI), and the figures as SVG and PNG.",
     );
     let html = page.to_html(dir)?;
     write_atomic(&dir.join("report.md"), page.to_markdown().as_bytes())?;
     write_atomic(&dir.join("index.html"), html.as_bytes())?;
-    let mut files = vec![dir.join("summary.json"), dir.join("evaluations.csv"), dir.join("report.md"), dir.join("index.html")];
+    let mut files = vec![
+        dir.join("summary.json"),
+        dir.join("evaluations.csv"),
+        dir.join("profile-chart.csv"),
+        dir.join("report.md"),
+        dir.join("index.html"),
+    ];
     for (stem, _) in &figs {
         files.push(dir.join(format!("{stem}.svg")));
         files.push(dir.join(format!("{stem}.png")));
     }
     Ok(files)
+}
+
+/// Every default the run used and every warning, as one paragraph of the report.
+fn defaults_text(summary: &Summary, spec: &crate::objective::ObjectiveSpec) -> String {
+    let mut items: Vec<String> = summary.warnings.iter().map(|w| format!("Warning: {w}.")).collect();
+    if summary.defaults.is_empty() {
+        items.push("The objective file sets every key; no default of it is used.".into());
+    } else {
+        items.push(format!("Defaults of the objective file used: {}.", summary.defaults.join("; ")));
+    }
+    if let Some(d) = spec.design_load_nm {
+        items.push(format!(
+            "Design load (the config's relief.peak_torque, the load of the classical designs and of every percent load): {d:.4} N·m; the duty cycle's largest torque: {:.4} N·m.",
+            spec.largest_duty_torque_nm()
+        ));
+    }
+    items.join(" ")
+}
+
+/// The tolerance band in words: tolerances, independence, grid or Monte Carlo, aggregation.
+fn band_text(r: &crate::objective::Robustness) -> String {
+    use crate::objective::Sampling;
+    let how = match r.sampling {
+        Sampling::Grid => format!("a {}⁴ grid", r.points),
+        Sampling::MonteCarlo { samples, distribution, seed } => {
+            format!("{samples} seeded Monte Carlo draws ({distribution:?}, seed {seed})").to_lowercase()
+        }
+    };
+    format!(
+        "±{} µm in amount and ±{:.2} mm in roll length, pinion and gear independently, on {how}; the objective is the {:?} case",
+        um(r.amount_tolerance_m),
+        r.length_tolerance_m * 1e3,
+        r.mode
+    )
+    .replace("Worst", "worst")
+    .replace("Mean", "mean")
+}
+
+/// One row of the band spread: a quantity at the nominal design and its range over the band.
+#[derive(Debug, Clone, Serialize)]
+pub struct BandSpread {
+    /// What (with its unit).
+    pub quantity: String,
+    /// Value at the nominal design.
+    pub nominal: f64,
+    /// Smallest over the band.
+    pub min: f64,
+    /// Largest over the band.
+    pub max: f64,
+}
+
+/// The spread of J, of every weighted term (normalised) and of every metric (display unit)
+/// over the tolerance band of evaluation `e` (empty without a band).
+fn band_spread(ev: &Evaluator, e: &Evaluation) -> Vec<BandSpread> {
+    if e.band.is_empty() {
+        return Vec::new();
+    }
+    let range = |f: &dyn Fn(&crate::objective::BandSample) -> f64| {
+        e.band.iter().map(f).filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)))
+    };
+    let (lo, hi) = range(&|b| if b.objective < crate::objective::FAILED_COST { b.objective } else { f64::NAN });
+    let mut v = vec![BandSpread { quantity: "objective J (–)".into(), nominal: e.nominal_objective, min: lo, max: hi }];
+    for t in &ev.spec.terms {
+        let i = t.metric.index();
+        let (lo, hi) = range(&|b| b.terms[i].normalised);
+        v.push(BandSpread { quantity: format!("{} / reference (–)", t.metric.name()), nominal: e.terms[i].normalised, min: lo, max: hi });
+    }
+    for m in Metric::ALL {
+        let (i, k) = (m.index(), m.display_factor());
+        let (lo, hi) = range(&|b| b.terms[i].mean_si * k);
+        if e.terms[i].mean_si.is_finite() {
+            v.push(BandSpread { quantity: format!("mean {}", m.label()), nominal: e.terms[i].mean_si * k, min: lo, max: hi });
+        }
+    }
+    for (i, c) in ev.spec.constraints.iter().enumerate() {
+        let (lo, hi) = range(&|b| b.constraints[i]);
+        let nominal = ev.constraint_value(c, &e.design, &e.points);
+        v.push(BandSpread { quantity: format!("{} ({}, {})", c.key, c.describe(&ev.spec), c.unit()), nominal, min: lo, max: hi });
+    }
+    v
 }
