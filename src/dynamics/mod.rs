@@ -102,8 +102,8 @@ use friction::{FrictionError, FrictionModel};
 pub use power::{power_balance, PowerBalance};
 use serde::{Deserialize, Serialize};
 use solver::{LinearStart, Pass};
-pub use system::MAX_OUTPUT_SAMPLES;
 use system::Params;
+pub use system::MAX_OUTPUT_SAMPLES;
 
 /// Normal-load formulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
