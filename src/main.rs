@@ -226,7 +226,10 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         Some(dir) => {
             let staged = gearopt::report::StagedDir::create(dir, a.force)?;
             let tmp = staged.path().to_path_buf();
-            let written = sim.write(&tmp).with_context(|| format!("--out {}", dir.display()))?;
+            // a long record (up to the output limit of 4e6 samples) takes seconds to write
+            let bar =
+                Bar::new(!a.json && sim.solution.time_s.len() > 200_000, "writing timeseries.csv {bar:40} {percent} % {elapsed_precise}");
+            let written = sim.write_with(&tmp, &bar).with_context(|| format!("--out {}", dir.display()))?;
             staged.commit()?;
             written.iter().map(|f| dir.join(f.strip_prefix(&tmp).unwrap_or(f))).collect()
         }

@@ -99,8 +99,13 @@ impl Simulation {
 
     /// Writes `timeseries.csv` (measurement-format columns) and Figs. 9–10 (SI) into `dir`.
     pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        self.write_with(dir, &())
+    }
+
+    /// As [`Simulation::write`], reporting the progress of the CSV rows to `progress`.
+    pub fn write_with(&self, dir: &Path, progress: &dyn super::Progress) -> Result<Vec<PathBuf>> {
         std::fs::create_dir_all(dir).map_err(|e| Error::Io { path: dir.to_path_buf(), source: e })?;
-        let csv = crate::measure::timeseries::solution_csv(&self.solution, self.pinion_teeth);
+        let csv = crate::measure::timeseries::solution_csv_with(&self.solution, self.pinion_teeth, progress);
         let path = dir.join("timeseries.csv");
         crate::report::write_atomic(&path, csv.as_bytes())?;
         let op = self.solution.operating;
