@@ -257,6 +257,10 @@ pub struct Config {
     /// Values that are valid but probably not meant (a backlash far above the usual,
     /// [`GearPair::backlash_warning`]); the binary prints them on stderr.
     pub warnings: Vec<String>,
+    /// The optional operating and friction keys the file itself sets (`operating.torque`,
+    /// `operating.speed`, `operating.torque_range`, `friction.model`); the others in
+    /// [`Config::operating`] and [`Config::friction`] are defaults ([`Config::gives`]).
+    pub given: Vec<&'static str>,
 }
 
 /// The dotted field a TOML schema error is about: the path serde reached, plus the key
@@ -390,6 +394,7 @@ impl Config {
         pair.check_torque(peak).map_err(|m| c.err("relief.peak_torque", m))?;
         rig.support_warnings = support_warnings(&rig, &pair, operating.speed_rad_s);
         let warnings = pair.backlash_warning(length_unit(&raw)).into_iter().collect();
+        let given = given_keys(&raw);
         Ok(Config {
             path: path.to_path_buf(),
             name: raw.name,
@@ -405,8 +410,29 @@ impl Config {
             statics,
             operating,
             warnings,
+            given,
         })
     }
+
+    /// Whether the file sets `key` (`section.key`, one of [`Config::given`]'s keys)
+    /// rather than leaving it to the default.
+    pub fn gives(&self, key: &str) -> bool {
+        self.given.contains(&key)
+    }
+}
+
+/// The optional operating and friction keys `raw` sets (see [`Config::given`]).
+fn given_keys(raw: &RawConfig) -> Vec<&'static str> {
+    let op = raw.operating.as_ref();
+    [
+        ("operating.torque", op.is_some_and(|o| o.torque.is_some())),
+        ("operating.speed", op.is_some_and(|o| o.speed.is_some())),
+        ("operating.torque_range", op.is_some_and(|o| o.torque_range.is_some())),
+        ("friction.model", raw.friction.is_some()),
+    ]
+    .into_iter()
+    .filter_map(|(k, set)| set.then_some(k))
+    .collect()
 }
 
 /// The length unit the config's gear data is written in (of `pinion.outside_diameter`,

@@ -558,10 +558,7 @@ fn point_failure(p: &PointResult, analysis: Analysis) -> std::result::Result<(),
     Ok(())
 }
 
-/// Whether the config file writes `section.key` (re-read as plain TOML; a file that cannot
-/// be read again counts as giving it, since the config was read and validated before).
+/// Whether the config file writes `section.key` (recorded when it was read, [`crate::config::Config::given`]).
 fn config_gives(config: &crate::config::Config, section: &str, key: &str) -> bool {
-    let Ok(text) = std::fs::read_to_string(&config.path) else { return true };
-    let Ok(v) = text.parse::<toml::Table>() else { return true };
-    v.get(section).and_then(|s| s.get(key)).is_some()
+    config.gives(&format!("{section}.{key}"))
 }
