@@ -358,6 +358,37 @@ impl DisplayUnits {
             }
         }
     }
+    /// A torque for console and report text (issue 26 item 6): `45.2 N·m` (SI) or
+    /// `400.0 lb-in (45.2 N·m)` (US: the config's units first, SI after).
+    pub fn torque_text(self, nm: f64, decimals: usize) -> String {
+        match self {
+            DisplayUnits::Si => format!("{nm:.decimals$} N·m"),
+            DisplayUnits::Us => format!("{:.decimals$} lb-in ({nm:.decimals$} N·m)", self.torque(nm)),
+        }
+    }
+    /// A force for text: `181.0 N` (SI) or `40.7 lb (181.0 N)` (US).
+    pub fn force_text(self, n: f64, decimals: usize) -> String {
+        match self {
+            DisplayUnits::Si => format!("{n:.decimals$} N"),
+            DisplayUnits::Us => format!("{:.decimals$} lb ({n:.decimals$} N)", self.force(n)),
+        }
+    }
+    /// A small length (deflection, relief amount) for text: `4.652 µm` (SI) or
+    /// `183.2 µin (4.652 µm)` (US; µin with one decimal fewer than µm, as 1 µm ≈ 39 µin).
+    pub fn small_text(self, m: f64, decimals: usize) -> String {
+        match self {
+            DisplayUnits::Si => format!("{:.decimals$} µm", m * 1e6),
+            DisplayUnits::Us => format!("{:.d$} µin ({:.decimals$} µm)", self.length(m), m * 1e6, d = decimals.saturating_sub(1)),
+        }
+    }
+    /// A length of gear size (roll length, diameter) for text: `5.735 mm` (SI) or
+    /// `0.2258 in (5.735 mm)` (US; one decimal more in inches).
+    pub fn mm_text(self, m: f64, decimals: usize) -> String {
+        match self {
+            DisplayUnits::Si => format!("{:.decimals$} mm", m * 1e3),
+            DisplayUnits::Us => format!("{:.d$} in ({:.decimals$} mm)", m / us::M_PER_IN, m * 1e3, d = decimals + 1),
+        }
+    }
     /// Forces (N) in display units.
     pub fn conv_force(self, v: &[f64]) -> Vec<f64> {
         v.iter().map(|&x| self.force(x)).collect()
@@ -377,6 +408,17 @@ mod tests {
         let t = parse("400lbin", Dimension::Torque).unwrap();
         assert!((t - 45.194_4).abs() < 1e-3, "{t}");
         assert_eq!(parse("45 Nm", Dimension::Torque).unwrap(), 45.0);
+    }
+
+    #[test]
+    fn text_follows_the_config_units_with_si_after_us() {
+        // 400 lb-in = 45.194 N·m, 1 lbf = 4.448 N, 1 µm = 39.37 µin, 1 in = 25.4 mm
+        assert_eq!(DisplayUnits::Us.torque_text(400.0 * us::NM_PER_LBIN, 1), "400.0 lb-in (45.2 N·m)");
+        assert_eq!(DisplayUnits::Si.torque_text(45.194, 1), "45.2 N·m");
+        assert_eq!(DisplayUnits::Us.force_text(us::N_PER_LBF, 2), "1.00 lb (4.45 N)");
+        assert_eq!(DisplayUnits::Us.small_text(1e-6, 3), "39.37 µin (1.000 µm)");
+        assert_eq!(DisplayUnits::Us.mm_text(0.0254, 3), "1.0000 in (25.400 mm)");
+        assert_eq!(DisplayUnits::Si.mm_text(0.0254, 3), "25.400 mm");
     }
 
     #[test]

@@ -136,6 +136,18 @@ fn the_m4_pair_written_by_init_runs_end_to_end_and_is_plausible() {
         );
     }
     assert!(w.join("opt/profile-chart.png").is_file());
+    // the masses and inertias the config leaves out are listed as assumed in every output
+    let assumed = |v: &serde_json::Value| -> Vec<String> {
+        v["assumed"].as_array().map(|a| a.iter().filter_map(|x| x.as_str().map(str::to_string)).collect()).unwrap_or_default()
+    };
+    let keys = ["pinion.mass", "pinion.inertia", "gear.mass", "gear.inertia"];
+    let st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(w.join("st/summary.json")).unwrap()).unwrap();
+    for (what, list) in [("optimize summary.json", assumed(&sum)), ("static summary.json", assumed(&st)), ("simulate --json", assumed(&s))] {
+        assert!(keys.iter().all(|k| list.iter().any(|a| a.starts_with(&format!("{k} = ")))), "{what}: {list:?}");
+    }
+    let page = std::fs::read_to_string(w.join("opt/report.md")).unwrap();
+    assert!(page.contains("## Assumed values") && keys.iter().all(|k| page.contains(&format!("`{k}`"))), "optimize report page: {page}");
+    assert!(text.contains("assumed: pinion.mass = "), "optimize console: {text}");
 
     // diagnose of an export of the pair: the hidden friction law is read back
     let export = ["simulate", "--config", "m4.toml", "--relief", "long", "--export-measurement", "ds", "--export-cycles", "16"];

@@ -94,6 +94,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     if a.output.json {
         let mut v = sim.to_json(&files);
         v["defaults_used"] = serde_json::json!(defaults);
+        v["assumed"] = serde_json::json!(problem.model.config.assumed());
         return emit_json(&v);
     }
     emit(&sim.text())?;

@@ -95,7 +95,7 @@ pub fn run(a: StaticArgs) -> Result<()> {
         return emit_json(&v);
     }
     emit(&m.static_text(&results))?;
-    emit(&format!("  reference torque (mean mesh stiffness) {reference:.2} N·m from {source}\n"))?;
+    emit(&format!("  reference torque (mean mesh stiffness) {} from {source}\n", m.pair().display_units.torque_text(reference, 2)))?;
     emit(&super::assumed_text(&m.config))?;
     o.out.iter().try_for_each(|f| emit(&format!("wrote {}\n", f.display())))
 }

@@ -70,6 +70,7 @@ impl PairModel {
             "natural_modes": self.natural_modes_at(r),
             "support_misalignment_rad_per_N": gamma_per_n,
             "support_misalignment_at_reference_rad": gamma_per_n.map(|g| g * t_ref / p.pinion.base_radius_m),
+            "assumed": self.config.assumed(),
         })
     }
 
@@ -80,13 +81,13 @@ impl PairModel {
 
     /// As [`PairModel::geometry_text`], with the reference mesh already solved.
     pub fn geometry_text_at(&self, speed_rad_s: Option<f64>, r: &ReferenceMesh) -> String {
-        let p = self.pair();
+        let (p, u) = (self.pair(), self.pair().display_units);
         let mut s = format!(
-            "{}: contact ratio {:.4}, base pitch {:.4} mm, path of contact {:.4} mm\n",
+            "{}: contact ratio {:.4}, base pitch {}, path of contact {}\n",
             p.name,
             p.contact_ratio,
-            p.base_pitch_m * 1e3,
-            p.path_length_m * 1e3
+            u.mm_text(p.base_pitch_m, 4),
+            u.mm_text(p.path_length_m, 4)
         );
         s += &format!(
             "  A 0 | B {:.4} | P {:.4} | C {:.4} | D {:.4} mm from A; L_XA {:.4} mm\n",
@@ -104,10 +105,10 @@ impl PairModel {
             self.iso_single_n_per_m * 1e-6
         );
         s += &format!(
-            "  mean mesh stiffness {:.1} N/µm = {:.2} N/(mm·µm) per face width (involute at {:.2} N·m), ISO 6336-1 c_γα·b {:.1} N/µm ({:.2} N/(mm·µm))\n",
+            "  mean mesh stiffness {:.1} N/µm = {:.2} N/(mm·µm) per face width (involute at {}), ISO 6336-1 c_γα·b {:.1} N/µm ({:.2} N/(mm·µm))\n",
             r.mesh_k_mean_n_per_m * 1e-6,
             r.mesh_k_mean_n_per_m * 1e-9 / p.face_width_m,
-            r.torque_nm,
+            u.torque_text(r.torque_nm, 2),
             self.iso_mesh_n_per_m * 1e-6,
             self.iso_mesh_n_per_m * 1e-9 / p.face_width_m
         );
@@ -125,7 +126,7 @@ impl PairModel {
             })
             .collect();
         let (t_ref, t_src) = (r.torque_nm, r.source);
-        s += &format!("  natural modes (mean mesh stiffness, involute at {t_ref:.2} N·m from {t_src}): {}\n", modes.join(", "));
+        s += &format!("  natural modes (mean mesh stiffness, involute at {} from {t_src}): {}\n", u.torque_text(t_ref, 2), modes.join(", "));
         let r = &self.config.rig;
         let sm = r.support_mass_kg;
         let kind = |o: &Option<crate::dynamics::support::ShaftSupport>| if o.is_some() { "shaft and bearings" } else { "lumped springs" };
@@ -146,7 +147,8 @@ impl PairModel {
             // a symmetric mounting gives round-off (~1e-21 rad): shown as 0, not as −0.0000
             let gamma = Some(g * t_ref / p.pinion.base_radius_m).filter(|v| v.abs() > 1e-12).unwrap_or(0.0);
             s += &format!(
-                "  mesh misalignment from the supports' deflection at {t_ref:.2} N·m: {:.4} mrad, γ b = {:.3} µm over the face ({:.3e} rad/N; {})\n",
+                "  mesh misalignment from the supports' deflection at {}: {:.4} mrad, γ b = {:.3} µm over the face ({:.3e} rad/N; {})\n",
+                u.torque_text(t_ref, 2),
                 gamma * 1e3,
                 gamma * p.face_width_m * 1e6,
                 g,
@@ -175,9 +177,13 @@ impl PairModel {
         crate::dynamics::modal::natural_modes(self.pair(), &self.config.rig, k)
     }
 
-    /// The text table of `gearopt static` (units in the header).
+    /// The text table of `gearopt static` (units in the header, the config's units: SI, or
+    /// US customary with a line giving the conversion).
     pub fn static_text(&self, results: &[StaticDesignResult]) -> String {
-        let p = self.pair();
+        let (p, u) = (self.pair(), self.pair().display_units);
+        let us = u == crate::units::DisplayUnits::Us;
+        // roll lengths and contact positions: mm, or in with one more decimal
+        let (big, big_unit, big_dec) = if us { (1.0 / crate::units::us::M_PER_IN, "in", 4) } else { (1e3, "mm", 3) };
         let mut s = format!(
             "{}: contact ratio {:.4}; single-pair stiffness {:.1}…{:.1} N/µm ({})\n",
             p.name,
@@ -186,15 +192,21 @@ impl PairModel {
             self.stiffness.max() * 1e-6,
             self.stiffness.source
         );
+        let (lu, tu) = (u.length_unit(), u.torque_unit());
         s += &format!(
             "{:<8} {:>12} {:>12} {:>16} {:>14} {:>24}\n",
-            "design", "amount µm", "length mm", "min p-p STE µm", "at torque N·m", "contact at max torque mm"
+            "design",
+            format!("amount {lu}"),
+            format!("length {big_unit}"),
+            format!("min p-p STE {lu}"),
+            format!("at torque {tu}"),
+            format!("contact at max torque {big_unit}")
         );
         let mut edge = false;
         for r in results {
-            let (a, l) = r.relief.pinion.map_or((0.0, 0.0), |t| (t.amount_m * 1e6, t.length_m * 1e3));
+            let (a, l) = r.relief.pinion.map_or((0.0, 0.0), |t| (u.length(t.amount_m), t.length_m * big));
             let (min, at) = match interior_minimum(r) {
-                Some((t, ste)) => (format!("{:.3}", ste * 1e6), format!("{t:.1}")),
+                Some((t, ste)) => (format!("{:.3}", u.length(ste)), format!("{:.1}", u.torque(t))),
                 None => {
                     edge = true;
                     ("–".to_string(), "–".to_string())
@@ -202,19 +214,22 @@ impl PairModel {
             };
             let i = r.torques_nm.iter().enumerate().fold(0, |b, (i, &t)| if t > r.torques_nm[b] { i } else { b });
             let extent = match (r.contact_start_m.get(i), r.contact_end_m.get(i)) {
-                (Some(a), Some(b)) => format!("{:.3} … {:.3}", a * 1e3, b * 1e3),
+                (Some(a), Some(b)) => format!("{:.big_dec$} … {:.big_dec$}", a * big, b * big),
                 _ => "–".to_string(),
             };
-            s += &format!("{:<8} {:>12.2} {:>12.3} {:>16} {:>14} {:>24}\n", r.name, a, l, min, at, extent);
+            s += &format!("{:<8} {:>12.2} {:>12.big_dec$} {:>16} {:>14} {:>24}\n", r.name, a, l, min, at, extent);
         }
         if edge {
             s += "  –: the p-p STE has no minimum inside the torque range (it is smallest at an end of the range: no load this design is tuned for)\n";
         }
         s += &format!(
-            "contact extent: {} (A at 0 mm, D at {:.3} mm along the line of action)\n",
+            "contact extent: {} (A at 0, D at {} along the line of action)\n",
             results.first().map_or("path", |r| r.contact_extent.name()),
-            p.path_length_m * 1e3
+            u.mm_text(p.path_length_m, 3)
         );
+        if us {
+            s += &format!("  units of the config (US customary); {}, 1 in = 25.4 mm\n", u.note());
+        }
         s
     }
 }

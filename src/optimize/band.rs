@@ -149,6 +149,19 @@ pub struct Band {
     pub variants: Vec<VariantResult>,
 }
 
+impl Band {
+    /// The assumed values of the variants' configs ([`crate::config::Config::assumed`]):
+    /// the common list when every variant has the same, else each item tagged with its variant.
+    pub fn assumed(&self) -> Vec<String> {
+        let first = self.variants.first().map(|v| v.sensitivity.assumed.clone()).unwrap_or_default();
+        if self.variants.iter().all(|v| v.sensitivity.assumed == first) {
+            return first;
+        }
+        let tagged = |v: &VariantResult| v.sensitivity.assumed.iter().map(|a| format!("{a} [variant {}]", v.variant.name)).collect::<Vec<_>>();
+        self.variants.iter().flat_map(tagged).collect()
+    }
+}
+
 /// Run the friction sensitivity of every variant (each with the job's objective and μ list).
 /// The report folder is staged before the first variant and committed after the last.
 pub fn run_band(job: &BandJob, progress: &dyn Progress) -> Result<Band, OptimizeError> {
@@ -432,6 +445,7 @@ impl Band {
             .paragraph(self.description.clone())
             .heading(2, "Answer")
             .paragraph(self.conclusion())
+            .assumed(&self.assumed())
             .heading(2, "Variants")
             .table(headers(&["variant", "supports", "config"]), what)
             .heading(2, "Optimum against μ per variant")

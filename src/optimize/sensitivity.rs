@@ -145,6 +145,9 @@ pub struct Sensitivity {
     pub reference: String,
     /// One row per μ, in the order of the list.
     pub rows: Vec<SensitivityRow>,
+    /// Physical quantities the config leaves out and gearopt derived from the pair's own
+    /// geometry ([`crate::config::Config::assumed`]).
+    pub assumed: Vec<String>,
 }
 
 fn arg_error(message: String) -> OptimizeError {
@@ -234,6 +237,7 @@ pub fn run_sensitivity(job: &SensitivityJob, progress: &dyn Progress) -> Result<
         length_bounds_m: spec.bounds.length_m,
         reference: reference_text(&spec, &base, friction.mu),
         rows,
+        assumed: model.config.assumed(),
     };
     if let Some(st) = staged {
         study.write(st.path())?;
@@ -550,6 +554,9 @@ impl Sensitivity {
                 r.status
             ));
         }
+        for a in &self.assumed {
+            s.push_str(&format!("  assumed: {a}\n"));
+        }
         s
     }
 
@@ -656,5 +663,6 @@ impl Sensitivity {
             .table(headers.iter().map(|h| h.to_string()).collect(), rows)
             .paragraph("Amounts at the tip and roll lengths along the line of action from the tip (both gears); means are duty-cycle weighted over the objective's torques and speeds; forces are the pinion bearing's. `at bound` names the design bounds the optimum sits on. The 1 % and 5 % regions are the envelopes of the designs with J ≤ 1.01 J* and ≤ 1.05 J* (a curved valley does not fill its envelope); the recommended design is the one of the 1 % region furthest from its boundary and from the design bounds, in manufacturing tolerances; `relief worth` is 100 (1 − its mean p-p LOA + OLOA force / the involute's). `status` is `ok`, `not-converged` (a Nelder–Mead start used up its restarts while still improving), `infeasible: …` or `failed: …`. Data: `sensitivity.csv`, `sensitivity.json` (SI).")
             .figure("optimum_vs_mu", "Optimum relief amount (left) and roll length (right) against μ_avg with the 1 % region's envelope and the recommended design; dashed: the design bounds of the objective file.")
+            .assumed(&self.assumed)
     }
 }

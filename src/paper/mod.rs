@@ -245,6 +245,9 @@ pub struct PaperSummary {
     pub figures: Vec<String>,
     /// Stated assumptions and limitations.
     pub notes: Vec<String>,
+    /// Physical quantities the config leaves out and gearopt derived from the pair's own
+    /// geometry ([`crate::config::Config::assumed`]).
+    pub assumed: Vec<String>,
 }
 
 impl PaperSummary {
@@ -566,6 +569,7 @@ fn write_report(config: &Path, dir: &Path, settings: &PaperSettings, progress: &
         sensitivity: res.variants.iter().map(|v| v.0.clone()).collect(),
         figures: vec![],
         notes,
+        assumed: res.model.config.assumed(),
     };
     let rel = |p: &PathBuf| p.strip_prefix(&dir).map_or_else(|_| p.display().to_string(), |r| r.display().to_string());
     summary.figures = figs.iter().map(rel).collect();

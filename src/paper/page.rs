@@ -300,7 +300,7 @@ pub(crate) fn build(res: &Results, sum: &PaperSummary) -> Page {
     let c = SweepCurves::new(&res.statics, &res.sweep);
     let pg = bearing_figures(load_figures(pg, res, &c), &c);
     let pg = sensitivity_section(investigation_section(pg, res), res);
-    notes_section(pg, sum)
+    notes_section(pg, sum).assumed(&sum.assumed)
 }
 
 /// The opening paragraph: the pair, the operating point, the designs and how many claims hold.

@@ -79,6 +79,25 @@ impl Page {
         self
     }
 
+    /// Append the "Assumed values" section when `items` is not empty (issue 26 item 1):
+    /// the physical quantities the config leaves out, each `key = value (how it was
+    /// derived)` as [`crate::config::Config::assumed`] gives them.
+    pub fn assumed(self, items: &[String]) -> Page {
+        if items.is_empty() {
+            return self;
+        }
+        let rows = items
+            .iter()
+            .map(|a| match a.split_once(" = ") {
+                Some((k, v)) => vec![format!("`{k}`"), v.to_string()],
+                None => vec![String::new(), a.clone()],
+            })
+            .collect();
+        self.heading(2, "Assumed values")
+            .paragraph("The config does not give these physical quantities; gearopt derived them from this pair's own geometry. Give them in the config to replace the assumption.")
+            .table(vec!["config key".into(), "value used (how it was derived)".into()], rows)
+    }
+
     /// Append a preformatted code block.
     pub fn code(mut self, text: impl Into<String>) -> Page {
         self.blocks.push(Block::Code(text.into()));

@@ -258,7 +258,7 @@ pub fn write_speed_figure(dir: &Path, study: &Study) -> Result<Vec<PathBuf>, Rep
 impl Study {
     /// The sweep figures of the study: Figs. 11–16 and p-p DTE vs torque at each of the
     /// first three speeds (stems suffixed with the speed, e.g. `fig14-bearing-oloa-pp-4875rpm`),
-    /// and the speed figures when there are several speeds. SI axes; a point without a
+    /// and the speed figures when there are several speeds. Axes in the config's units; a point without a
     /// stable steady state is a gap, not a value.
     pub fn write_figures(&self, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
         let mut files = Vec::new();
@@ -269,7 +269,7 @@ impl Study {
             let curves: Vec<SweepCurve> = names.iter().zip(&metrics).map(|(n, m)| SweepCurve { name: n, metrics: m }).collect();
             let rpm = rad_s_to_rpm(self.speeds_rad_s[s]);
             let context = format!("{rpm:.0} rpm, {} friction", self.friction.name());
-            files.extend(write_sweep_figures(dir, &self.torques_nm, &curves, DisplayUnits::Si, &context, &format!("-{rpm:.0}rpm"))?);
+            files.extend(write_sweep_figures(dir, &self.torques_nm, &curves, self.units, &context, &format!("-{rpm:.0}rpm"))?);
         }
         files.extend(write_speed_figure(dir, self)?);
         Ok(files)

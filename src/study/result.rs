@@ -7,7 +7,7 @@ use crate::dynamics::friction::FrictionModel;
 use crate::dynamics::{DynamicSolution, DynamicsError, Formulation, OperatingPoint, SteadyStatus};
 use crate::geometry::relief::ReliefDesign;
 use crate::metrics::DynamicMetrics;
-use crate::units::rad_s_to_rpm;
+use crate::units::{rad_s_to_rpm, DisplayUnits};
 use serde::{Deserialize, Serialize};
 
 /// One design at one operating point. Dynamic fields are NaN (and `steady` is `None`)
@@ -122,6 +122,14 @@ pub struct Study {
     pub dynamic: bool,
     /// Results in grid order.
     pub points: Vec<PointResult>,
+    /// Units of the config: the figures follow them (the JSON and CSV stay SI). Absent in
+    /// shards written before it existed: SI.
+    #[serde(default = "si")]
+    pub units: DisplayUnits,
+}
+
+fn si() -> DisplayUnits {
+    DisplayUnits::Si
 }
 
 impl Study {
@@ -134,6 +142,7 @@ impl Study {
             formulation: problem.plant.settings.formulation,
             dynamic: analysis == Analysis::Dynamic,
             points,
+            units: problem.pair().display_units,
         }
     }
 

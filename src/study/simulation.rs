@@ -23,6 +23,8 @@ pub struct Simulation {
     pub pinion_teeth: u32,
     /// The periodic steady state.
     pub solution: DynamicSolution,
+    /// Units of the config (text and figures follow them; JSON and CSV stay SI).
+    pub units: DisplayUnits,
 }
 
 impl Simulation {
@@ -47,6 +49,7 @@ impl Simulation {
             formulation: problem.plant.settings.formulation,
             pinion_teeth: problem.pair().pinion.teeth,
             solution,
+            units: problem.pair().display_units,
         })
     }
 
@@ -77,29 +80,34 @@ impl Simulation {
         v
     }
 
-    /// The text summary (units on every number).
+    /// The text summary (units on every number, in the config's units: SI, or US customary
+    /// with SI after each value).
     pub fn text(&self) -> String {
-        let (sol, me) = (&self.solution, &self.solution.metrics);
+        let (sol, me, u) = (&self.solution, &self.solution.metrics, self.units);
         let op = sol.operating;
         let mut s = format!(
-            "{} relief, {:.1} N·m, {:.0} rpm, friction {} ({}): {}\n",
+            "{} relief, {}, {:.0} rpm, friction {} ({}): {}\n",
             self.design.name,
-            op.torque_nm,
+            u.torque_text(op.torque_nm, 1),
             rad_s_to_rpm(op.speed_rad_s),
             self.friction.name(),
             self.formulation,
             super::status_text(&sol.status)
         );
         s += &format!(
-            "  p-p DTE {:.3} µm (STE {:.3} µm) | p-p ΣN {:.1} N | p-p ΣF {:.2} N\n",
-            me.dte.pp * 1e6,
-            me.ste.pp * 1e6,
-            me.normal_load_total.pp,
-            me.friction_force_total.pp
+            "  p-p DTE {}, p-p STE {} | p-p ΣN {} | p-p ΣF {}\n",
+            u.small_text(me.dte.pp, 3),
+            u.small_text(me.ste.pp, 3),
+            u.force_text(me.normal_load_total.pp, 1),
+            u.force_text(me.friction_force_total.pp, 2)
         );
         s += &format!(
-            "  pinion bearing p-p LOA {:.1} N (mean {:.1} N), OLOA {:.2} N | friction power {:.2} W, efficiency {:.5}\n",
-            me.bearing_pinion_loa.pp, me.bearing_pinion_loa.mean, me.bearing_pinion_oloa.pp, me.friction_power_w, me.mesh_efficiency
+            "  pinion bearing: p-p LOA {}, mean LOA {}, p-p OLOA {} | friction power {:.2} W, efficiency {:.5}\n",
+            u.force_text(me.bearing_pinion_loa.pp, 1),
+            u.force_text(me.bearing_pinion_loa.mean, 1),
+            u.force_text(me.bearing_pinion_oloa.pp, 2),
+            me.friction_power_w,
+            me.mesh_efficiency
         );
         if sol.contact_lost {
             s += &format!("  contact lost over {:.1} % of the mesh period\n", 100.0 * sol.contact_loss_fraction);
@@ -119,10 +127,10 @@ impl Simulation {
         let path = dir.join("timeseries.csv");
         crate::report::write_atomic(&path, csv.as_bytes())?;
         let op = self.solution.operating;
-        let context = format!("{:.1} N·m, {:.0} rpm, {}", op.torque_nm, rad_s_to_rpm(op.speed_rad_s), self.friction.name());
+        let context = format!("{}, {:.0} rpm, {}", self.units.torque_text(op.torque_nm, 1), rad_s_to_rpm(op.speed_rad_s), self.friction.name());
         let runs = [(self.design.name.as_str(), &self.solution)];
         let mut files = vec![path];
-        files.extend(super::figures::write_simulation_figures(dir, &runs, DisplayUnits::Si, &context)?);
+        files.extend(super::figures::write_simulation_figures(dir, &runs, self.units, &context)?);
         Ok(files)
     }
 }

@@ -170,7 +170,8 @@ fn report_page(ev: &Evaluator, summary: &Summary, figs: &[(String, String)]) -> 
             summary.analyses_per_evaluation
         ))
         .heading(2, if summary.any_feasible { "Recommendation" } else { "Least-violating design" })
-        .paragraph(summary.recommendation.clone());
+        .paragraph(summary.recommendation.clone())
+        .assumed(&summary.assumed);
     if let Some(r) = &summary.near_optimal {
         page = region_section(page, r, &summary.optimum_at_bound);
     }

@@ -53,6 +53,9 @@ impl Summary {
         for w in &self.warnings {
             s.push_str(&format!("warning: {w}\n"));
         }
+        for a in &self.assumed {
+            s.push_str(&format!("  assumed: {a}\n"));
+        }
         s
     }
 }
@@ -164,6 +167,9 @@ pub struct Summary {
     pub warnings: Vec<String>,
     /// Defaults of the objective file the run used (`key = value (default)`).
     pub defaults: Vec<String>,
+    /// Physical quantities the config leaves out and gearopt derived from the pair's own
+    /// geometry (`key = value (how)`, [`crate::config::Config::assumed`]).
+    pub assumed: Vec<String>,
     /// The config's design load `relief.peak_torque` (N·m): the classical designs' load and
     /// the base of percent loads.
     #[serde(rename = "design_load_Nm")]
@@ -396,6 +402,7 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
         constraints,
         warnings: ev.warnings(),
         defaults: ev.spec.defaults_used.clone(),
+        assumed: ev.model.config.assumed(),
         design_load_nm: ev.model.config.relief_peak_torque_nm,
         largest_duty_torque_nm: ev.spec.largest_duty_torque_nm(),
         load_percent_of_design_load: ev.spec.torques_nm.iter().map(|t| 100.0 * t / ev.model.config.relief_peak_torque_nm).collect(),
