@@ -99,7 +99,8 @@ fn the_m4_pair_written_by_init_runs_end_to_end_and_is_plausible() {
 
     // static: the table and its report
     let text = o.console("static", run(w, &["static", "--config", "m4.toml", "--out", "st"]), 0);
-    assert!(!text.contains("0.000            0.0"), "no min p-p STE at 0 N·m: {text}");
+    // the table's fourth column is the min p-p STE: never a 0.000 "minimum" at no load
+    assert!(!text.lines().any(|l| l.split_whitespace().nth(3) == Some("0.000")), "no min p-p STE at 0 N·m: {text}");
     let fig5 = std::fs::read_to_string(w.join("st/fig05-ste-at-loads-long.svg")).unwrap();
     assert!(fig5.contains("300 N·m") && !fig5.contains("lb-in") && !fig5.contains("491 N·m"), "SI loads inside the range");
 
@@ -142,7 +143,8 @@ fn the_m4_pair_written_by_init_runs_end_to_end_and_is_plausible() {
     };
     let keys = ["pinion.mass", "pinion.inertia", "gear.mass", "gear.inertia"];
     let st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(w.join("st/summary.json")).unwrap()).unwrap();
-    for (what, list) in [("optimize summary.json", assumed(&sum)), ("static summary.json", assumed(&st)), ("simulate --json", assumed(&s))] {
+    for (what, list) in [("optimize summary.json", assumed(&sum)), ("static summary.json", assumed(&st)), ("simulate --json", assumed(&s))]
+    {
         assert!(keys.iter().all(|k| list.iter().any(|a| a.starts_with(&format!("{k} = ")))), "{what}: {list:?}");
     }
     let page = std::fs::read_to_string(w.join("opt/report.md")).unwrap();

@@ -134,8 +134,10 @@ pub struct Gear {
     pub inertia_kg_m2: f64,
 }
 
-/// A validated external spur pair with its line of action.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A validated external spur pair with its line of action. Two pairs are equal when their
+/// geometry and materials are (to 1e-9 relative, so that a pair written in mm and the same
+/// pair written in inches are one pair); the display units are not compared.
+#[derive(Debug, Clone, Serialize)]
 pub struct GearPair {
     /// Name.
     pub name: String,
@@ -173,6 +175,29 @@ pub struct GearPair {
     /// of its figures and manufacturing charts.
     #[serde(skip)]
     pub display_units: crate::units::DisplayUnits,
+}
+
+impl PartialEq for GearPair {
+    fn eq(&self, other: &GearPair) -> bool {
+        match (serde_json::to_value(self), serde_json::to_value(other)) {
+            (Ok(a), Ok(b)) => same_value(&a, &b),
+            _ => false,
+        }
+    }
+}
+
+/// JSON values equal, numbers to 1e-9 relative (unit conversions round in the last digits).
+fn same_value(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+    use serde_json::Value as V;
+    match (a, b) {
+        (V::Number(x), V::Number(y)) => match (x.as_f64(), y.as_f64()) {
+            (Some(x), Some(y)) => x == y || (x - y).abs() <= 1e-9 * x.abs().max(y.abs()),
+            _ => x == y,
+        },
+        (V::Array(x), V::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(x, y)| same_value(x, y)),
+        (V::Object(x), V::Object(y)) => x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| same_value(v, w))),
+        _ => a == b,
+    }
 }
 
 fn positive(field: &str, v: f64) -> Result<f64> {

@@ -126,7 +126,8 @@ impl PairModel {
             })
             .collect();
         let (t_ref, t_src) = (r.torque_nm, r.source);
-        s += &format!("  natural modes (mean mesh stiffness, involute at {} from {t_src}): {}\n", u.torque_text(t_ref, 2), modes.join(", "));
+        s +=
+            &format!("  natural modes (mean mesh stiffness, involute at {} from {t_src}): {}\n", u.torque_text(t_ref, 2), modes.join(", "));
         let r = &self.config.rig;
         let sm = r.support_mass_kg;
         let kind = |o: &Option<crate::dynamics::support::ShaftSupport>| if o.is_some() { "shaft and bearings" } else { "lumped springs" };
@@ -194,7 +195,7 @@ impl PairModel {
         );
         let (lu, tu) = (u.length_unit(), u.torque_unit());
         s += &format!(
-            "{:<8} {:>12} {:>12} {:>16} {:>14} {:>24}\n",
+            "{:<8} {:>12} {:>12} {:>16} {:>16} {:>26}\n",
             "design",
             format!("amount {lu}"),
             format!("length {big_unit}"),
@@ -217,7 +218,7 @@ impl PairModel {
                 (Some(a), Some(b)) => format!("{:.big_dec$} … {:.big_dec$}", a * big, b * big),
                 _ => "–".to_string(),
             };
-            s += &format!("{:<8} {:>12.2} {:>12.big_dec$} {:>16} {:>14} {:>24}\n", r.name, a, l, min, at, extent);
+            s += &format!("{:<8} {:>12.2} {:>12.big_dec$} {:>16} {:>16} {:>26}\n", r.name, a, l, min, at, extent);
         }
         if edge {
             s += "  –: the p-p STE has no minimum inside the torque range (it is smallest at an end of the range: no load this design is tuned for)\n";

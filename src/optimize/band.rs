@@ -25,7 +25,7 @@
 //! what = "6 in span, 1 in journals, 6205 ball bearings, rigid housing"
 //! ```
 
-use super::sensitivity::{f1, f2};
+use super::sensitivity::{f1, f2, num};
 use super::{run_sensitivity, OptimizeError, Sensitivity, SensitivityJob, SensitivityRow};
 use crate::dynamics::friction::FrictionKind;
 use crate::error::Error;
@@ -157,7 +157,8 @@ impl Band {
         if self.variants.iter().all(|v| v.sensitivity.assumed == first) {
             return first;
         }
-        let tagged = |v: &VariantResult| v.sensitivity.assumed.iter().map(|a| format!("{a} [variant {}]", v.variant.name)).collect::<Vec<_>>();
+        let tagged =
+            |v: &VariantResult| v.sensitivity.assumed.iter().map(|a| format!("{a} [variant {}]", v.variant.name)).collect::<Vec<_>>();
         self.variants.iter().flat_map(tagged).collect()
     }
 }
@@ -240,14 +241,6 @@ impl VariantResult {
                 && overlap(a.region_1pct_length_m, b.region_1pct_length_m),
             ok: a.ok() && b.ok(),
         })
-    }
-}
-
-fn num(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:.6e}")
-    } else {
-        String::new()
     }
 }
 
@@ -411,9 +404,12 @@ impl Band {
             p
         };
         Figure::Grid(
-            Grid::new(format!("Optimum relief against friction over the support band: {}", self.name), 2)
-                .with_panel(panel("recommended amount", "amount at the tip (µm)", &|r| r.recommended_amount_m * 1e6))
-                .with_panel(panel("recommended length", "roll length from the tip (mm)", &|r| r.recommended_length_m * 1e3)),
+            Grid::new(
+                format!("Recommended relief (shop-holdable point of the 1 % region) against friction over the support band: {}", self.name),
+                2,
+            )
+            .with_panel(panel("recommended amount", "amount at the tip (µm)", &|r| r.recommended_amount_m * 1e6))
+            .with_panel(panel("recommended length", "roll length from the tip (mm)", &|r| r.recommended_length_m * 1e3)),
         )
     }
 

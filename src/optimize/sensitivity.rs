@@ -338,7 +338,8 @@ fn row(ev: &Evaluator, mu: f64, result: &OptimizeResult) -> SensitivityRow {
     }
 }
 
-fn num(v: f64) -> String {
+/// A CSV number: 10 significant digits, empty when not finite (`sensitivity.csv`, `band.csv`).
+pub(super) fn num(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.9e}")
     } else {

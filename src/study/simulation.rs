@@ -127,7 +127,8 @@ impl Simulation {
         let path = dir.join("timeseries.csv");
         crate::report::write_atomic(&path, csv.as_bytes())?;
         let op = self.solution.operating;
-        let context = format!("{}, {:.0} rpm, {}", self.units.torque_text(op.torque_nm, 1), rad_s_to_rpm(op.speed_rad_s), self.friction.name());
+        let context =
+            format!("{}, {:.0} rpm, {}", self.units.torque_text(op.torque_nm, 1), rad_s_to_rpm(op.speed_rad_s), self.friction.name());
         let runs = [(self.design.name.as_str(), &self.solution)];
         let mut files = vec![path];
         files.extend(super::figures::write_simulation_figures(dir, &runs, self.units, &context)?);
