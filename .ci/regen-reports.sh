@@ -3,7 +3,7 @@
 # folder and compares it with the committed one: text files (json, csv, md, html, svg) must
 # be identical; PNGs are compared by size only (a changed font hinting does not change a
 # number). Usage: .ci/regen-reports.sh [OUT]  (default: a temporary folder). Exit 1 on a
-# difference. Not part of .ci/run (about 2 minutes in release on 2 cores).
+# difference. Not part of .ci/run (the support bands make it tens of minutes in release on 2 cores).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-$(mktemp -d)}
@@ -15,6 +15,9 @@ $bin static --config configs/nasa-28t.toml --out "$out/static" --force >/dev/nul
 $bin optimize --config configs/m4-z21-37.toml --objective objectives/m4-z21-37.toml --out "$out/ownpair-m4" --force >/dev/null
 for c in nasa-28t nasa-28t-rig; do
   $bin friction-sensitivity --config configs/$c.toml --objective objectives/balanced.toml --out "$out/friction-sensitivity-$c" --force >/dev/null
+done
+for c in nasa-28t nasa-28t-rig; do
+  $bin friction-sensitivity --support-band configs/band/$c.band.toml --objective objectives/balanced.toml --mu 0,0.04,0.08 --out "$out/band-$c" --force >/dev/null
 done
 # the reports name their own files: write the scratch folder's path as reports/ again
 grep -rlI --exclude='*.png' "$out/" "$out" | xargs -r sed -i "s#$out/#reports/#g"
