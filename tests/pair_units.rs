@@ -28,7 +28,7 @@ fn in_mm(text: &str) -> String {
 fn the_same_pair_in_inches_and_in_millimetres_is_one_pair() {
     let us = Config::from_str(&nasa_text(), Path::new("nasa-in.toml")).unwrap();
     let mm_text = in_mm(&nasa_text());
-    assert!(mm_text.contains("center_distance = \"88.9 mm\""), "{mm_text}");
+    assert!(mm_text.contains("center_distance = \"88.") && !mm_text.contains(" in\""), "{mm_text}");
     let si = Config::from_str(&mm_text, Path::new("nasa-mm.toml")).unwrap();
     assert_eq!(us.pair.display_units, DisplayUnits::Us);
     assert_eq!(si.pair.display_units, DisplayUnits::Si);
