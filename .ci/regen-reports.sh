@@ -13,7 +13,7 @@ $bin optimize --config configs/nasa-28t.toml --objective objectives/balanced.tom
 $bin paper --config configs/nasa-28t.toml --compare configs/nasa-28t-rig.toml --out "$out/paper" --force >/dev/null
 $bin static --config configs/nasa-28t.toml --out "$out/static" --force >/dev/null
 $bin optimize --config configs/m4-z21-37.toml --objective objectives/m4-z21-37.toml --out "$out/ownpair-m4" --force >/dev/null
-for c in nasa-28t nasa-28t-rig; do
+for c in nasa-28t nasa-28t-rig nasa-28t-rig-extended; do
   $bin friction-sensitivity --config configs/$c.toml --objective objectives/balanced.toml --out "$out/friction-sensitivity-$c" --force >/dev/null
 done
 for c in nasa-28t nasa-28t-rig; do
