@@ -39,6 +39,31 @@
 //!
 //! Candidates are considered up to half a base pitch outside A–D; the gap there is
 //! hundreds of µm for the shipped pairs, far beyond any elastic approach (docs/contact.md).
+//!
+//! **Friction at the corner** (for the dynamics, docs/contact.md §1). The contact point Q
+//! is the tip corner, off the line of action, and the contact normal is the mating flank's
+//! involute normal through Q, unit vector u_c (oriented like the LOA direction u, from the
+//! pinion side to the gear side). Friction acts at Q along d_c = rot90(u_c), perpendicular
+//! to the normal. For a rotation ω about a centre O the surface speed at Q along d_c is
+//! ω (Q − O)·u_c, and a force F d_c at Q has the moment F (Q − O)·u_c about O, so with
+//!
+//!   X_p^c = (Q − O_p)·u_c,   X_g^c = −(Q − O_g)·u_c
+//!
+//! the sliding velocity (pinion surface relative to the gear's, along d_c) is
+//! v_s = Ω_p X_p^c − Ω_g X_g^c and the friction moments are F X_p^c on the pinion and
+//! F X_g^c on the gear: the same form as on the LOA, where u_c = u, X_p = L_XA + s and
+//! X_g = L_YA − s. Before A, u_c is tangent to the pinion base circle and X_p^c is the
+//! pinion's roll length at Q; the corner, still swinging into mesh about the gear centre,
+//! is farther from the pinion centre than A, so X_p^c > L_XA, and its off-LOA position
+//! makes X_g^c > L_YA too (NASA pair, 1 mm before A: X_p^c = 9.66 mm against L_XA = 7.85 mm,
+//! X_g^c = 26.25 mm against L_YA = 22.56 mm). After D the roles swap (u_c tangent to the
+//! gear base circle, X_g^c the gear's roll length at Q, X_g^c > L_YD, X_p^c > L_XD). Both
+//! arms are continuous at A and D (u_c → u). v_s < 0 before A (approach) and > 0 after D
+//! (recess), so sgn v_s = sgn(s − L_AP) as on the path and every friction law keeps
+//! μ v_s ≥ 0 (tested on the NASA pair up to 2 mm outside A–D).
+//! The normal is tilted from the LOA by the angle γ between u_c and u
+//! ([`CornerContact::normal_tilt_rad`]; first order in the distance from A or D: 3.8° at
+//! 1 mm on the NASA pair, the corner being off the LOA by about that distance times r_a/r_b).
 
 use crate::geometry::GearPair;
 use serde::Serialize;
@@ -86,6 +111,22 @@ pub struct CornerContact {
     pub gap_m: f64,
     /// Factor on the single-pair stiffness (h_p/r_bp)²: 1 before A, ≤ 1 after D.
     pub stiffness_factor: f64,
+    /// Friction moment arm about the pinion centre X_p^c = (Q − O_p)·u_c (m, module docs).
+    pub pinion_arm_m: f64,
+    /// Friction moment arm about the gear centre X_g^c = −(Q − O_g)·u_c (m).
+    pub gear_arm_m: f64,
+    /// Angle between the contact normal u_c and the line of action (rad, ≥ 0).
+    pub normal_tilt_rad: f64,
+}
+
+/// (X_p^c, X_g^c, γ) of a contact at `q` with unit normal `uc` in frame `f` (module docs).
+fn arms(f: &Frame, q: [f64; 2], uc: [f64; 2]) -> (f64, f64, f64) {
+    let u = rot90(f.n);
+    let xp = q[0] * uc[0] + q[1] * uc[1];
+    let xg = -((q[0] - f.og[0]) * uc[0] + (q[1] - f.og[1]) * uc[1]);
+    let cross = u[0] * uc[1] - u[1] * uc[0];
+    let dot = u[0] * uc[0] + u[1] * uc[1];
+    (xp, xg, cross.atan2(dot).abs())
 }
 
 fn rot90(v: [f64; 2]) -> [f64; 2] {
@@ -160,7 +201,12 @@ pub fn corner_contact(pair: &GearPair, s: f64) -> Option<CornerContact> {
         // gear tip corner against the pinion flank
         let q = involute_point(f.og, rbg, theta_g, pair.l_ya_m);
         let gap = rbp * wrap(origin_angle([0.0, 0.0], rbp, q) - theta_p);
-        return Some(CornerContact { gap_m: gap, stiffness_factor: 1.0 });
+        // the pinion-involute normal through q: tangent to the pinion base circle at the
+        // point of angle ψ − atan(l/r_bp), l the roll length at q
+        let l_q = (q[0] * q[0] + q[1] * q[1] - rbp * rbp).max(0.0).sqrt();
+        let uc = rot90(unit(q[1].atan2(q[0]) - (l_q / rbp).atan()));
+        let (pinion_arm_m, gear_arm_m, normal_tilt_rad) = arms(&f, q, uc);
+        return Some(CornerContact { gap_m: gap, stiffness_factor: 1.0, pinion_arm_m, gear_arm_m, normal_tilt_rad });
     }
     // pinion tip corner against the gear flank
     let l_xd = pair.l_xa_m + z;
@@ -174,7 +220,9 @@ pub fn corner_contact(pair: &GearPair, s: f64) -> Option<CornerContact> {
     let t = rot90(e);
     let foot = [f.og[0] + rbg * e[0], f.og[1] + rbg * e[1]];
     let h_p = (foot[0] * t[1] - foot[1] * t[0]).abs();
-    Some(CornerContact { gap_m: gap_n * rbp / h_p, stiffness_factor: (h_p / rbp).powi(2) })
+    // u_c along the LOA direction: at D the gear's tangent point is Y (e = −n), u = −rot90(e)
+    let (pinion_arm_m, gear_arm_m, normal_tilt_rad) = arms(&f, q, [-t[0], -t[1]]);
+    Some(CornerContact { gap_m: gap_n * rbp / h_p, stiffness_factor: (h_p / rbp).powi(2), pinion_arm_m, gear_arm_m, normal_tilt_rad })
 }
 
 /// The normal distance (m) from the tip corner to the mating flank at `s`, computed

@@ -18,7 +18,7 @@
 
 use super::extended::{corner_contact, ContactExtent};
 use super::face::FaceWidth;
-use super::profile::MeshStiffnessProfile;
+use super::profile::{CornerGrid, MeshStiffnessProfile};
 use super::sharing::{solve_active_set, solve_exact, solve_qp, Sharing};
 use crate::geometry::relief::ReliefDesign;
 use crate::geometry::GearPair;
@@ -322,6 +322,7 @@ impl StaticModel<'_> {
             separation_m: Vec::with_capacity(count),
             static_load_n: Vec::with_capacity(count),
             torque_nm,
+            corner: None,
         };
         for j in 0..count {
             let s = j as f64 * h;
@@ -333,7 +334,56 @@ impl StaticModel<'_> {
             prof.k_contact_n_per_m.push((self.stiffness)(s));
             prof.separation_m.push(self.relief.separation(self.pair, s));
         }
+        if self.extent == ContactExtent::Extended {
+            prof.corner = Some(self.corner_grid(sol));
+        }
         prof
+    }
+
+    /// The mesh quantities of one tooth pair on the uniform grid s_j = j λ/n over the whole
+    /// candidate range of extended contact, [−λ/2, Z + λ/2] (docs/contact.md §1): the load
+    /// of the candidate at s = τ + mλ (m = −1, 0, 1, 2) of the solution's position τ,
+    /// k_eff = W_i/δ, the stiffness and separation of [`StaticModel::pair_state`] and the
+    /// friction moment arms of [`corner_contact`] outside A–D.
+    fn corner_grid(&self, sol: &StaticSolution) -> CornerGrid {
+        let n = sol.phase_m.len() as i64;
+        let (lambda, z) = (self.pair.base_pitch_m, self.pair.path_length_m);
+        let h = lambda / n as f64;
+        let reach = super::extended::EXTENSION_BASE_PITCHES * lambda;
+        let (lo, hi) = (-((reach / h + 1e-9).floor() as i64), ((z + reach) / h + 1e-9).floor() as i64);
+        let mut g = CornerGrid {
+            start_m: lo as f64 * h,
+            step_m: h,
+            k_eff_n_per_m: vec![],
+            k_contact_n_per_m: vec![],
+            separation_m: vec![],
+            static_load_n: vec![],
+            pinion_arm_m: vec![],
+            gear_arm_m: vec![],
+        };
+        for j in lo..=hi {
+            let s = j as f64 * h;
+            let (m, idx) = (j.div_euclid(n), j.rem_euclid(n) as usize);
+            let load = match m {
+                -1 => sol.outer_pair_load_n[0][idx],
+                0 => sol.pair_load_n[1][idx],
+                1 => sol.pair_load_n[0][idx],
+                _ => sol.outer_pair_load_n[1][idx],
+            };
+            let delta = sol.ste_m[idx];
+            let (k, e, _) = self.pair_state(s);
+            let (xp, xg) = match corner_contact(self.pair, s) {
+                Some(c) => (c.pinion_arm_m, c.gear_arm_m),
+                None => (self.pair.l_xa_m + s, self.pair.l_ya_m - s),
+            };
+            g.k_eff_n_per_m.push(if delta > 0.0 && load > 0.0 { load / delta } else { 0.0 });
+            g.k_contact_n_per_m.push(k);
+            g.separation_m.push(e);
+            g.static_load_n.push(load);
+            g.pinion_arm_m.push(xp);
+            g.gear_arm_m.push(xg);
+        }
+        g
     }
 
     /// Harris map: p-p STE (m) at each torque (N·m).

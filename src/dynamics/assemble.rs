@@ -3,7 +3,7 @@
 //! (loads, displacements, bearing forces, seed eqs. 1–13) and their metrics.
 
 use super::solver::{self, Pass};
-use super::system::Params;
+use super::system::{Params, SLOTS};
 use super::{DynamicSettings, DynamicSolution, Formulation, OperatingPoint, SolveMethod, SteadyStatus};
 use crate::metrics::{DynamicMetrics, SignalStats};
 
@@ -84,6 +84,10 @@ impl Base<'_> {
             friction_force_n: [vec![], vec![]],
             mu: [vec![], vec![]],
             sliding_velocity_m_s: [vec![], vec![]],
+            outer_normal_load_n: [vec![], vec![]],
+            outer_friction_force_n: [vec![], vec![]],
+            outer_mu: [vec![], vec![]],
+            outer_sliding_velocity_m_s: [vec![], vec![]],
             normal_load_total_n: vec![],
             friction_force_total_n: vec![],
             x_pinion_m: vec![],
@@ -133,6 +137,10 @@ impl Base<'_> {
         let total = n * self.out_cycles;
         let dt = p.period / n as f64;
         let (mut out, lost) = series_of(p, pass, scale, [y0p, y0g], total);
+        if p.slots == 2 {
+            // contact on A–D: no outer pairs (their series stay empty, not serialised)
+            out.n[2..].iter_mut().chain(&mut out.f[2..]).chain(&mut out.mu[2..]).chain(&mut out.vs[2..]).for_each(Vec::clear);
+        }
         if out.dte.len() != n_pass {
             return self.failed(SteadyStatus::NonFinite, method, iterations, max_multiplier);
         }
@@ -159,10 +167,14 @@ impl Base<'_> {
             time_s,
             dte_m: out.dte,
             ste_m: out.ste,
-            normal_load_n: out.n,
-            friction_force_n: out.f,
-            mu: out.mu,
-            sliding_velocity_m_s: out.vs,
+            normal_load_n: two(&mut out.n, 0),
+            friction_force_n: two(&mut out.f, 0),
+            mu: two(&mut out.mu, 0),
+            sliding_velocity_m_s: two(&mut out.vs, 0),
+            outer_normal_load_n: two(&mut out.n, 2),
+            outer_friction_force_n: two(&mut out.f, 2),
+            outer_mu: two(&mut out.mu, 2),
+            outer_sliding_velocity_m_s: two(&mut out.vs, 2),
             normal_load_total_n: out.sn,
             friction_force_total_n: out.sf,
             x_pinion_m: out.xp,
@@ -180,6 +192,11 @@ impl Base<'_> {
             contact_loss_fraction: lost as f64 / n_pass as f64,
         }
     }
+}
+
+/// Slots `from` and `from + 1` of a per-slot series, moved out.
+fn two(v: &mut [Vec<f64>; SLOTS], from: usize) -> [Vec<f64>; 2] {
+    [std::mem::take(&mut v[from]), std::mem::take(&mut v[from + 1])]
 }
 
 /// Periodicity residual of the full state over one output pass (positions in m,
@@ -223,13 +240,14 @@ fn series_of<const N: usize, const Y: usize>(
 ) -> (Series, usize) {
     let [y0p, y0g] = y0s;
     let mut out = Series::with_capacity(total);
+    out.outer = p.slots > 2;
     let mut lost = 0usize;
     for s in pass.samples.iter() {
         let fo = &s.forces;
-        let nn = [fo.n[0] * scale, fo.n[1] * scale];
-        let ff = [fo.f[0] * scale, fo.f[1] * scale];
-        let sn = nn[0] + nn[1];
-        let unloaded = (0..2).any(|i| s.active[i] && s.n_static[i] > 1e-6 * p.w && nn[i] <= 0.0);
+        let nn = fo.n.map(|v| v * scale);
+        let ff = fo.f.map(|v| v * scale);
+        let sn = if p.slots > 2 { nn.iter().sum() } else { nn[0] + nn[1] };
+        let unloaded = (0..SLOTS).any(|i| s.active[i] && s.n_static[i] > 1e-6 * p.w && nn[i] <= 0.0);
         if sn <= 0.0 || unloaded {
             lost += 1;
         }
@@ -249,7 +267,7 @@ fn series_of<const N: usize, const Y: usize>(
             ste: if s.k_sum > 0.0 { p.w / s.k_sum } else { f64::NAN },
             n: nn,
             f: ff,
-            mu: [if s.active[0] { fo.mu[0] } else { 0.0 }, if s.active[1] { fo.mu[1] } else { 0.0 }],
+            mu: std::array::from_fn(|i| if s.active[i] { fo.mu[i] } else { 0.0 }),
             vs: s.vs,
             xp: z[1],
             xg: z[2],
@@ -285,10 +303,10 @@ fn metrics_of(p: &Params, out: &Series, friction_power_w: f64) -> DynamicMetrics
 struct Row {
     dte: f64,
     ste: f64,
-    n: [f64; 2],
-    f: [f64; 2],
-    mu: [f64; 2],
-    vs: [f64; 2],
+    n: [f64; SLOTS],
+    f: [f64; SLOTS],
+    mu: [f64; SLOTS],
+    vs: [f64; SLOTS],
     xp: f64,
     xg: f64,
     yp: f64,
@@ -303,10 +321,12 @@ struct Row {
 struct Series {
     dte: Vec<f64>,
     ste: Vec<f64>,
-    n: [Vec<f64>; 2],
-    f: [Vec<f64>; 2],
-    mu: [Vec<f64>; 2],
-    vs: [Vec<f64>; 2],
+    n: [Vec<f64>; SLOTS],
+    f: [Vec<f64>; SLOTS],
+    mu: [Vec<f64>; SLOTS],
+    vs: [Vec<f64>; SLOTS],
+    /// The outer slots of extended contact count in ΣN and ΣF.
+    outer: bool,
     sn: Vec<f64>,
     sf: Vec<f64>,
     xp: Vec<f64>,
@@ -325,10 +345,11 @@ impl Series {
         Series {
             dte: v(),
             ste: v(),
-            n: [v(), v()],
-            f: [v(), v()],
-            mu: [v(), v()],
-            vs: [v(), v()],
+            n: std::array::from_fn(|_| v()),
+            f: std::array::from_fn(|_| v()),
+            mu: std::array::from_fn(|_| v()),
+            vs: std::array::from_fn(|_| v()),
+            outer: false,
             sn: v(),
             sf: v(),
             xp: v(),
@@ -344,14 +365,19 @@ impl Series {
     fn push(&mut self, r: Row) {
         self.dte.push(r.dte);
         self.ste.push(r.ste);
-        for i in 0..2 {
+        for i in 0..SLOTS {
             self.n[i].push(r.n[i]);
             self.f[i].push(r.f[i]);
             self.mu[i].push(r.mu[i]);
             self.vs[i].push(r.vs[i]);
         }
-        self.sn.push(r.n[0] + r.n[1]);
-        self.sf.push(r.f[0] + r.f[1]);
+        if self.outer {
+            self.sn.push(r.n.iter().sum());
+            self.sf.push(r.f.iter().sum());
+        } else {
+            self.sn.push(r.n[0] + r.n[1]);
+            self.sf.push(r.f[0] + r.f[1]);
+        }
         self.xp.push(r.xp);
         self.xg.push(r.xg);
         self.yp.push(r.yp);
@@ -375,7 +401,7 @@ impl Series {
         for v in [&mut self.bpx, &mut self.bgx, &mut self.bpy, &mut self.bgy] {
             rep(v);
         }
-        for i in 0..2 {
+        for i in 0..SLOTS {
             rep(&mut self.n[i]);
             rep(&mut self.f[i]);
             rep(&mut self.mu[i]);

@@ -41,6 +41,52 @@
 //! - Bearing forces (on the gear bodies): F_pbx = −c_px ẋ_p − k_px x_p (mean = ⟨ΣN⟩ =
 //!   W − ⟨ΣF_i X_pi⟩/r_bp), F_pby = −c_py ẏ_p − k_py y_p, likewise for the gear.
 //!
+//! # Extended (corner) contact (`[contact] extent = "extended"`, docs/contact.md §1)
+//!
+//! When the mesh profile was built with extended contact it carries a corner grid
+//! ([`crate::contact::profile::CornerGrid`]) and the dynamics takes the static model's
+//! candidates: pair slots at s = τ + mλ, m ∈ {1, 0, −1, 2} (pair #0, pair #1, the pair
+//! approaching A, the pair past 2λ), each a candidate on [−λ/2, Z + λ/2]. Outside A–D a
+//! pair's stiffness, separation and load are exactly the static model's
+//! ([`crate::contact::extended`]): the end-of-path stiffness k(0) before A and k(Z)(h_p/r_bp)²
+//! after D, the separation g(s) + e_relief(0 or Z), the torque-equivalent load W_i in the
+//! STE coordinate δ (the corner's approach closes one for one with δ, as in the static model).
+//!
+//! - Separation formulation: N_i = max(0, k_c(s_i)(δ − e(s_i)) + c_i δ̇) on every slot, the
+//!   corner gap entering as separation; contact start and end follow from the dynamics.
+//! - Linear formulation: k_i = k_eff(s_i) = W_i^static/δ^static of the *extended* static
+//!   solution at the operating torque (eq. 14 applied to every loaded candidate), so that
+//!   Σ k_eff,i δ^static = W holds with the corner pairs included and the quasi-static limit
+//!   of the dynamics is the extended static solution, pair load for pair load. (Keeping the
+//!   A–D k_eff of the extended solution and dropping the corner pairs would carry only
+//!   W − ΣW_corner at the static approach: the consistent choice is the one above.) A pair is
+//!   in the linear model where its static load is > 0; its k_eff falls continuously to 0 at
+//!   the static contact start and end.
+//! - Friction at a corner (equations in [`crate::contact::extended`]): the contact point Q
+//!   is the tip corner (gear's before A, pinion's after D), the normal u_c the mating
+//!   involute's normal through Q; the friction moment arms are X_p^c = (Q − O_p)·u_c and
+//!   X_g^c = −(Q − O_g)·u_c, the sliding velocity v_s = Ω_p X_p^c − Ω_g X_g^c (< 0 before A,
+//!   > 0 after D), the friction law is evaluated at x = s − L_AP, ρ_p = X_p^c, ρ_g = X_g^c.
+//!   They replace X_pi, X_gi in the torsion equation and in M̄, so the energy balance keeps
+//!   its form (rigid-body friction power ⟨ΣF v_s⟩, vibratory ΣF(X_p θ̇_p − X_g θ̇_g − ẏ_p + ẏ_g)).
+//! - Neglected, first order in the normal's tilt γ from the LOA (3.8° at 1 mm outside A or
+//!   D on the NASA pair, ≈ 3° where its corner load ends at 400 lb-in): the OLOA component
+//!   N sin γ of a corner's normal load (a few % of that load) and the LOA
+//!   component F sin γ of its friction (the force directions stay LOA and OLOA, so the
+//!   y-DOFs still do not feed back into the mesh), and the difference of the normal's other
+//!   moment arm (about the gear before A, about the pinion after D) from its base radius
+//!   beyond what the torque-equivalent load already holds. The static model makes the same
+//!   STE-coordinate idealisation.
+//! - Mesh damping c_i = ρ_c k_i on every slot; k̄ = (1/λ)∫ k_eff ds over the corner grid.
+//! - Meshing events: A and D are no longer jumps (k and e are continuous there; k_eff
+//!   is continuous too), the pitch-point events are kept; the step at τ = Z − λ stays.
+//! - Outputs: the outer slots are `outer_normal_load_n` etc.; ΣN and ΣF include them;
+//!   [`tooth_load_series`] follows one tooth through all four slots.
+//! - Kinematic excitation with extended contact is refused (an error naming `contact.extent`).
+//!
+//! With contact on A–D (no corner grid) only slots 0 and 1 exist and every expression is
+//! the one above term for term (outputs byte-identical, `tests/extended_dynamics.rs`).
+//!
 //! # Housing DOFs (optional; support-model spec layout (c), `docs/model.md` §6b)
 //!
 //! With `[rig.*_support.housing]` each gear's bearing springs end on a housing mass m_h
@@ -86,6 +132,7 @@
 mod assemble;
 pub mod beam;
 pub mod campbell;
+mod corner;
 pub mod excitation;
 pub mod friction;
 pub mod modal;
@@ -400,6 +447,20 @@ pub struct DynamicSolution {
     pub mu: [Vec<f64>; 2],
     /// Sliding velocity v_si = Ω_p X_pi − Ω_g X_gi (m/s), 0 out of contact.
     pub sliding_velocity_m_s: [Vec<f64>; 2],
+    /// Extended contact only (empty, and not serialised, with contact on A–D): normal
+    /// (torque-equivalent) load of the pair approaching A (s = τ − λ) and of the pair at
+    /// s = τ + 2λ past D (N); pair #0's corner contact past D is in `normal_load_n[0]`.
+    #[serde(skip_serializing_if = "outer_is_empty")]
+    pub outer_normal_load_n: [Vec<f64>; 2],
+    /// Friction force on the pinion of the outer pairs (N), as `outer_normal_load_n`.
+    #[serde(skip_serializing_if = "outer_is_empty")]
+    pub outer_friction_force_n: [Vec<f64>; 2],
+    /// μ of the outer pairs (signed), as `outer_normal_load_n`.
+    #[serde(skip_serializing_if = "outer_is_empty")]
+    pub outer_mu: [Vec<f64>; 2],
+    /// Sliding velocity of the outer pairs at their corner (m/s), as `outer_normal_load_n`.
+    #[serde(skip_serializing_if = "outer_is_empty")]
+    pub outer_sliding_velocity_m_s: [Vec<f64>; 2],
     /// ΣN_i (N).
     pub normal_load_total_n: Vec<f64>,
     /// ΣF_i on the pinion (N).
@@ -431,6 +492,10 @@ pub struct DynamicSolution {
     pub contact_lost: bool,
     /// Fraction of the period (samples) with contact loss as above.
     pub contact_loss_fraction: f64,
+}
+
+fn outer_is_empty(v: &[Vec<f64>; 2]) -> bool {
+    v.iter().all(Vec::is_empty)
 }
 
 /// Validates the inputs and computes the periodic steady state (over one mesh period;
@@ -528,6 +593,12 @@ pub fn simulate_excited(
     excitation: &[Excitation],
 ) -> Result<DynamicSolution, DynamicsError> {
     let p = Params::new(plant, mesh, op)?;
+    if mesh.corner.is_some() && !excitation.is_empty() {
+        return Err(DynamicsError::Invalid {
+            field: "contact.extent".into(),
+            message: "kinematic excitation (spacing errors, runout) is not modelled with extended contact: use extent = \"path\"".into(),
+        });
+    }
     let ke = KinematicError::new(&plant.pair, p.lambda, p.period, excitation)?;
     let friction = plant.friction.at_operating_point(&plant.pair, mesh, op.speed_rad_s);
     let sol = match (p.beam.map(|b| b.modes), p.housing.is_some()) {
@@ -647,7 +718,9 @@ pub struct ToothLoadSeries {
 /// The load on ONE pinion tooth as it rolls through mesh: the tooth enters at A at the
 /// start of mesh cycle `entry_cycle` (and every `pinion_teeth` cycles after, and before);
 /// during that cycle it is pair #1, during the next one pair #0 (until it leaves at D),
-/// and it is out of contact for the remaining `pinion_teeth − 2` cycles.
+/// and it is out of contact for the remaining `pinion_teeth − 2` cycles. With extended
+/// contact it is also the approaching pair during the cycle before (its corner contact
+/// before A) and the outer pair past D during the cycle after pair #0 (≥ 4 teeth).
 /// Returns empty series for a failed solution or fewer than 2 teeth.
 pub fn tooth_load_series(solution: &DynamicSolution, pinion_teeth: u32, entry_cycle: usize) -> ToothLoadSeries {
     let n = solution.samples_per_cycle;
@@ -663,13 +736,16 @@ pub fn tooth_load_series(solution: &DynamicSolution, pinion_teeth: u32, entry_cy
     for j in 0..len {
         let cycle = j / n;
         let r = (cycle + teeth - entry_cycle % teeth) % teeth;
-        let pair = match r {
-            0 => 1,
-            1 => 0,
+        let outer = !solution.outer_normal_load_n[0].is_empty() && teeth >= 4;
+        let (n, f) = match r {
+            0 => (&solution.normal_load_n[1], &solution.friction_force_n[1]),
+            1 => (&solution.normal_load_n[0], &solution.friction_force_n[0]),
+            2 if outer => (&solution.outer_normal_load_n[1], &solution.outer_friction_force_n[1]),
+            _ if outer && r == teeth - 1 => (&solution.outer_normal_load_n[0], &solution.outer_friction_force_n[0]),
             _ => continue,
         };
-        out.normal_load_n[j] = solution.normal_load_n[pair][j];
-        out.friction_force_n[j] = solution.friction_force_n[pair][j];
+        out.normal_load_n[j] = n[j];
+        out.friction_force_n[j] = f[j];
     }
     out
 }

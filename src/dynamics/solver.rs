@@ -7,7 +7,7 @@
 //! housing every expression is the one of the 6-DOF model, term for term.
 
 use super::excitation::KinematicError;
-use super::system::{Coefs, Forces, Params, Stage, Step};
+use super::system::{Coefs, Forces, Params, Stage, Step, SLOTS};
 use super::{SolveMethod, SteadyStatus};
 use nalgebra::{DMatrix, SMatrix, SVector};
 
@@ -179,7 +179,7 @@ pub(crate) fn oloa_support_force<const Y: usize>(p: &Params, g: usize, y: &[f64;
 
 /// Stage coefficients of every step (t0, midpoint, end), evaluated once per solve.
 /// The end stage of a step is reused as the start of the next one when both steps have
-/// the same contact flags and pitch sides (no jump at the boundary).
+/// the same contact flags, pitch sides and regions (no jump at the boundary).
 pub(crate) fn stages(co: &Coefs, steps: &[Step]) -> Vec<[Stage; 3]> {
     let mut prev: Option<(&Step, Stage)> = None;
     // an exact-size map collects in place (no per-step copy of the three stages)
@@ -187,7 +187,7 @@ pub(crate) fn stages(co: &Coefs, steps: &[Step]) -> Vec<[Stage; 3]> {
         .iter()
         .map(|s| {
             let start = match &prev {
-                Some((ps, end)) if ps.contact == s.contact && ps.side == s.side => *end,
+                Some((ps, end)) if ps.contact == s.contact && ps.side == s.side && ps.region == s.region => *end,
                 _ => co.stage(s, s.t0),
             };
             let end = co.stage(s, s.t0 + s.h);
@@ -382,7 +382,7 @@ pub(crate) struct Sums {
 
 pub(crate) fn sums(p: &Params, s: &Stage, fo: &Forces) -> Sums {
     let mut o = Sums { sn: 0.0, sf: 0.0, sfxp: 0.0, sfxg: 0.0, mterm: 0.0, power: 0.0 };
-    for i in 0..2 {
+    for i in 0..SLOTS {
         let c = &s.pair[i];
         if !c.active {
             continue;
@@ -486,9 +486,9 @@ pub(crate) struct Sample<const N: usize, const Y: usize> {
     /// matrices Φ_y(t) (column-major).
     pub y: Oloa<Y>,
     pub forces: Forces,
-    pub vs: [f64; 2],
-    pub active: [bool; 2],
-    pub n_static: [f64; 2],
+    pub vs: [f64; SLOTS],
+    pub active: [bool; SLOTS],
+    pub n_static: [f64; SLOTS],
     pub k_sum: f64,
 }
 
@@ -553,9 +553,9 @@ pub(crate) fn output_pass_ex<const N: usize, const Y: usize>(
                 z: y.0 .0,
                 y: y.1,
                 forces: fo,
-                vs: [sa.pair[0].vs, sa.pair[1].vs],
-                active: [sa.pair[0].active, sa.pair[1].active],
-                n_static: [sa.pair[0].n_static, sa.pair[1].n_static],
+                vs: sa.pair.map(|c| c.vs),
+                active: sa.pair.map(|c| c.active),
+                n_static: sa.pair.map(|c| c.n_static),
                 k_sum: sa.k_sum,
             });
         }

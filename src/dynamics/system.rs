@@ -1,8 +1,17 @@
 //! System parameters, the time grid of one mesh period and the time-varying mesh
 //! coefficients evaluated on it (one-sided limits inside each step).
+//!
+//! Pair slots ([`SLOTS`]): at mesh phase τ slot i holds the tooth pair at s = τ + m_i λ,
+//! m = [1, 0, −1, 2] (pair #0, pair #1, the pair approaching A, the pair past 2λ), the
+//! candidates of the static model (`contact::statics`). With contact on A–D only slots 0
+//! and 1 exist (0 ≤ s ≤ Z, the seed's two pairs); with extended contact (the profile
+//! carries a [`crate::contact::profile::CornerGrid`]) every slot is a candidate over the
+//! grid's range [−λ/2, Z + λ/2] and takes its stiffness, separation and friction arms from
+//! that grid (module docs of [`super`]).
 
 use super::beam::dynamic::{BeamParams, Block};
 use super::beam::BeamSupports;
+use super::corner::{check_corner, corner_coefs, corner_integral_outside, peak_stiffness_corner};
 use super::friction::{ContactKinematics, FrictionModel};
 use super::{DynamicSettings, DynamicsError, Formulation, OperatingPoint, Plant, SolverTolerances};
 use crate::contact::MeshStiffnessProfile;
@@ -64,7 +73,17 @@ pub(crate) struct Params {
     /// The reduced beam supports (layout `beam`; then `housing` is `None`: a housing is
     /// part of the beam planes).
     pub beam: Option<BeamParams>,
+    /// Pair slots in use: 2 (contact on A–D) or [`SLOTS`] (extended contact).
+    pub slots: usize,
+    /// Range of s where a slot is a candidate (m from A): [0, Z], or the corner grid's.
+    pub s_range: (f64, f64),
 }
+
+/// Pair slots of the extended-contact dynamics (module docs).
+pub(crate) const SLOTS: usize = 4;
+
+/// Offset m_i of slot i: the slot holds the pair at s = τ + m_i λ.
+pub(crate) const OFFSETS: [f64; SLOTS] = [1.0, 0.0, -1.0, 2.0];
 
 /// Polar inertias J_p, J_g, the torsional mass m_e = J_p J_g/(J_p r_bg² + J_g r_bp²) and the
 /// beam blocks of the rig's layout: with beam shafts their polar inertia turns with the gears
@@ -231,7 +250,7 @@ fn check_mesh(pair: &GearPair, mesh: &MeshStiffnessProfile) -> Result<(), Dynami
     if !(mesh.s_m[0] == 0.0 && h > 0.0) {
         return Err(invalid("mesh.s_m", "grid must be uniform and start at 0"));
     }
-    Ok(())
+    mesh.corner.as_ref().map_or(Ok(()), |g| check_corner(pair, g, h))
 }
 
 /// Exact ∫₀^Z of the piecewise-linear interpolant of `values` (constant beyond the last grid point).
@@ -380,12 +399,16 @@ impl Params {
         let lambda = pair.base_pitch_m;
         let z = pair.path_length_m;
         // k̄ = (1/λ) ∫₀^λ Σ_i k_eff(τ + (1−i)λ) dτ = (1/λ) ∫₀^Z k_eff(s) ds (σ < 2).
-        let k_mean = integral(mesh, &mesh.k_eff_n_per_m) / lambda;
+        // with extended contact the integral runs over the corner grid (every slot)
+        let k_mean = match &mesh.corner {
+            Some(g) => (integral(mesh, &mesh.k_eff_n_per_m) + corner_integral_outside(g, z)) / lambda,
+            None => integral(mesh, &mesh.k_eff_n_per_m) / lambda,
+        };
         if !(k_mean.is_finite() && k_mean > 0.0) {
             return Err(invalid("mesh.k_eff_n_per_m", "mean mesh stiffness is zero"));
         }
         let rho_c = 2.0 * zm * (k_mean * me).sqrt() / k_mean;
-        let k2 = peak_stiffness(mesh, lambda);
+        let k2 = mesh.corner.as_ref().map_or_else(|| peak_stiffness(mesh, lambda), |g| peak_stiffness_corner(g, lambda));
         let housing = if beam.is_some() { None } else { HousingParams::of(rig)? };
         let omega_max = match &beam {
             Some(b) => omega_bound_beam(b, me, k2),
@@ -437,6 +460,8 @@ impl Params {
             housing,
             mode_range_hz: mode_range(&modes, k_mean),
             beam,
+            slots: if mesh.corner.is_some() { SLOTS } else { 2 },
+            s_range: mesh.corner.as_ref().map_or((0.0, z), |g| (g.start_m, g.end_m())),
         })
     }
 
@@ -476,10 +501,13 @@ pub(crate) struct Step {
     pub h: f64,
     /// Output sample index at t0, if t0 is a uniform output time.
     pub sample: Option<usize>,
-    /// Pair i in contact during the step (decided at the step midpoint).
-    pub contact: [bool; 2],
-    /// Side of the pitch point of pair i during the step (±1).
-    pub side: [f64; 2],
+    /// Pair slot i a candidate during the step (decided at the step midpoint).
+    pub contact: [bool; SLOTS],
+    /// Side of the pitch point of pair slot i during the step (±1).
+    pub side: [f64; SLOTS],
+    /// Region of pair slot i during the step: −1 before A, 0 on A–D, 1 after D (always 0
+    /// with contact on A–D); the stage coefficients are its one-sided limits.
+    pub region: [i8; SLOTS],
 }
 
 /// Builds the steps of one mesh period: `n_out` uniform intervals, the meshing events
@@ -519,14 +547,22 @@ pub(crate) fn build_steps(p: &Params, n_out: usize, max_omega_h: f64) -> Vec<Ste
         for j in 0..m {
             let t0 = ta + j as f64 * h;
             let tau_mid = (t0 + 0.5 * h) / p.period * p.lambda;
-            let mut contact = [false; 2];
-            let mut side = [1.0; 2];
-            for i in 0..2 {
-                let s = tau_mid + (1 - i) as f64 * p.lambda;
-                contact[i] = (0.0..=p.z).contains(&s);
+            let mut contact = [false; SLOTS];
+            let mut side = [1.0; SLOTS];
+            let mut region = [0; SLOTS];
+            for i in 0..p.slots {
+                let s = tau_mid + OFFSETS[i] * p.lambda;
+                contact[i] = (p.s_range.0..=p.s_range.1).contains(&s);
                 side[i] = if s < p.l_ap { -1.0 } else { 1.0 };
+                region[i] = if s < 0.0 {
+                    -1
+                } else if s > p.z {
+                    1
+                } else {
+                    0
+                };
             }
-            steps.push(Step { t0, h, sample: if j == 0 { sample } else { None }, contact, side });
+            steps.push(Step { t0, h, sample: if j == 0 { sample } else { None }, contact, side, region });
         }
     }
     steps
@@ -595,7 +631,7 @@ pub(crate) struct PairCoef {
 /// ΣN = ks δ + cs δ̇, ü = a₀ − ku δ − cu δ̇, ΣF = kf δ + cf δ̇.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Stage {
-    pub pair: [PairCoef; 2],
+    pub pair: [PairCoef; SLOTS],
     pub ks: f64,
     pub cs: f64,
     pub ku: f64,
@@ -633,19 +669,24 @@ impl Coefs<'_> {
     pub fn stage(&self, step: &Step, t: f64) -> Stage {
         let p = self.p;
         let tau = t / p.period * p.lambda;
-        let mut pc = [PairCoef::default(); 2];
+        let mut pc = [PairCoef::default(); SLOTS];
         for (i, coef) in pc.iter_mut().enumerate() {
             if !step.contact[i] {
                 continue;
             }
-            let s = (tau + (1 - i) as f64 * p.lambda).clamp(0.0, p.z);
+            let s = (tau + OFFSETS[i] * p.lambda).clamp(p.s_range.0, p.s_range.1);
             let mut x = s - p.l_ap;
             if x * step.side[i] <= 0.0 {
                 x = step.side[i] * 1e-12 * p.lambda; // one-sided limit at P
             }
-            let xp = p.l_xa + s;
-            let xg = p.l_ya - s;
-            let [k_eff, k_c, e] = interp3(self.mesh, s);
+            let [k_eff, k_c, e, xp, xg] = match (&self.mesh.corner, step.region[i]) {
+                (Some(g), r) if r != 0 => corner_coefs(g, if r < 0 { s.min(0.0) } else { s.max(p.z) }, p.z, r),
+                _ => {
+                    let s = s.clamp(0.0, p.z);
+                    let [k_eff, k_c, e] = interp3(self.mesh, s);
+                    [k_eff, k_c, e, p.l_xa + s, p.l_ya - s]
+                }
+            };
             let c = p.rho_c * if self.formulation == Formulation::Linear { k_eff } else { k_c };
             *coef = PairCoef {
                 active: true,
@@ -661,7 +702,7 @@ impl Coefs<'_> {
                 n_static: 0.0,
             };
         }
-        let k_sum = pc[0].k_eff + pc[1].k_eff;
+        let k_sum = if p.slots > 2 { pc.iter().map(|c| c.k_eff).sum() } else { pc[0].k_eff + pc[1].k_eff };
         let delta_static = if k_sum > 0.0 { p.w / k_sum } else { 0.0 };
         let mut st = Stage { k_sum, ..Stage::default() };
         for c in pc.iter_mut().filter(|c| c.active) {
@@ -684,13 +725,15 @@ impl Coefs<'_> {
     }
 
     /// As [`Coefs::forces`] with the kinematic transmission error ε_i (and its rate) of
-    /// each pair: N_i = k_i (δ − ε_i) + c_i (δ̇ − ε̇_i) (linear), N_i = max(0, k_c (δ − e − ε_i)
+    /// pairs #0 and #1: N_i = k_i (δ − ε_i) + c_i (δ̇ − ε̇_i) (linear), N_i = max(0, k_c (δ − e − ε_i)
     /// + c_i (δ̇ − ε̇_i)) (separation). With ε = 0 the result is bit-identical to `forces`.
+    /// The outer slots of extended contact take ε = 0 (excitation with extended contact is
+    /// refused by [`super::simulate_excited`]).
     #[inline(always)]
     pub fn forces_ex(&self, st: &Stage, delta: f64, ddelta: f64, eps: &[f64; 2], deps: &[f64; 2]) -> Forces {
         let mut f = Forces::default();
         for (i, c) in st.pair.iter().enumerate().filter(|(_, c)| c.active) {
-            let (d, dd) = (delta - eps[i], ddelta - deps[i]);
+            let (d, dd) = if i < 2 { (delta - eps[i], ddelta - deps[i]) } else { (delta, ddelta) };
             let (n, mu) = match self.formulation {
                 Formulation::Linear => (c.k_eff * d + c.c * dd, c.mu_static),
                 Formulation::Separation => {
@@ -710,7 +753,7 @@ impl Coefs<'_> {
 /// Pair forces at one instant.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Forces {
-    pub n: [f64; 2],
-    pub mu: [f64; 2],
-    pub f: [f64; 2],
+    pub n: [f64; SLOTS],
+    pub mu: [f64; SLOTS],
+    pub f: [f64; SLOTS],
 }

@@ -114,6 +114,7 @@ pub fn profile_from(
         k_eff_n_per_m: k_eff,
         static_load_n: load,
         torque_nm,
+        corner: None,
     }
 }
 
