@@ -22,12 +22,19 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// A shipped config, with `[contact] extent = "{extent}"` appended when given.
+/// A shipped config with `[contact] extent = "{extent}"` when given (the config's own
+/// `extent` line replaced, or the section appended).
 fn config(name: &str, extent: Option<&str>) -> Config {
     let path = root().join("configs").join(name);
     let mut text = std::fs::read_to_string(&path).expect("config");
     if let Some(e) = extent {
-        text.push_str(&format!("\n[contact]\nextent = \"{e}\"\n"));
+        match text.find("\nextent = \"") {
+            Some(i) => {
+                let end = i + 1 + text[i + 1..].find('\n').expect("line end");
+                text.replace_range(i + 1..end, &format!("extent = \"{e}\""));
+            }
+            None => text.push_str(&format!("\n[contact]\nextent = \"{e}\"\n")),
+        }
     }
     Config::from_str(&text, &path).expect("valid config")
 }
@@ -57,7 +64,7 @@ fn golden_path() -> PathBuf {
     root().join("tests/data/extended-dynamics/path-golden.json")
 }
 
-/// `extent = "path"` (the shipped configs, which have no `[contact]`): the serialised
+/// `extent = "path"` (set explicitly, whatever the shipped config says): the serialised
 /// steady states are byte-identical to the golden written before extended contact
 /// entered the dynamics. `GEAROPT_BLESS=1` rewrites the golden (only ever from the
 /// code the golden is meant to freeze).
@@ -65,7 +72,7 @@ fn golden_path() -> PathBuf {
 fn path_extent_outputs_are_byte_identical_to_the_golden() {
     let mut out = String::from("{\n");
     for (i, (label, name, design, formulation)) in GOLDEN_CASES.iter().enumerate() {
-        let json = short_run_json(config(name, None), *design, *formulation);
+        let json = short_run_json(config(name, Some("path")), *design, *formulation);
         out.push_str(&format!("{:?}: {json}{}\n", label, if i + 1 < GOLDEN_CASES.len() { "," } else { "" }));
     }
     out.push_str("}\n");

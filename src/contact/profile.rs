@@ -72,7 +72,7 @@ impl CornerGrid {
     pub fn locate(&self, s: f64) -> Option<(usize, f64)> {
         let n = self.k_eff_n_per_m.len();
         let u = (s - self.start_m) / self.step_m;
-        if !(u >= 0.0) || n < 2 || u > (n - 1) as f64 * (1.0 + 1e-12) {
+        if u.is_nan() || u < 0.0 || n < 2 || u > (n - 1) as f64 * (1.0 + 1e-12) {
             return None;
         }
         let j = (u as usize).min(n - 2);

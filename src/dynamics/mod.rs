@@ -65,8 +65,9 @@
 //! - Friction at a corner (equations in [`crate::contact::extended`]): the contact point Q
 //!   is the tip corner (gear's before A, pinion's after D), the normal u_c the mating
 //!   involute's normal through Q; the friction moment arms are X_p^c = (Q − O_p)·u_c and
-//!   X_g^c = −(Q − O_g)·u_c, the sliding velocity v_s = Ω_p X_p^c − Ω_g X_g^c (< 0 before A,
-//!   > 0 after D), the friction law is evaluated at x = s − L_AP, ρ_p = X_p^c, ρ_g = X_g^c.
+//!   X_g^c = −(Q − O_g)·u_c, the sliding velocity v_s = Ω_p X_p^c − Ω_g X_g^c (negative
+//!   before A, positive after D), the friction law is evaluated at x = s − L_AP, ρ_p = X_p^c,
+//!   ρ_g = X_g^c.
 //!   They replace X_pi, X_gi in the torsion equation and in M̄, so the energy balance keeps
 //!   its form (rigid-body friction power ⟨ΣF v_s⟩, vibratory ΣF(X_p θ̇_p − X_g θ̇_g − ẏ_p + ẏ_g)).
 //! - Neglected, first order in the normal's tilt γ from the LOA (3.8° at 1 mm outside A or
@@ -733,19 +734,19 @@ pub fn tooth_load_series(solution: &DynamicSolution, pinion_teeth: u32, entry_cy
         out.friction_force_n.clear();
         return out;
     }
-    for j in 0..len {
-        let cycle = j / n;
+    let outer = !solution.outer_normal_load_n[0].is_empty() && teeth >= 4;
+    for cycle in 0..len.div_ceil(n) {
         let r = (cycle + teeth - entry_cycle % teeth) % teeth;
-        let outer = !solution.outer_normal_load_n[0].is_empty() && teeth >= 4;
-        let (n, f) = match r {
+        let (load, friction) = match r {
             0 => (&solution.normal_load_n[1], &solution.friction_force_n[1]),
             1 => (&solution.normal_load_n[0], &solution.friction_force_n[0]),
             2 if outer => (&solution.outer_normal_load_n[1], &solution.outer_friction_force_n[1]),
             _ if outer && r == teeth - 1 => (&solution.outer_normal_load_n[0], &solution.outer_friction_force_n[0]),
             _ => continue,
         };
-        out.normal_load_n[j] = n[j];
-        out.friction_force_n[j] = f[j];
+        let js = cycle * n..((cycle + 1) * n).min(len);
+        out.normal_load_n[js.clone()].copy_from_slice(&load[js.clone()]);
+        out.friction_force_n[js.clone()].copy_from_slice(&friction[js]);
     }
     out
 }

@@ -360,6 +360,15 @@ fn peak_stiffness(mesh: &MeshStiffnessProfile, lambda: f64) -> f64 {
     k2
 }
 
+/// k̄ = (1/λ) ∫ k_eff ds over A–D (σ < 2: the period mean of Σ k_eff), with extended
+/// contact plus the corner grid outside A–D (every slot).
+fn mean_stiffness(mesh: &MeshStiffnessProfile, z: f64, lambda: f64) -> f64 {
+    match &mesh.corner {
+        Some(g) => (integral(mesh, &mesh.k_eff_n_per_m) + corner_integral_outside(g, z)) / lambda,
+        None => integral(mesh, &mesh.k_eff_n_per_m) / lambda,
+    }
+}
+
 impl Params {
     /// Validates all inputs and derives the lumped parameters.
     pub fn new(plant: &Plant, mesh: &MeshStiffnessProfile, op: &OperatingPoint) -> Result<Params, DynamicsError> {
@@ -399,11 +408,7 @@ impl Params {
         let lambda = pair.base_pitch_m;
         let z = pair.path_length_m;
         // k̄ = (1/λ) ∫₀^λ Σ_i k_eff(τ + (1−i)λ) dτ = (1/λ) ∫₀^Z k_eff(s) ds (σ < 2).
-        // with extended contact the integral runs over the corner grid (every slot)
-        let k_mean = match &mesh.corner {
-            Some(g) => (integral(mesh, &mesh.k_eff_n_per_m) + corner_integral_outside(g, z)) / lambda,
-            None => integral(mesh, &mesh.k_eff_n_per_m) / lambda,
-        };
+        let k_mean = mean_stiffness(mesh, z, lambda);
         if !(k_mean.is_finite() && k_mean > 0.0) {
             return Err(invalid("mesh.k_eff_n_per_m", "mean mesh stiffness is zero"));
         }
@@ -727,6 +732,7 @@ impl Coefs<'_> {
     /// As [`Coefs::forces`] with the kinematic transmission error ε_i (and its rate) of
     /// pairs #0 and #1: N_i = k_i (δ − ε_i) + c_i (δ̇ − ε̇_i) (linear), N_i = max(0, k_c (δ − e − ε_i)
     /// + c_i (δ̇ − ε̇_i)) (separation). With ε = 0 the result is bit-identical to `forces`.
+    ///
     /// The outer slots of extended contact take ε = 0 (excitation with extended contact is
     /// refused by [`super::simulate_excited`]).
     #[inline(always)]
