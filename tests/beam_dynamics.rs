@@ -90,12 +90,16 @@ fn simulate_on_the_rig_transmits_the_beam_force_ratio() {
     assert!(sb.status.is_converged() && sl.status.is_converged(), "{:?} {:?}", sb.status, sl.status);
     let (b, l) = (ratios(&sb), ratios(&sl));
     println!(
-        "bearing/mesh force at f_m: beam LOA {:.4} OLOA {:.4} (full beam model {:.4} {:.4}); lumped {:.4} {:.4}",
+        "bearing/mesh force at f_m: beam LOA {:.12} OLOA {:.12} (full beam model {:.4} {:.4}); lumped {:.4} {:.4}",
         b.0, b.1, full[0], full[1], l.0, l.1
     );
     // the reduction's tolerance (0.5 %) plus the RK4 discretisation of the steady state
     assert!((b.0 / full[0] - 1.0).abs() < 0.006, "LOA: simulate {} vs the beam model {}", b.0, full[0]);
     assert!((b.1 / full[1] - 1.0).abs() < 0.006, "OLOA: simulate {} vs the beam model {}", b.1, full[1]);
+    // unchanged by the speed-ups (docs/shafts.md §5: the in-place monodromy is the generic RK4
+    // bit for bit; ω₁ of the bearing dampers now comes from the reduced model, 1.1e-6 above
+    // the full eigensolution, which moves these by 4e-9): the values before, 1e-8 relative
+    assert!((b.0 / 0.736727936315 - 1.0).abs() < 1e-8 && (b.1 / 0.535469303135 - 1.0).abs() < 1e-8, "{b:?}");
     // the Timoshenko column (undamped) within 3 %, and far from the lumped values
     assert!((b.0 / 0.736 - 1.0).abs() < 0.03 && (b.1 / 0.532 - 1.0).abs() < 0.03, "{b:?}");
     assert!((l.0 / 0.534 - 1.0).abs() < 0.01 && (l.1 / 0.364 - 1.0).abs() < 0.01, "lumped today: {l:?}");

@@ -399,3 +399,52 @@ fn craig_bampton_holds_for_an_off_centre_gear_on_a_housing() {
     println!("off-centre on a housing: {conv:?}, {} coordinates, worst grid error {worst:e}", cb.size());
     assert!(worst < 0.005, "bearing-force FRF off by {worst}");
 }
+
+#[test]
+fn the_dynamic_models_mesh_is_converged() {
+    // the mesh of `simulate`'s beam supports (dynamics::beam::dynamic::ELEMENTS_PER_M) against
+    // 32 elements per inch: the first two modes a gear force excites and the bearing-force
+    // ratio at f_m and 2 f_m (2275 Hz at 4875 rpm) within 2e-4 (1.2e-4 worst); the ratio at 3 f_m, 2.5 %
+    // above the second mode (6656 Hz) and so ~40 × as sensitive to it, within the
+    // reduction's 0.5 %. Half the density (4 per inch, an 8 × cheaper eigensolution) would
+    // miss that (1.1 %): 8 per inch is the coarsest mesh that holds it.
+    let used = gearopt::dynamics::beam::dynamic::ELEMENTS_PER_M * INCH;
+    let (support, m, id) = rig();
+    let figures = |d: Direction, per_inch: f64| {
+        let (model, gear) =
+            PlaneModel::from_support(&support, d, (m, id), BeamTheory::TIMOSHENKO, per_inch / INCH, [0.0; 2]).expect("model");
+        let excited = model.modes().expect("modes").excited_by(PlaneModel::w(gear), 1e-6);
+        let t = |f: f64| model.transmissibility(PlaneModel::w(gear), f).expect("off resonance");
+        [excited[0], excited[1], t(2275.0), t(4550.0), t(6825.0)]
+    };
+    for d in [Direction::Loa, Direction::Oloa] {
+        let fine = figures(d, 32.0);
+        let errors = |per_inch: f64| -> Vec<f64> { figures(d, per_inch).iter().zip(&fine).map(|(a, b)| (a / b - 1.0).abs()).collect() };
+        let (ours, half) = (errors(used), errors(used / 2.0));
+        let (ours_e, half_e): (Vec<String>, Vec<String>) =
+            (ours.iter().map(|e| format!("{e:.1e}")).collect(), half.iter().map(|e| format!("{e:.1e}")).collect());
+        println!("{d:?}: relative change from 32/in at {used}/in {ours_e:?}, at {}/in {half_e:?}", used / 2.0);
+        assert!(ours[..4].iter().all(|&e| e < 2e-4) && ours[4] < 0.005, "{d:?}: {ours:?}");
+        assert!(d == Direction::Oloa || half[4] > 0.005, "{d:?}: a coarser mesh would do: {half:?}");
+    }
+}
+
+#[test]
+fn the_reduced_model_gives_the_full_models_excited_modes() {
+    // the beam build takes ω₁ (the bearing dampers' scale) and the reported support modes
+    // from the reduction to the gear's w with 20 fixed-interface modes (a Rayleigh–Ritz
+    // model, an upper bound), not from a second eigensolution of the full plane: 1.1e-6
+    // above the full model's first mode on the rig, 1e-5 asserted
+    let (support, m, id) = rig();
+    for d in [Direction::Loa, Direction::Oloa] {
+        let (model, g) = PlaneModel::from_support(&support, d, (m, id), BeamTheory::TIMOSHENKO, 8.0 / INCH, [0.0; 2]).expect("model");
+        let full = model.modes().expect("modes").excited_by(PlaneModel::w(g), 1e-6);
+        let cb = CraigBampton::new(&model, &[PlaneModel::w(g)], 20).expect("cb");
+        let reduced = cb.modes().expect("modes").excited_by(0, 1e-6);
+        for r in 0..2 {
+            let e = reduced[r] / full[r] - 1.0;
+            println!("{d:?} mode {}: {} vs {} Hz ({e:.1e})", r + 1, reduced[r], full[r]);
+            assert!((0.0..1e-5).contains(&e), "{d:?} mode {}: {} vs {} Hz", r + 1, reduced[r], full[r]);
+        }
+    }
+}

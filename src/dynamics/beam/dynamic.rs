@@ -109,28 +109,44 @@ fn dir(plane: usize) -> Direction {
     }
 }
 
-/// The full plane model with bearing dampers `zeta_b` × 2k_i/ω₁ and the housing (damped
-/// with ζ_h), the same with the bearing dampers per unit ζ_b and no housing damper, the gear
-/// DOF, and the modes a force at the gear excites (Hz; ω₁ the first).
-fn plane_models(g: &GearOnShaft, d: Direction, zeta_b: f64) -> Result<(PlaneModel, PlaneModel, usize, Vec<f64>), BeamError> {
+/// The plane's undamped-bearing model (the housing with its mount damper ζ_h), its gear DOF,
+/// and the Craig–Bampton reduction of it to the gear (and housing) with the lowest
+/// `4 MAX_MODES + 8` fixed-interface modes: one dense eigensolution (the interior's). The
+/// reduction's T depends on K and M only, so the dampers set later reuse it.
+fn undamped(g: &GearOnShaft, d: Direction) -> Result<(PlaneModel, usize, CraigBampton), BeamError> {
     let gear = (g.mass_kg, g.diametral_inertia_kg_m2);
     let (bare, node) = PlaneModel::from_support(g.support, d, gear, BeamTheory::TIMOSHENKO, ELEMENTS_PER_M, [0.0; 2])?;
     let w = PlaneModel::w(node);
-    let excited = match g.housing {
-        Some(h) => housed(&bare, h, d, 0.0)?.modes()?.excited_by(w, 1e-6),
-        None => bare.modes()?.excited_by(w, 1e-6),
+    let model = match g.housing {
+        Some(h) => housed(&bare, h, d, h.damping_ratio)?,
+        None => bare,
     };
-    let w1 = 2.0 * std::f64::consts::PI * excited.first().copied().ok_or_else(|| BeamError::Singular("no support mode".into()))?;
-    let with = |zeta: f64, zeta_h: f64| -> Result<PlaneModel, BeamError> {
-        let bearings: Vec<Bearing> =
-            bare.bearings.iter().map(|b| Bearing { damping_n_s_per_m: zeta * 2.0 * b.stiffness_n_per_m / w1, ..*b }).collect();
-        let model = PlaneModel::new(bare.shaft.clone(), bare.disks.clone(), bearings, vec![])?;
-        match g.housing {
-            Some(h) => housed(&model, h, d, zeta_h),
-            None => Ok(model),
-        }
-    };
-    Ok((with(zeta_b, g.housing.map_or(0.0, |h| h.damping_ratio))?, with(1.0, 0.0)?, w, excited))
+    // a housing stays a boundary coordinate: its mount force k_h x_h through a stiff mount
+    // converges slowly over truncated modes (the mode-displacement problem), so x_h is kept
+    let boundary: Vec<usize> = if g.housing.is_some() { vec![w, model.housing_dof(0)] } else { vec![w] };
+    let cb = CraigBampton::new(&model, &boundary, (4 * MAX_MODES + 8).min(model.dofs() - boundary.len()))?;
+    Ok((model, w, cb))
+}
+
+/// The modes (Hz) a force at the gear excites, from the reduced model `cb` (boundary 0 the
+/// gear): a Rayleigh–Ritz model on the static constraint modes and the lowest
+/// `4 MAX_MODES + 8` fixed-interface modes, an upper bound of the full model's modes
+/// (`tests/beam_shaft.rs`: 1.1e-6 above the full eigensolution's first mode on the rig,
+/// 7e-6 above its second).
+fn excited_modes(cb: &CraigBampton) -> Result<Vec<f64>, BeamError> {
+    Ok(cb.modes()?.excited_by(0, 1e-6))
+}
+
+/// The plane's model with bearing dampers c_i = `zeta` × 2k_i/ω₁ (and the housing mount's
+/// damper `zeta_h` × 2√(k_h m_h)).
+fn damped(g: &GearOnShaft, d: Direction, model: &PlaneModel, w1: f64, zeta: f64, zeta_h: f64) -> Result<PlaneModel, BeamError> {
+    let bearings: Vec<Bearing> =
+        model.bearings.iter().map(|b| Bearing { damping_n_s_per_m: zeta * 2.0 * b.stiffness_n_per_m / w1, housing: None, ..*b }).collect();
+    let bare = PlaneModel::new(model.shaft.clone(), model.disks.clone(), bearings, vec![])?;
+    match g.housing {
+        Some(h) => housed(&bare, h, d, zeta_h),
+        None => Ok(bare),
+    }
 }
 
 /// `model` with its bearings on one housing mass (mount k_h, c_h = 2ζ_h √(k_h m_h)); the
@@ -203,11 +219,12 @@ struct PlaneReduction {
 
 impl PlaneReduction {
     fn new(g: &GearOnShaft, d: Direction, zeta_b: f64, freqs: &[f64]) -> Result<Self, BeamError> {
-        let (model, unit, w, excited) = plane_models(g, d, zeta_b)?;
-        // a housing stays a boundary coordinate: its mount force k_h x_h through a stiff mount
-        // converges slowly over truncated modes (the mode-displacement problem), so x_h is kept
-        let boundary: Vec<usize> = if g.housing.is_some() { vec![w, model.housing_dof(0)] } else { vec![w] };
-        let all = CraigBampton::new(&model, &boundary, (4 * MAX_MODES + 8).min(model.dofs() - boundary.len()))?;
+        let (undamped_model, w, all) = undamped(g, d)?;
+        let excited = excited_modes(&all)?;
+        let w1 = 2.0 * std::f64::consts::PI * excited.first().copied().ok_or_else(|| BeamError::Singular("no support mode".into()))?;
+        let model = damped(g, d, &undamped_model, w1, zeta_b, g.housing.map_or(0.0, |h| h.damping_ratio))?;
+        let unit = damped(g, d, &undamped_model, w1, 1.0, 0.0)?;
+        let all = all.with_damping(&model)?;
         let coupled = all.coupled_modes();
         let keep: Vec<usize> = coupled.into_iter().take(MAX_MODES).collect();
         let cb = all.subset(&keep)?;
@@ -543,59 +560,152 @@ pub(crate) fn oloa_dissipation<const Y: usize>(b: &BeamParams, g: usize, y: &[f6
 }
 
 /// The beam layout's monodromy block (docs of `solver::monodromy`): Φ (N columns, Φ(0) = I)
-/// and the particular response for a₀ = 1, row-major N × (N + 1), every row written across
-/// the N + 1 columns so the column loop vectorises (as the 6-state `monodromy6`); the
-/// expressions are those of `solver::loa_rhs` with the beam rows ([`loa_acc`]).
+/// and the particular response for a₀ = 1, row-major N × (N + 1).
+///
+/// The same classical RK4 as `solver::rk4` on the same right-hand side (`solver::loa_rhs`
+/// with the beam rows, [`loa_acc`]), element for element in the same order of operations, so
+/// the result is bit for bit the generic column-wise one (unit test); only the bookkeeping
+/// differs: the position rows' slopes are the stage rates (no copies), the stages live in
+/// fixed buffers in place (no per-stage arrays of N (N + 1) values returned and copied), and
+/// every expression runs across the N + 1 columns innermost (vectorised).
 pub(crate) fn monodromy<const N: usize, const NN: usize>(
     p: &crate::dynamics::system::Params,
     b: &BeamParams,
     steps: &[crate::dynamics::system::Step],
     st: &[[crate::dynamics::system::Stage; 3]],
 ) -> [f64; NN] {
+    let _ = p;
     match (N - 6) / 4 {
-        1 => monodromy_s::<N, NN, 2>(p, b, steps, st),
-        2 => monodromy_s::<N, NN, 3>(p, b, steps, st),
-        3 => monodromy_s::<N, NN, 4>(p, b, steps, st),
-        _ => monodromy_s::<N, NN, 5>(p, b, steps, st),
+        1 => monodromy_s::<N, NN, 2, 5, 11>(b, steps, st),
+        2 => monodromy_s::<N, NN, 3, 7, 15>(b, steps, st),
+        3 => monodromy_s::<N, NN, 4, 9, 19>(b, steps, st),
+        _ => monodromy_s::<N, NN, 5, 11, 23>(b, steps, st),
     }
 }
 
-fn monodromy_s<const N: usize, const NN: usize, const S: usize>(
-    _p: &crate::dynamics::system::Params,
+/// Half a monodromy block: H rows (positions or rates) of NC columns.
+type Half<const H: usize, const NC: usize> = [[f64; NC]; H];
+
+/// out = x + a y, element by element (`RkState::axpy`).
+#[inline(always)]
+fn axpy<const H: usize, const NC: usize>(out: &mut Half<H, NC>, x: &Half<H, NC>, a: f64, y: &Half<H, NC>) {
+    for r in 0..H {
+        for c in 0..NC {
+            out[r][c] = x[r][c] + a * y[r][c];
+        }
+    }
+}
+
+/// x ← x + h6 (k1 + 2 (k2 + k3) + k4), element by element (`RkState::rk_sum`).
+#[inline(always)]
+fn rk_sum<const H: usize, const NC: usize>(x: &mut Half<H, NC>, h6: f64, k: [&Half<H, NC>; 4]) {
+    for r in 0..H {
+        for c in 0..NC {
+            x[r][c] += h6 * (k[0][r][c] + 2.0 * (k[1][r][c] + k[2][r][c]) + k[3][r][c]);
+        }
+    }
+}
+
+/// The rate slopes of the monodromy block at stage `s` for positions `q` and rates `v`
+/// (`solver::loa_rhs` with [`loa_acc`], column by column; the last column is driven by
+/// a₀ = 1).
+#[inline(always)]
+fn slopes<const S: usize, const H: usize, const NC: usize>(
+    b: &BeamParams,
+    rows: &[[usize; S]; 2],
+    s: &crate::dynamics::system::Stage,
+    q: &Half<H, NC>,
+    v: &Half<H, NC>,
+    out: &mut Half<H, NC>,
+) {
+    let mut sn = [0.0; NC];
+    for c in 0..NC {
+        let delta = q[0][c] + q[1][c] - q[2][c];
+        let dd = v[0][c] + v[1][c] - v[2][c];
+        sn[c] = s.ks * delta + s.cs * dd;
+        out[0][c] = -s.ku * delta - s.cu * dd + if c == NC - 1 { 1.0 } else { 0.0 };
+    }
+    for (g, sign) in [(0, -1.0), (1, 1.0)] {
+        let blk = &b.blocks[2 * g];
+        for j in 0..S {
+            let mut acc = [0.0; NC];
+            for c in 0..NC {
+                acc[c] = blk.input[j] * (sign * sn[c]);
+            }
+            for (k, &rk) in rows[g].iter().enumerate() {
+                let (a, bb) = (blk.a[j][k], blk.b[j][k]);
+                for c in 0..NC {
+                    acc[c] -= a * q[rk][c] + bb * v[rk][c];
+                }
+            }
+            out[rows[g][j]] = acc;
+        }
+    }
+}
+
+fn monodromy_s<const N: usize, const NN: usize, const S: usize, const H: usize, const NC: usize>(
     b: &BeamParams,
     steps: &[crate::dynamics::system::Step],
     st: &[[crate::dynamics::system::Stage; 3]],
 ) -> [f64; NN] {
-    use crate::dynamics::system::Stage;
-    let (nc, h, m) = (N + 1, N / 2, S - 1);
+    assert!(2 * H == N && NC == N + 1 && NN == N * NC && S == (N - 2) / 4, "monodromy block sizes");
+    let m = S - 1;
     let rows: [[usize; S]; 2] = [std::array::from_fn(|j| loa_index(0, m, j)), std::array::from_fn(|j| loa_index(1, m, j))];
-    let f = |s: &Stage, y: &[f64; NN]| -> [f64; NN] {
-        let mut d = [0.0; NN];
-        d[..h * nc].copy_from_slice(&y[h * nc..]);
-        for c in 0..nc {
-            let delta = y[c] + y[nc + c] - y[2 * nc + c];
-            let dd = y[h * nc + c] + y[(h + 1) * nc + c] - y[(h + 2) * nc + c];
-            let sn = s.ks * delta + s.cs * dd;
-            d[h * nc + c] = -s.ku * delta - s.cu * dd + if c == N { 1.0 } else { 0.0 };
-            for (g, force) in [(0, -sn), (1, sn)] {
-                let blk = &b.blocks[2 * g];
-                for j in 0..S {
-                    let mut acc = blk.input[j] * force;
-                    for (k, &rk) in rows[g].iter().enumerate() {
-                        acc -= blk.a[j][k] * y[rk * nc + c] + blk.b[j][k] * y[(h + rk) * nc + c];
-                    }
-                    d[(h + rows[g][j]) * nc + c] = acc;
-                }
-            }
-        }
-        d
-    };
-    let mut y = [0.0; NN];
+    let (mut q, mut v): (Half<H, NC>, Half<H, NC>) = ([[0.0; NC]; H], [[0.0; NC]; H]);
     for i in 0..N {
-        y[i * nc + i] = 1.0;
+        if i < H {
+            q[i][i] = 1.0;
+        } else {
+            v[i - H][i] = 1.0;
+        }
     }
+    let z = [[0.0; NC]; H];
+    let (mut qs, mut v2, mut v3, mut v4) = (z, z, z, z);
+    let (mut k1, mut k2, mut k3, mut k4) = (z, z, z, z);
     for (step, s) in steps.iter().zip(st) {
-        y = crate::dynamics::solver::rk4(&y, step.h, &s[0], &s[1], &s[2], &f);
+        let h = step.h;
+        let a = 0.5 * h;
+        slopes(b, &rows, &s[0], &q, &v, &mut k1);
+        axpy(&mut qs, &q, a, &v);
+        axpy(&mut v2, &v, a, &k1);
+        slopes(b, &rows, &s[1], &qs, &v2, &mut k2);
+        axpy(&mut qs, &q, a, &v2);
+        axpy(&mut v3, &v, a, &k2);
+        slopes(b, &rows, &s[1], &qs, &v3, &mut k3);
+        axpy(&mut qs, &q, h, &v3);
+        axpy(&mut v4, &v, h, &k3);
+        slopes(b, &rows, &s[2], &qs, &v4, &mut k4);
+        let h6 = h / 6.0;
+        rk_sum(&mut q, h6, [&v, &v2, &v3, &v4]);
+        rk_sum(&mut v, h6, [&k1, &k2, &k3, &k4]);
+    }
+    let mut y = [0.0; NN];
+    for r in 0..N {
+        let row = if r < H { &q[r] } else { &v[r - H] };
+        y[r * NC..(r + 1) * NC].copy_from_slice(row);
     }
     y
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::dynamics::system::{build_steps, Coefs, Params};
+    use crate::dynamics::{friction::FrictionModel, DynamicSettings, Formulation, OperatingPoint, Plant};
+
+    #[test]
+    fn the_in_place_beam_monodromy_is_the_generic_rk4_bit_for_bit() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/nasa-28t-rig.toml");
+        let c = crate::config::Config::load(&path).unwrap();
+        let pair = &c.pair;
+        let mesh =
+            crate::contact::MeshStiffnessProfile::constant(4e8, pair.path_length_m, pair.base_pitch_m, 64, 45.0, pair.pinion.base_radius_m);
+        let friction = FrictionModel::Coulomb { mu_avg: 0.04 };
+        let plant = Plant::new(pair, &c.rig, &friction, &DynamicSettings::default());
+        let p = Params::new(&plant, &mesh, &OperatingPoint { torque_nm: 45.0, speed_rad_s: 510.0 }).unwrap();
+        assert_eq!(p.beam.map(|b| b.modes), Some(3));
+        let steps = build_steps(&p, p.samples_per_cycle, plant.settings.max_omega_h);
+        let co = Coefs { p: &p, mesh: &mesh, friction: &friction, formulation: Formulation::Linear, load_dependent: false };
+        let st = crate::dynamics::solver::stages(&co, &steps);
+        assert_eq!(crate::dynamics::solver::beam_monodromy_difference::<18, 342>(&p, &steps, &st), 0.0);
+    }
 }

@@ -121,6 +121,19 @@ impl CraigBampton {
         })
     }
 
+    /// The same reduction (the same T) of `model`, a model with this one's K and M and other
+    /// dampers: C_r = Tᵀ C T and the force recovery of `model`'s supports.
+    pub fn with_damping(&self, model: &PlaneModel) -> Result<Self, BeamError> {
+        let t = &self.transform;
+        if model.dofs() != t.nrows() {
+            return Err(invalid("model", format!("has {} DOFs, the reduction {}", model.dofs(), t.nrows())));
+        }
+        let p = t.transpose() * &model.damping * t;
+        let full = model.force_recovery();
+        let forces = ForceRecovery { stiffness: &full.stiffness * t, damping: &full.damping * t, to_ground: full.to_ground };
+        Ok(Self { damping: 0.5 * (&p + p.transpose()), forces, ..self.clone() })
+    }
+
     /// Number of reduced coordinates (boundary + modal).
     pub fn size(&self) -> usize {
         self.mass.nrows()
