@@ -23,10 +23,17 @@ fn modes_json_gives_frequencies_shapes_and_crossings_on_the_mesh_order_rays() {
     let z = v["pinion_teeth"].as_f64().unwrap();
     let rpm = v["speed_rpm"].as_f64().unwrap();
     assert!((v["mesh_frequency_Hz"].as_f64().unwrap() - z * rpm / 60.0).abs() < 1e-9);
-    let dofs = v["analysis"]["dofs"].as_array().unwrap();
-    assert_eq!(dofs.len(), 5, "rigid housing: u, x_p, x_g, y_p, y_g");
+    // the rig's beam shafts: the modes of the model the dynamics integrates, u and each
+    // gear's reduced planes (its deflection and 3 fixed-interface modes per plane)
+    let dofs: Vec<&str> = v["analysis"]["dofs"].as_array().unwrap().iter().map(|d| d.as_str().unwrap()).collect();
+    let planes = |x: &str| -> Vec<String> {
+        std::iter::once(x.to_string()).chain((1..=3).map(|j| format!("eta_{}{j}", x.replace('_', "")))).collect()
+    };
+    let expected: Vec<String> = std::iter::once("u".to_string()).chain(["x_p", "x_g", "y_p", "y_g"].into_iter().flat_map(planes)).collect();
+    assert_eq!(dofs, expected);
     let modes = v["analysis"]["modes"].as_array().unwrap();
-    assert_eq!(modes.len(), 5);
+    assert!(modes.len() > 5, "more than the lumped layout's 5 modes: {}", modes.len());
+    assert!(modes.iter().any(|m| m["name"] == "LOA-1") && modes.iter().any(|m| m["name"] == "OLOA-gear"));
     for m in modes {
         assert_eq!(m["shape"].as_array().unwrap().len(), dofs.len());
         assert!(m["frequency_Hz"].as_f64().unwrap() > 0.0);

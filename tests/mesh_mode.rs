@@ -37,3 +37,81 @@ fn on_stiff_supports_the_mesh_mode_is_dominated_by_the_mesh_spring() {
     println!("nasa-28t: mesh mode {} at {:.0} Hz (mesh energy {:.3})", mesh.name, mesh.frequency_hz, mesh.mesh_energy_fraction);
     assert!(mesh.mesh_energy_fraction > 0.5, "{m:?}");
 }
+
+// ---- the modes of the model actually integrated with beam-element shafts (docs/shafts.md) ----
+
+use gearopt::config::Config;
+use gearopt::dynamics::modal::modal_analysis;
+
+const RIG: &str = "configs/nasa-28t-rig.toml";
+
+/// The rig config with `support_layout` set to `layout` and the shafts' Young's modulus × `scale`.
+fn rig(layout: &str, scale: f64) -> Config {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(RIG);
+    let t = std::fs::read_to_string(&path).expect("rig config");
+    let t = t
+        .replace("support_layout = \"beam\"", &format!("support_layout = \"{layout}\""))
+        .replace("youngs_modulus = \"30e6 psi\"            # steel", &format!("youngs_modulus = \"{}e6 psi\" # steel", 30.0 * scale));
+    Config::from_str(&t, &path).expect("valid rig config")
+}
+
+fn near(modes: &[Mode], prefix: &str, f_hz: f64, rel: f64) -> bool {
+    modes.iter().any(|m| m.name.starts_with(prefix) && (m.frequency_hz / f_hz - 1.0).abs() < rel)
+}
+
+#[test]
+fn the_beam_rig_reports_the_craig_bampton_modes_of_its_shafts() {
+    let c = rig("beam", 1.0);
+    let b = c.rig.beam.as_ref().expect("beam layout");
+    let a = modal_analysis(&c.pair, &c.rig, 0.0);
+    assert!(a.dofs.iter().any(|d| d == "eta_xp1") && a.dofs.iter().any(|d| d == "eta_yg3"), "{:?}", a.dofs);
+    let modes: Vec<Mode> = natural_modes(&c.pair, &c.rig, 0.0);
+    // no mesh spring: u is free (0 Hz) and the LOA and OLOA modes are the shafts' own, each
+    // support mode twice (pinion and gear shafts are identical on the rig)
+    println!("{:?}", modes.iter().map(|m| format!("{} {:.1}", m.name, m.frequency_hz)).collect::<Vec<_>>());
+    assert!(modes.iter().any(|m| m.name == "LOA-1" && m.frequency_hz < 1.0), "{modes:?}");
+    // issue 24's table (Timoshenko, 16/32 elements per inch): first support modes 1331 / 1165 Hz,
+    // second excited modes 6636 / 5563 Hz, LOA / OLOA; within 3 %
+    for (prefix, f) in [("LOA", 1331.0), ("LOA", 6636.0), ("OLOA-pinion", 1165.0), ("OLOA-gear", 5563.0)] {
+        assert!(near(&modes, prefix, f, 0.03), "{prefix} {f} Hz: {modes:?}");
+    }
+    // and the reduced model's support modes are the full beam model's within 0.1 %
+    for (plane, prefix) in [(&b.planes[0], "LOA"), (&b.planes[1], "OLOA-pinion"), (&b.planes[3], "OLOA-gear")] {
+        for &f in &plane.excited_modes_hz {
+            assert!(near(&modes, prefix, f, 1e-3), "{prefix} {f} Hz (full model): {modes:?}");
+        }
+    }
+    // every reported mode lies below the reduction's cut-off, 3 × 3 f_m
+    let cutoff = 3.0 * b.check_frequencies_hz[2];
+    assert!(modes.iter().all(|m| m.frequency_hz <= cutoff));
+}
+
+#[test]
+fn with_rigid_shafts_the_beam_modes_are_the_lumped_ones() {
+    // E × 1e4: the shaft is a rigid body (gear + shaft mass) on its bearings in parallel, the
+    // lumped layout's spring k_sb → k₁ + k₂ and mass m + m_se → m + m_s; the beam layout adds
+    // the shafts' polar inertia to the gears' (docs/shafts.md, "Torsion"), so the lumped modes
+    // are taken with the same inertia
+    let (beam, mut lumped) = (rig("beam", 1e4), rig("lumped", 1e4));
+    let added = beam.rig.beam.as_ref().expect("beam").added_polar_inertia_kg_m2;
+    lumped.pair.pinion.inertia_kg_m2 += added[0];
+    lumped.pair.gear.inertia_kg_m2 += added[1];
+    let k = 4.0e8;
+    let (b, l) = (natural_modes(&beam.pair, &beam.rig, k), natural_modes(&lumped.pair, &lumped.rig, k));
+    println!("beam {b:?}\nlumped {l:?}");
+    for y in &l {
+        let x = b.iter().find(|x| x.name == y.name).expect("the beam layout has every lumped mode");
+        assert!((x.frequency_hz / y.frequency_hz - 1.0).abs() < 1e-3, "{x:?} {y:?}");
+        assert!((x.mesh_energy_fraction - y.mesh_energy_fraction).abs() < 1e-3, "{x:?} {y:?}");
+    }
+    // what the beam has beyond them: the rigid shaft's rocking on its bearings (3196 Hz OLOA),
+    // antisymmetric about the mid-span gear, so the gear does not move in it (kept by the
+    // reduction only through round-off couplings of the 1e4-stiff shaft)
+    let shapes = modal_analysis(&beam.pair, &beam.rig, k);
+    for m in shapes.modes.iter().filter(|m| !l.iter().any(|y| y.name == m.name)) {
+        let gear_dofs = ["x_p", "x_g", "y_p", "y_g"].map(|d| shapes.dofs.iter().position(|x| x == d).expect("dof"));
+        let at_gear = gear_dofs.iter().map(|&i| m.shape[i].abs()).fold(0.0, f64::max);
+        assert!(at_gear < 1e-6 && m.mesh_energy_fraction < 1e-9, "{} at {} Hz moves the gear by {at_gear}", m.name, m.frequency_Hz);
+    }
+    assert_eq!(mesh_mode(&b).map(|m| &m.name), mesh_mode(&l).map(|m| &m.name));
+}

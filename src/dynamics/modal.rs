@@ -12,6 +12,9 @@
 //! block is solved as the symmetric problem M^{-1/2} K M^{-1/2} φ = ω² φ (nalgebra
 //! `SymmetricEigen`), q = M^{-1/2} φ.
 //!
+//! With beam-element shafts the blocks are the Craig–Bampton reduced planes of the shafts
+//! ([`super::beam::modes`], `docs/shafts.md`): the modes of the model the dynamics integrates.
+//!
 //! A resonance of mesh harmonic n with mode f_j happens at the pinion speed where
 //! n · f_mesh = f_j, f_mesh = z_p Ω_p/(2π), i.e. Ω_p = 2π f_j/(n z_p).
 
@@ -190,7 +193,13 @@ fn blocks(pair: &GearPair, rig: &Rig, k_mean: f64) -> (Vec<String>, Vec<Block>) 
 /// Natural modes and mode shapes of the mean-stiffness system with mesh stiffness
 /// `k_mean` (N/m), housing DOFs included when the rig has them (module docs). A block
 /// with a non-physical input (non-positive mass, non-finite stiffness) gives no modes.
+///
+/// With beam-element shafts (`rig.support_layout = "beam"`) these are the modes of the model
+/// the dynamics integrates: the reduced beam planes of [`super::beam::modes`].
 pub fn modal_analysis(pair: &GearPair, rig: &Rig, k_mean: f64) -> ModalAnalysis {
+    if let Some(b) = &rig.beam {
+        return super::beam::modes::modal_analysis(pair, b, k_mean);
+    }
     let (dofs, blocks) = blocks(pair, rig, k_mean);
     let mut modes = vec![];
     for (bi, b) in blocks.iter().enumerate() {

@@ -28,6 +28,7 @@
 pub mod dynamic;
 mod element;
 mod model;
+pub mod modes;
 mod reduce;
 
 pub use dynamic::{BeamSupports, GearOnShaft, ReducedPlane};
