@@ -5,12 +5,11 @@
 //! stiffness profile is built outside the timed loop (as in `steady_state`).
 //!
 //! Target (issue 24): the beam steady state takes ≤ 2 × the lumped one. NOT MET. Measured
-//! (release, 2 shared cores, divan, 200 samples; 256 samples and 258 RK4 steps per mesh
-//! cycle in both layouts): lumped fastest 149 µs / median 151 µs, beam fastest 2.74 ms /
-//! median 5.50 ms, i.e. 18× (fastest). The cost is the monodromy of the LOA subsystem,
-//! ∝ N (N + 1) per RK4 stage: N = 18 states with 3 fixed-interface modes per plane against
-//! the lumped N = 6 (342 against 42 entries), plus the 8-state OLOA chains' transition
-//! matrices. docs/shafts.md, "Cost", names what would close the gap.
+//! (release, 2 shared cores at load 8.5–10, divan, 200 samples): lumped fastest 143–152 µs,
+//! beam fastest 2.53–2.76 ms, i.e. 17× (20× before the in-place monodromy). The beam layout
+//! takes 514 RK4 steps per mesh cycle against 258 (the RK4 trace bound of its 33.7 kHz
+//! reduced modes) and its monodromy has N (N + 1) = 342 entries against 42; docs/shafts.md
+//! §5 has the figures and what would close the gap.
 //!
 //! Run with `cargo bench --bench beam` from the crate root.
 

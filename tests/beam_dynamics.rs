@@ -90,6 +90,10 @@ fn simulate_on_the_rig_transmits_the_beam_force_ratio() {
     assert!(sb.status.is_converged() && sl.status.is_converged(), "{:?} {:?}", sb.status, sl.status);
     let (b, l) = (ratios(&sb), ratios(&sl));
     println!(
+        "samples / RK4 steps per mesh period: beam {} / {}, lumped {} / {}",
+        sb.samples_per_cycle, sb.integration_steps_per_cycle, sl.samples_per_cycle, sl.integration_steps_per_cycle
+    );
+    println!(
         "bearing/mesh force at f_m: beam LOA {:.12} OLOA {:.12} (full beam model {:.4} {:.4}); lumped {:.4} {:.4}",
         b.0, b.1, full[0], full[1], l.0, l.1
     );
