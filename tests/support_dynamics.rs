@@ -108,7 +108,10 @@ fn bad_supports_are_errors_naming_file_and_field() {
 fn natural_modes_match_an_eigen_solution_of_the_mean_stiffness_matrices() {
     use gearopt::model::PairModel;
     use nalgebra::{Matrix3, SymmetricEigen};
-    let m = PairModel::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/nasa-28t-rig.toml"), None).unwrap();
+    // the lumped layout's analysis (with `support_layout = "beam"` the rig reports its beam modes, tests/mesh_mode.rs)
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/nasa-28t-rig.toml");
+    let text = std::fs::read_to_string(&path).unwrap().replace("support_layout = \"beam\"", "support_layout = \"lumped\"");
+    let m = PairModel::new(Config::from_str(&text, &path).unwrap(), None).unwrap();
     let modes = m.natural_modes();
     let prof = m.mesh_profile(&gearopt::geometry::relief::ReliefDesign::none(), m.config.operating.torque_nm.expect("operating.torque"));
     let k = gearopt::dynamics::modal::mean_mesh_stiffness(&prof, m.pair().base_pitch_m);
