@@ -30,6 +30,14 @@ fn housing(mass: &str, k: &str, zeta: f64) -> Config {
     Config::from_str(&with_housing(&body), Path::new("housing.toml")).expect("valid housing")
 }
 
+/// As [`housing`] with the lumped support layout: the lumped modal analysis (with
+/// `support_layout = "beam"` the rig reports its beam modes, tests/mesh_mode.rs).
+fn lumped_housing(mass: &str, k: &str, zeta: f64) -> Config {
+    let body = format!("mass = \"{mass}\"\nstiffness_loa = \"{k}\"\nstiffness_oloa = \"{k}\"\ndamping_ratio = {zeta}");
+    let text = with_housing(&body).replace("support_layout = \"beam\"", "support_layout = \"lumped\"");
+    Config::from_str(&text, Path::new("housing.toml")).expect("valid housing")
+}
+
 fn rig() -> Config {
     Config::from_str(&rig_config_text(), Path::new("rig.toml")).unwrap()
 }
@@ -109,7 +117,7 @@ fn independent_frequencies(c: &Config, k_mesh: f64) -> Vec<f64> {
 
 #[test]
 fn modal_frequencies_with_housing_match_an_eigen_solution_of_the_assembled_matrices() {
-    let c = housing("5 kg", "1e8 N/m", 0.02);
+    let c = lumped_housing("5 kg", "1e8 N/m", 0.02);
     let mesh = table_profile(&c.pair, 400.0 * LBIN, 256);
     let k = mean_mesh_stiffness(&mesh, c.pair.base_pitch_m);
     let ma = modal_analysis(&c.pair, &c.rig, k);
@@ -140,7 +148,7 @@ fn modal_frequencies_with_housing_match_an_eigen_solution_of_the_assembled_matri
 fn the_oloa_chain_gear_on_bearing_on_housing_has_the_two_mass_frequencies() {
     // torsion decoupled: off the LOA the pinion, its support k_sb and the housing m_h, k_h
     // form a 2-DOF chain: m_e m_h ω⁴ − [m_e (k_sb + k_h) + m_h k_sb] ω² + k_sb k_h = 0
-    let c = housing("3 kg", "2e8 N/m", 0.0);
+    let c = lumped_housing("3 kg", "2e8 N/m", 0.0);
     let k = mean_mesh_stiffness(&table_profile(&c.pair, 400.0 * LBIN, 256), c.pair.base_pitch_m);
     let ma = modal_analysis(&c.pair, &c.rig, k);
     let (r, h) = (&c.rig, c.rig.pinion_housing.unwrap());
