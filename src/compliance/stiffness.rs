@@ -35,7 +35,7 @@ impl SinglePairStiffness {
             return self.k_N_per_m[n - 1];
         }
         // First index with s > s_m (≥ 1 here).
-        let j = self.s_m[..n].partition_point(|&v| v <= s_m).clamp(1, n - 1);
+        let j = first_above(&self.s_m[..n], s_m).clamp(1, n - 1);
         let (s0, s1) = (self.s_m[j - 1], self.s_m[j]);
         let (k0, k1) = (self.k_N_per_m[j - 1], self.k_N_per_m[j]);
         if s1 > s0 {
@@ -62,6 +62,36 @@ impl SinglePairStiffness {
         }
         best.0
     }
+}
+
+/// The first index `j` of the increasing `s` with `s[j] > x` (`s.len()` if none): the same
+/// index as `s.partition_point(|&v| v <= x)`, found from the guess of an evenly spaced
+/// table (the analytical k(s) is one; a measured table need not be) and a walk to the
+/// exact index, so an evenly spaced table costs O(1) instead of a binary search. The
+/// stiffness is read this way at every mesh position of every static solution (the
+/// dominant call of an `optimize` run's static side).
+fn first_above(s: &[f64], x: f64) -> usize {
+    let n = s.len();
+    if n < 2 {
+        return s.partition_point(|&v| v <= x);
+    }
+    let span = s[n - 1] - s[0];
+    let guess = (x - s[0]) / span * (n - 1) as f64;
+    if !(guess.is_finite() && span > 0.0) {
+        return s.partition_point(|&v| v <= x);
+    }
+    let mut j = (guess.max(0.0) as usize).min(n);
+    // one or two steps for an evenly spaced table; an uneven one falls back to the search
+    for _ in 0..4 {
+        if j < n && s[j] <= x {
+            j += 1;
+        } else if j > 0 && s[j - 1] > x {
+            j -= 1;
+        } else {
+            return j;
+        }
+    }
+    s.partition_point(|&v| v <= x)
 }
 
 /// Compliances (m/N) of one tooth at one contact position.
@@ -137,7 +167,9 @@ impl Pair {
         let gp = ToothProfile::new(g, "gear")?;
         check_base_radius(path.base_radius_p_m, &pp, "base_radius_p_m")?;
         check_base_radius(path.base_radius_g_m, &gp, "base_radius_g_m")?;
-        let (ip, ig) = (ToothIntegrals::new(&pp, n), ToothIntegrals::new(&gp, n));
+        // the integrals depend on the blank only: an equal gear (a 1:1 pair) shares them
+        let ip = ToothIntegrals::new(&pp, n);
+        let ig = if p == g { ip.clone() } else { ToothIntegrals::new(&gp, n) };
         Ok(Pair { hertz: hertz_compliance(p, g, path.face_width_m), p: (pp, ip), g: (gp, ig), path: *path })
     }
 
@@ -234,4 +266,27 @@ pub fn analytical(
             p.teeth, g.teeth, path.face_width_m
         ),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The O(1) index is the binary search's on even, uneven, repeated and clamped
+    /// positions, so `at` interpolates between the same two table values.
+    #[test]
+    fn first_above_is_the_partition_point() {
+        let even: Vec<f64> = (0..201).map(|i| 0.0147 * i as f64 / 200.0).collect();
+        let uneven: Vec<f64> = (0..50).map(|i| (i as f64 / 49.0).powi(3)).collect();
+        let repeated = vec![0.0, 1.0, 1.0, 2.0, 3.0];
+        for s in [&even, &uneven, &repeated] {
+            let (lo, hi) = (s[0], s[s.len() - 1]);
+            let xs = (0..=1000).map(|i| lo - 0.1 * (hi - lo) + 1.2 * (hi - lo) * i as f64 / 1000.0).chain(s.iter().copied());
+            for x in xs {
+                assert_eq!(first_above(s, x), s.partition_point(|&v| v <= x), "x = {x}");
+            }
+        }
+        assert_eq!(first_above(&[1.0], 0.5), 0);
+        assert_eq!(first_above(&[1.0], 1.5), 1);
+    }
 }
