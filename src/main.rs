@@ -84,11 +84,20 @@ fn run() -> anyhow::Result<Outcome> {
 fn main() {
     // No output of this process may be, contain or lie inside one of its inputs.
     gearopt::report::protect_inputs();
-    // SIGINT/SIGTERM: remove the report folders being staged, so that a killed run
-    // leaves no `.name.tmp-*` behind.
-    let _ = ctrlc::set_handler(|| {
-        gearopt::report::remove_staged();
-        std::process::exit(EXIT_INTERRUPTED);
+    // SIGINT/SIGTERM: exit 130 at once (a handler in the signal itself, no thread) until
+    // the first report folder is staged; from then on a handler thread also removes the
+    // folders being staged, so that a killed run leaves no `.name.tmp-*` behind. Starting
+    // that thread costs a process that writes no folder (`simulate --json`) 0.1–15 ms of
+    // its few ms under load (issue 28, docs/performance.md).
+    let now = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        let _ = signal_hook::flag::register_conditional_shutdown(sig, EXIT_INTERRUPTED, now.clone());
+    }
+    gearopt::report::before_first_staging(|| {
+        let _ = ctrlc::set_handler(|| {
+            gearopt::report::remove_staged();
+            std::process::exit(EXIT_INTERRUPTED);
+        });
     });
     match run() {
         Ok(Outcome::Done) => {}

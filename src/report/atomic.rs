@@ -102,6 +102,7 @@ impl StagedDir {
         super::guard::check_output_dir(final_dir, force)?;
         let parent = parent_dir(final_dir);
         let created_parents = missing_ancestors(&parent);
+        super::guard::staging_starts();
         fs::create_dir_all(&parent).map_err(|source| ReportError::Io { path: parent.clone(), source })?;
         let tmp_dir = parent.join(format!(".{name}.tmp-{}", unique_suffix()));
         if tmp_dir.exists() {

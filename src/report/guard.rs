@@ -16,7 +16,9 @@
 //! is refused instead of deleting a project.
 //!
 //! Folders being staged are listed too, so that the binary's SIGINT/SIGTERM handler can
-//! remove them ([`remove_staged`]) and a killed run leaves no `.name.tmp-*` behind.
+//! remove them ([`remove_staged`]) and a killed run leaves no `.name.tmp-*` behind; the
+//! binary installs that handler just before the first folder is staged
+//! ([`before_first_staging`]).
 
 use super::ReportError;
 use std::path::{Component, Path, PathBuf};
@@ -33,6 +35,24 @@ pub fn protect_inputs() {
     PROTECT.store(true, std::sync::atomic::Ordering::SeqCst);
 }
 static STAGED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+static BEFORE_STAGING: std::sync::OnceLock<fn()> = std::sync::OnceLock::new();
+static STAGING_STARTED: std::sync::Once = std::sync::Once::new();
+
+/// Run `hook` once, just before this process stages its first folder ([`super::StagedDir`]).
+/// The binary installs its SIGINT/SIGTERM handler, which removes the staged folders
+/// ([`remove_staged`]), there: a process that writes no folder (`simulate --json`)
+/// starts no handler thread. A second call is ignored.
+pub fn before_first_staging(hook: fn()) {
+    let _ = BEFORE_STAGING.set(hook);
+}
+
+pub(crate) fn staging_starts() {
+    STAGING_STARTED.call_once(|| {
+        if let Some(hook) = BEFORE_STAGING.get() {
+            hook();
+        }
+    });
+}
 
 /// `path` made absolute, with `.`/`..` removed and symbolic links in its longest existing
 /// prefix resolved.

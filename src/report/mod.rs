@@ -31,7 +31,9 @@ use plotters::prelude::*;
 
 pub use atomic::{write_atomic, StagedDir};
 pub use figure::{Grid, LinePlot, Series};
-pub use guard::{check_not_input, check_output_dir, protect_inputs, register_input, release_input, remove_staged, MARKER};
+pub use guard::{
+    before_first_staging, check_not_input, check_output_dir, protect_inputs, register_input, release_input, remove_staged, MARKER,
+};
 pub use heatmap::HeatMap;
 pub use page::{Block, Page};
 pub use progress::Progress;
