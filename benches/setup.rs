@@ -3,7 +3,11 @@
 //! the config's `stiffness_points` positions with `integration_points` panels), the whole
 //! `PairModel` (config read and validated, k(s), ISO reference values), and one whole
 //! `gearopt simulate --config configs/nasa-28t.toml --json` process with the analytical
-//! stiffness (target ≤ 10 ms).
+//! stiffness (issue 28 item 4: target ≤ 2 ms), the same process with the README's flags
+//! written out (`--relief none --torque 400lbin --speed 4875rpm --friction coulomb --mu
+//! 0.04`), and the floor of any process, `gearopt --version` (loader, clap, exit).
+//! Each process figure is divan's median of whole processes (what hyperfine reports);
+//! docs/performance.md has the breakdown by phase.
 //!
 //! The process benchmark runs the `gearopt` binary of the same build. Cargo sets
 //! `CARGO_BIN_EXE_gearopt` for benchmark targets and builds the binary before them; if
@@ -58,7 +62,7 @@ fn gearopt_binary() -> Option<PathBuf> {
 
 /// One whole `gearopt simulate` process: start-up, config, analytical k(s), the design,
 /// the static mesh profile, one steady state at the config's 400 lb-in and 4875 rpm, JSON
-/// out. Target ≤ 10 ms.
+/// out. Target ≤ 2 ms (issue 28).
 #[divan::bench(args = CONFIGS, sample_count = 30)]
 fn simulate_process(bencher: divan::Bencher, config: &str) {
     let Some(bin) = gearopt_binary() else {
@@ -79,4 +83,37 @@ fn simulate_process(bencher: divan::Bencher, config: &str) {
     };
     run();
     bencher.bench_local(run);
+}
+
+/// Runs `gearopt ARGS` once, stdout and stderr captured; panics on a failure.
+fn run_gearopt(bin: &Path, args: &[&str]) -> usize {
+    let out = Command::new(bin).args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).output().expect("spawn gearopt");
+    assert!(out.status.success(), "gearopt {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    out.stdout.len()
+}
+
+/// The README's `simulate` case with every flag written out: nasa-28t, 400 lb-in,
+/// 4875 rpm, Coulomb μ = 0.04, no relief, `--json` (target ≤ 2 ms).
+#[divan::bench(sample_count = 30)]
+fn simulate_process_readme(bencher: divan::Bencher) {
+    let Some(bin) = gearopt_binary() else {
+        eprintln!("simulate_process_readme: gearopt binary not found; skipped");
+        return;
+    };
+    let file = config_path("configs/nasa-28t.toml");
+    let file = file.to_str().expect("UTF-8 path");
+    let args = ["simulate", "--config", file, "--relief", "none", "--torque", "400lbin", "--speed", "4875rpm"];
+    let args = [&args[..], &["--friction", "coulomb", "--mu", "0.04", "--json"]].concat();
+    run_gearopt(&bin, &args);
+    bencher.bench_local(|| run_gearopt(&bin, &args));
+}
+
+/// The floor of every process: `gearopt --version` (dynamic loader, clap, exit).
+#[divan::bench(sample_count = 30)]
+fn version_process(bencher: divan::Bencher) {
+    let Some(bin) = gearopt_binary() else {
+        eprintln!("version_process: gearopt binary not found; skipped");
+        return;
+    };
+    bencher.bench_local(|| run_gearopt(&bin, &["--version"]));
 }
