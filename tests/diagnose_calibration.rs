@@ -18,7 +18,7 @@ fn softer_stiffness_and_smooth_friction_friction_named_and_discrepancy_reported(
     let model = nasa();
     let v = ModelVariant {
         calibration: Calibration { mesh_stiffness_scale: 0.8 },
-        effects: vec![Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Smooth, mu: 0.035 })],
+        effects: vec![Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Smooth, 0.035))],
     };
     let d = run(&model, &ops(), &v, 1414);
     let s = &d.summary;
@@ -52,7 +52,7 @@ fn coulomb_friction_within_the_band_chooses_coulomb() {
     let model = nasa();
     let v = ModelVariant {
         calibration: Calibration { mesh_stiffness_scale: 0.95 },
-        effects: vec![Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: 0.05 })],
+        effects: vec![Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.05))],
     };
     let d = run(&model, &ops(), &v, 1515);
     let s = &d.summary;

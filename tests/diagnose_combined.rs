@@ -27,7 +27,7 @@ fn noise_only_names_no_effect() {
 fn friction_and_tip_relief_are_both_found() {
     let model = nasa();
     let v = ModelVariant::nominal()
-        .with(Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: 0.05 }))
+        .with(Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.05)))
         .with(Effect::TipRelief(TipRelief { amount_m: 15e-6, length_m: 3.5e-3, side: GearSide::Both, shape: Shape::Linear }));
     let d = run(&model, &ops(), &v, 901);
     println!(
@@ -57,7 +57,7 @@ fn calibration_takes_a_stiffness_difference_but_not_friction() {
     assert!(d.summary.named_effects.is_empty());
     assert!(rel(d.summary.calibration.mesh_stiffness_scale, 0.85) < 0.02);
     // the same difference plus hidden friction: friction is still named and fitted
-    let both = ModelVariant { effects: vec![Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: 0.04 })], ..soft };
+    let both = ModelVariant { effects: vec![Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.04))], ..soft };
     let d = run(&model, &ops(), &both, 903);
     println!(
         "soft+friction: named {:?} params {:?} κ {:.4}",

@@ -47,7 +47,7 @@ struct Draw {
 fn hidden(i: u64, effect: &str) -> Effect {
     let mut r = rng(7000 + i);
     match effect {
-        "sliding_friction" => Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: uniform(&mut r, 0.03, 0.08) }),
+        "sliding_friction" => Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, uniform(&mut r, 0.03, 0.08))),
         _ => Effect::TipRelief(TipRelief {
             amount_m: uniform(&mut r, 10e-6, 25e-6),
             length_m: uniform(&mut r, 2.5e-3, 4.0e-3),

@@ -11,7 +11,7 @@ fn hidden_sliding_friction_is_found() {
         "sliding_friction",
         10,
         &ops(),
-        |r| Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: uniform(r, 0.03, 0.08) }),
+        |r| Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, uniform(r, 0.03, 0.08))),
         |d, e| match e {
             Effect::SlidingFriction(SlidingFriction { mu, .. }) => vec![rel(param(d, "sliding_friction", "mu").unwrap_or(f64::NAN), *mu)],
             _ => unreachable!(),

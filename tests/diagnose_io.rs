@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 fn parse_effect_accepts_the_documented_forms() {
     assert_eq!(
         parse_effect("sliding_friction:mu=0.05,model=coulomb", 28).unwrap(),
-        Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: 0.05 })
+        Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.05))
     );
     match parse_effect("tip_relief:amount=15um,length=4mm", 28).unwrap() {
         Effect::TipRelief(TipRelief { amount_m, length_m, side, shape }) => {

@@ -14,7 +14,7 @@ use gearopt::dynamics::friction::FrictionKind;
 fn friction_and_relief_in_one_record_are_both_named_or_unexplained() {
     let model = nasa();
     let v = ModelVariant::nominal()
-        .with(Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: 0.06 }))
+        .with(Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.06)))
         .with(Effect::TipRelief(TipRelief { amount_m: 20e-6, length_m: 4e-3, side: GearSide::Both, shape: Shape::Linear }));
     let d = run(&model, &[(60.0, rpm(4500.0))], &v, 1305);
     let s = &d.summary;

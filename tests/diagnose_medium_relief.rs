@@ -31,7 +31,7 @@ fn medium(ops: &[(f64, f64)]) -> (Diagnosis, f64, f64) {
     let mu = model.config.friction.as_ref().map(|f| f.mu).expect("the config's friction");
     let effects = [
         Effect::TipRelief(TipRelief { amount_m: amount, length_m: length, side: GearSide::Both, shape: r.shape }),
-        Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu }),
+        Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, mu)),
     ];
     let opts = ExportOptions { noise_rel: 0.01, seed: 3, ..ExportOptions::default() };
     let ds = export_dataset(&model, ops, &effects, &opts).expect("export");

@@ -23,7 +23,7 @@ use rand_distr::{Distribution, Normal};
 const MU: f64 = 0.05;
 
 fn friction(model: FrictionKind) -> ModelVariant {
-    ModelVariant { calibration: Default::default(), effects: vec![Effect::SlidingFriction(SlidingFriction { model, mu: MU })] }
+    ModelVariant { calibration: Default::default(), effects: vec![Effect::SlidingFriction(SlidingFriction::new(model, MU))] }
 }
 
 /// Two operating points of [`ops`] (the perturbation tests run five diagnoses).

@@ -16,8 +16,8 @@ fn six_run_set_names_the_hidden_friction() {
         vec![(30.0, rpm(3000.0)), (60.0, rpm(3000.0)), (90.0, rpm(3000.0)), (30.0, rpm(6000.0)), (60.0, rpm(6000.0)), (90.0, rpm(6000.0))];
     let mut o = export_opts(11);
     o.cycles = 32;
-    let ds = export_dataset(&model, &runs, &[Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: 0.05 })], &o)
-        .expect("export");
+    let ds =
+        export_dataset(&model, &runs, &[Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.05))], &o).expect("export");
     let d = diagnose_dataset(&ds, &model, &DiagnoseOptions::default()).expect("diagnose");
     assert_eq!(d.summary.named_effects, vec!["sliding_friction".to_string()]);
     let mu = d.summary.intervals["sliding_friction"]["mu"]["value"].as_f64().expect("μ");

@@ -96,9 +96,7 @@ fn equal_reliefs_select_the_shared_model() {
 #[test]
 fn relief_with_coulomb_friction_recovers_both() {
     let model = nasa();
-    let v = ModelVariant::nominal()
-        .with(Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: 0.05 }))
-        .with(pinion_only());
+    let v = ModelVariant::nominal().with(Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.05))).with(pinion_only());
     let d = run(&model, &ops(), &v, 1604);
     show("relief + friction", &d);
     let mut named = d.summary.named_effects.clone();

@@ -2,8 +2,9 @@
 //!
 //! The laws of the seed (He et al. 2007, eqs. 10–13; ../shared/spec/friction-models.md)
 //! are refitted one by one on top of the final model without its friction, each jointly
-//! with the mesh-stiffness calibration: Coulomb (μ), smooth (μ, with the config's
-//! regularising factor φ), Benedict–Kelley and Xu–Kahraman (no free parameter: μ follows
+//! with the mesh-stiffness calibration: Coulomb (μ), smooth (μ and its sharpness φ,
+//! one more parameter, so that the smooth law beats Coulomb only when the data show a
+//! gradual reversal: ΔBIC > ln n), Benedict–Kelley and Xu–Kahraman (no free parameter: μ follows
 //! from the config's lubricant and the contact kinematics). They are ranked by
 //! BIC = χ² + k ln n (k counts every fitted parameter of the model); the chosen law
 //! replaces the friction of the search, and the runner-up is given with its ΔBIC
@@ -22,7 +23,7 @@ use serde::Serialize;
 pub struct LawFit {
     /// Law name.
     pub law: String,
-    /// Fitted parameters (SI), with the fixed φ of the smooth law.
+    /// Fitted parameters (SI), φ of the smooth law included.
     pub parameters: Vec<(String, f64)>,
     /// Calibrated mesh-stiffness scale with it.
     pub mesh_stiffness_scale: f64,
@@ -91,7 +92,8 @@ pub fn select(problem: &Problem<'_>, current: &Fitted, k_base: usize, calibrate:
         .into_iter()
         .map(|(l, f)| {
             let mut parameters = f.effect.as_ref().map(|e| e.parameters()).unwrap_or_default();
-            if l.model == FrictionKind::Smooth {
+            // a smooth law at the config's φ (the search's effect, not refitted) states it
+            if l.model == FrictionKind::Smooth && !parameters.iter().any(|(k, _)| k == "phi_per_m") {
                 parameters.push(("phi_per_m".into(), phi));
             }
             let lf = LawFit {

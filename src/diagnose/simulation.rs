@@ -77,13 +77,13 @@ impl Simulation {
                 ))
             }
         }
+        let mut phi = None;
         let mu = match &self.friction {
             FrictionModel::None => None,
             FrictionModel::Coulomb { mu_avg } => Some(*mu_avg),
             FrictionModel::Smooth { mu_avg, phi_per_m } => {
-                if !same(*phi_per_m, config.phi_per_m()) {
-                    return refuse("the sliding_friction effect uses the config's φ; use the config's friction.phi".into());
-                }
+                // the effect carries its own φ where it is not the config's
+                phi = (!same(*phi_per_m, config.phi_per_m())).then_some(*phi_per_m);
                 Some(*mu_avg)
             }
             // these laws have no μ_avg input: the effect carries the config's (unused) μ, or 0
@@ -92,7 +92,7 @@ impl Simulation {
             }
         };
         if let Some(mu) = mu {
-            out.push(SlidingFriction { model: self.friction.kind(), mu }.into());
+            out.push(SlidingFriction { model: self.friction.kind(), mu, phi_per_m: phi }.into());
         }
         if self.formulation == Formulation::Separation {
             out.push(ContactLoss {}.into());
