@@ -91,7 +91,7 @@ fn the_measurement_exporter_reports_the_progress_of_each_runs_static_solution() 
     use gearopt::diagnose::{export_dataset, export_dataset_observed, Effect, ExportOptions};
     let m = nasa_with_static("[static]\npositions_per_cycle = 64\nface_slices = 3");
     let runs = [(60.0, 500.0), (80.0, 500.0)];
-    let effects = [Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: 0.05 })];
+    let effects = [Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.05))];
     let opts = ExportOptions { cycles: 8, steps_per_cycle: 64, seed: 3, ..Default::default() };
     let count = Count::default();
     let observed = export_dataset_observed(&m, &runs, &effects, &opts, &count).expect("export");
