@@ -85,6 +85,22 @@ fn lagging_ops() -> Vec<(f64, f64)> {
 /// fails.
 #[test]
 fn lagging_tooth_on_one_revolution_records() {
+    lagging_tooth(0..4, &[]);
+}
+
+/// As [`lagging_tooth_on_one_revolution_records`], with the instrumented-tooth channel
+/// (`normal_load_tooth_N`, the load on one pinion tooth) in every record, as the oracle set
+/// p04 has it: the model's instrumented tooth is then the one the revolution offset of
+/// the record makes it (the tooth channel is compared with that tooth, not with the one of
+/// the mesh-periodic baseline), and the same names and deviations follow. Two draws (the
+/// other seeds of the test above).
+#[test]
+fn lagging_tooth_with_the_tooth_channel() {
+    lagging_tooth(4..6, &[gearopt::measure::Channel::NormalLoadTooth]);
+}
+
+/// The lagging-tooth draws `draws`, the export's channels extended by `extra`.
+fn lagging_tooth(draws: std::ops::Range<u64>, extra: &[gearopt::measure::Channel]) {
     use gearopt::diagnose::excitation::{data_frame, remove_mean};
     use gearopt::diagnose::export::export_variant_with_origins;
     use gearopt::diagnose::{candidates, diagnose_dataset, DiagnoseOptions, ModelVariant};
@@ -92,7 +108,7 @@ fn lagging_tooth_on_one_revolution_records() {
     let model = nasa();
     let z = model.pair().pinion.teeth as usize;
     let opts = DiagnoseOptions { candidates: candidates::ALL.to_vec(), ..diag_opts() };
-    for i in 0..4 {
+    for i in draws {
         let mut r = rng(3000 + i);
         let size = uniform(&mut r, 5e-6, 7e-6);
         let tooth = r.random_range(0..z);
@@ -103,6 +119,7 @@ fn lagging_tooth_on_one_revolution_records() {
         assert_eq!(argmax(&dev), tooth, "draw {i}: the hidden tooth must be the one lagging most");
         let mut eo = export_opts(4000 + i);
         eo.cycles = r.random_range(28..=32);
+        eo.channels.extend_from_slice(extra);
         let v = ModelVariant::nominal().with(Effect::SpacingError(SpacingError { deviations_m: dev.clone() }));
         for &(t, w) in &lagging_ops() {
             let op = gearopt::dynamics::OperatingPoint { torque_nm: t, speed_rad_s: w };

@@ -45,6 +45,12 @@ fn diagnose_set(name: &str) -> DiagnosisSummary {
     for e in &s.evidence {
         println!("  {e}");
     }
+    for c in &s.candidates {
+        println!(
+            "  candidate round {} {}: ΔBIC {:.1}, gap {:.4}, κ {:.3}, {:?}",
+            c.round, c.name, c.delta_bic, c.gap, c.mesh_stiffness_scale, c.parameters
+        );
+    }
     s
 }
 
@@ -84,16 +90,17 @@ fn p02_smooth_friction_is_named() {
     exits_zero(&s);
 }
 
-/// Known failure (docs/diagnose.md, "Oracle sets"): the data's smooth law has φ = 2000 1/m,
-/// the config's φ is 5000 1/m and φ is not fitted, so the friction-law step prefers
-/// Xu–Kahraman (no μ) over the smooth law at the wrong φ. Run with `--ignored`.
+/// The smooth law's sharpness φ is fitted with μ (the config's φ, 5000 1/m, is only the
+/// start): the friction-law step chooses the smooth law by BIC, μ within 10 % and φ within
+/// 15 % (the set's TRUTH.toml: μ 0.03, φ 2000 1/m).
 #[test]
-#[ignore = "known failure: the smooth law's φ is the config's (5000 1/m), the data's is 2000 1/m"]
 fn p02_smooth_friction_law_and_mu() {
     let t = &truth()["p02-smooth-friction"];
     let s = diagnose_set("p02-smooth-friction");
     assert_eq!(s.friction_law.as_ref().map(|l| l.chosen.as_str()), Some("smooth"));
     within("μ", param(&s, "sliding_friction", "mu"), t["mu_avg"].as_float().unwrap(), 0.10);
+    within("φ", param(&s, "sliding_friction", "phi_per_m"), t["phi_per_m"].as_float().unwrap(), 0.15);
+    exits_zero(&s);
 }
 
 #[test]
@@ -113,15 +120,35 @@ fn p03_relief_per_gear_and_friction() {
     exits_zero(&s);
 }
 
-/// Known failure (docs/diagnose.md, "Oracle sets"): no candidate, `spacing_error` included,
-/// lowers the BIC substantially on these one-revolution records with contact loss; the set
-/// is reported "unexplained" with nothing named. Run with `--ignored`.
+/// The pinion spacing error of one-revolution records with the instrumented-tooth
+/// channels: `spacing_error` named (exit 0), its RMS within 15 % of the truth's (mean
+/// removed, TRUTH.toml `pitch_dev_pinion_m`), and the largest deviation reported on the
+/// right tooth in the data's own numbering (tooth 0 = the first to enter mesh after the
+/// start of run-01; the truth's tooth q enters at cycle q of the generator's clock, the
+/// record starts at `start_phase_cycles`), its size within 10 %.
+///
+/// Before the fix (docs/diagnose.md, "Oracle sets"), every once-per-revolution model
+/// compared the tooth channels with the wrong model tooth (the baseline's entry cycle, not
+/// shifted by the record's revolution offset), which raised χ² by 2.5·10⁶.
 #[test]
-#[ignore = "known failure: the spacing error of one-revolution records with contact loss is not found"]
 fn p04_spacing_error_on_one_revolution() {
+    let t = &truth()["p04-spacing-one-rev"];
     let s = diagnose_set("p04-spacing-one-rev");
-    assert!(s.named_effects.iter().any(|n| n == "spacing_error"), "{:?}", s.named_effects);
+    assert_eq!(named_set(&s), ["spacing_error"]);
     exits_zero(&s);
+    let dev: Vec<f64> = t["pitch_dev_pinion_m"].as_array().unwrap().iter().map(|v| v.as_float().unwrap()).collect();
+    let z = dev.len();
+    let mean = dev.iter().sum::<f64>() / z as f64;
+    let dev: Vec<f64> = dev.iter().map(|d| d - mean).collect();
+    let rms = (dev.iter().map(|d| d * d).sum::<f64>() / z as f64).sqrt();
+    within("spacing RMS", param(&s, "spacing_error", "rms_m"), rms, 0.15);
+    let (q, &largest) = dev.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).unwrap();
+    let start = t["run_01"]["start_phase_cycles"].as_float().unwrap();
+    let n = (q as i64 - start.ceil() as i64).rem_euclid(z as i64);
+    let line = s.evidence.iter().find(|e| e.starts_with("spacing_error in the data's tooth numbering")).expect("spacing text");
+    assert!(line.contains(&format!(" on tooth {n} ")), "the largest deviation should be on data tooth {n}: {line}");
+    let um: f64 = line.split("largest deviation ").nth(1).and_then(|r| r.split(' ').next()).unwrap().parse().unwrap();
+    within("largest deviation", um * 1e-6, largest, 0.10);
 }
 
 #[test]

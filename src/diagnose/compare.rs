@@ -397,7 +397,11 @@ pub fn compare_run(
         PhaseEstimate::MaximumLikelihood => refine_phase(run, sig, phi_corr + rev_off as f64),
     };
     let phi_mesh = phi - rev_off as f64;
-    let entry = tooth_entry_cycle(run, sig, phi, entry_hint);
+    // the hint is the entry cycle at the mesh phase (revolution offset 0, the baseline's
+    // mesh-periodic model); at revolution offset r the same instant is r cycles later in
+    // the model's revolution, so the instrumented tooth is model tooth hint + r
+    let z = i64::from(run.teeth.max(1));
+    let entry = tooth_entry_cycle(run, sig, phi, entry_hint.map(|h| (h + rev_off).rem_euclid(z)));
     let c0 = entry.unwrap_or(0);
     let channels = run.channels.iter().map(|cd| channel_fit(cd, sig, phi, c0, eps, keep_samples)).collect::<Option<Vec<_>>>()?;
     let chi2 = channels.iter().map(|c| c.chi2).sum();
