@@ -75,6 +75,30 @@ struct RawToothRelief {
     start_roll_angle: Option<String>,
     start_diameter: Option<String>,
     shape: Option<String>,
+    amount_tolerance: Option<String>,
+    length_tolerance: Option<String>,
+}
+
+/// The drawing tolerances of one tooth's relief in a relief file (`amount_tolerance`,
+/// `length_tolerance`: symmetric ± values, m); `None` where the file gives none.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ReliefTolerance {
+    /// ± tolerance of the amount at the tip (m).
+    pub amount_m: Option<f64>,
+    /// ± tolerance of the roll length (m).
+    pub length_m: Option<f64>,
+}
+
+/// A relief file with its drawing tolerances per gear (pinion, gear): the ordered relief
+/// of `gearopt diagnose --relief`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderedRelief {
+    /// The design.
+    pub design: ReliefDesign,
+    /// Tolerances of the pinion's relief.
+    pub pinion: ReliefTolerance,
+    /// Tolerances of the gear's relief.
+    pub gear: ReliefTolerance,
 }
 
 /// Read a relief file (TOML):
@@ -89,7 +113,15 @@ struct RawToothRelief {
 /// amount = "12 um"
 /// length = "3 mm"
 /// ```
+///
+/// Optional per tooth: `amount_tolerance = "2 um"`, `length_tolerance = "0.5 mm"` (± of
+/// the drawing; read by [`load_ordered_relief`], ignored here).
 pub fn load_relief_file(path: &Path, pair: &GearPair) -> Result<ReliefDesign> {
+    load_ordered_relief(path, pair).map(|o| o.design)
+}
+
+/// [`load_relief_file`] with the drawing tolerances (each > 0 and finite when given).
+pub fn load_ordered_relief(path: &Path, pair: &GearPair) -> Result<OrderedRelief> {
     let err = |field: &str, message: String| Error::Config { file: path.to_path_buf(), field: field.to_string(), message };
     crate::report::register_input(path);
     crate::config::regular_file(path)?;
@@ -116,11 +148,23 @@ pub fn load_relief_file(path: &Path, pair: &GearPair) -> Result<ReliefDesign> {
         }
         Ok(Some(ToothRelief { amount_m, length_m, shape }))
     };
+    let tolerance = |who: &str, r: &Option<RawToothRelief>| -> Result<ReliefTolerance> {
+        let Some(r) = r else { return Ok(ReliefTolerance::default()) };
+        let q = |n: &str, v: &Option<String>| -> Result<Option<f64>> {
+            let Some(v) = v else { return Ok(None) };
+            let x = units::parse(v, Dimension::Length).map_err(|e| err(&format!("{who}.{n}"), e.to_string()))?;
+            if !(x.is_finite() && x > 0.0) {
+                return Err(err(&format!("{who}.{n}"), format!("a ± tolerance must be > 0, got {v:?}")));
+            }
+            Ok(Some(x))
+        };
+        Ok(ReliefTolerance { amount_m: q("amount_tolerance", &r.amount_tolerance)?, length_m: q("length_tolerance", &r.length_tolerance)? })
+    };
     let d =
         ReliefDesign { name: raw.name.clone(), pinion: tooth("pinion", &raw.pinion)?, gear: tooth("gear", &raw.gear)?, crowning_m: None };
     d.validate(pair).map_err(|e| match e {
         GeometryError::Relief { field, message } => err(&field, message),
         other => Error::from(other),
     })?;
-    Ok(d)
+    Ok(OrderedRelief { design: d, pinion: tolerance("pinion", &raw.pinion)?, gear: tolerance("gear", &raw.gear)? })
 }

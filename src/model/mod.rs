@@ -21,7 +21,7 @@ pub mod problem;
 pub mod statics;
 
 pub use crate::compliance::{contact_path, tooth_blank};
-pub use choice::{load_relief_file, scale_amounts, FrictionChoice, ReliefChoice};
+pub use choice::{load_ordered_relief, load_relief_file, scale_amounts, FrictionChoice, OrderedRelief, ReliefChoice, ReliefTolerance};
 pub use choice::{Classical, Formulation, FrictionKind, Shape};
 pub use outputs::ReferenceMesh;
 pub use pair::{FaceLoad, PairModel};
