@@ -380,6 +380,12 @@ fn round_range(lo: f64, hi: f64) -> (f64, f64) {
 /// pair's units ([`GearPair::display_units`]); laid out for its own size
 /// ([`Grid::size`], used by [`crate::report::save_figure_default`]).
 pub fn chart_figure(pair: &GearPair, chart: &ProfileChart) -> Grid {
+    chart_figure_with_band(pair, chart, "tolerance band")
+}
+
+/// [`chart_figure`] with the band's legend entry named `band` (the diagnose report's
+/// band is the 95 % interval of the diagnosed relief, not a drawing tolerance).
+pub fn chart_figure_with_band(pair: &GearPair, chart: &ProfileChart, band: &str) -> Grid {
     let u = ChartUnits(pair.display_units);
     let (dev_unit, dev) = match pair.display_units {
         DisplayUnits::Si => ("µm", 1e6),
@@ -404,7 +410,7 @@ pub fn chart_figure(pair: &GearPair, chart: &ProfileChart) -> Grid {
             )
             .with_x_range(x0, x1)
             .with_series(Series::line("design", x.clone(), y.clone()).with_color(0))
-            .with_series(Series::line("tolerance band", x.clone(), lo.clone()).with_color(1).dashed())
+            .with_series(Series::line(band, x.clone(), lo.clone()).with_color(1).dashed())
             .with_series(Series::line("", x, hi.clone()).with_color(1).dashed())
             .with_series(Series::line("start of modification", vec![start, start], vec![y_min, 0.0]).with_color(2).dotted())
         };
