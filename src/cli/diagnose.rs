@@ -3,7 +3,7 @@
 use super::args::OutputArgs;
 use super::{emit, emit_json, Bar};
 use crate::Outcome;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -19,6 +19,14 @@ pub struct DiagnoseArgs {
     /// Single-pair stiffness table (CSV `s_m,k_N_per_m`), replacing the compliance model.
     #[arg(long)]
     pub stiffness_table: Option<PathBuf>,
+    /// The ordered relief (a relief file, with `amount_tolerance`/`length_tolerance` if the
+    /// drawing gives them): the nominal model, and the report compares the as-built relief
+    /// with it.
+    #[arg(long, value_name = "FILE")]
+    pub relief: Option<PathBuf>,
+    /// The known friction, part of the nominal model: `mu=0.05[,model=coulomb|smooth,phi=2000]`.
+    #[arg(long, value_name = "SPEC")]
+    pub friction: Option<String>,
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -26,7 +34,15 @@ pub struct DiagnoseArgs {
 /// The summary on stdout; [`Outcome::Unexplained`] when an unexplained residual remains
 /// (README, "Diagnose").
 pub fn run(a: DiagnoseArgs) -> Result<Outcome> {
-    let opts = gearopt::diagnose::DiagnoseOptions { stiffness_table: a.stiffness_table, ..Default::default() };
+    // `--friction` is a sliding_friction effect (the parser's keys and ranges); the pinion's
+    // tooth count only sizes a spacing error, which this effect is not
+    let friction = a
+        .friction
+        .as_deref()
+        .map(|f| gearopt::diagnose::parse_effect(&format!("sliding_friction:{f}"), 0).with_context(|| format!("--friction {f}")))
+        .transpose()?;
+    let opts =
+        gearopt::diagnose::DiagnoseOptions { stiffness_table: a.stiffness_table, relief_order: a.relief, friction, ..Default::default() };
     let bar = Bar::new(!a.output.json, "{spinner} diagnose {bar:40} {pos}/{len} fits {elapsed_precise}");
     let summary =
         gearopt::diagnose::diagnose_with_progress(&a.dataset, a.config.as_deref(), a.output.out.as_deref(), a.output.force, &opts, &bar)?;
@@ -42,8 +58,11 @@ pub fn run(a: DiagnoseArgs) -> Result<Outcome> {
 }
 
 /// A parameter in the unit a person reads: lengths (`_m`) in µm below 1 mm, else mm;
-/// scales, ratios and μ as numbers.
+/// the smooth law's φ in 1/m; scales, ratios and μ as numbers.
 fn readable(name: &str, v: f64) -> (String, String) {
+    if name == "phi_per_m" {
+        return ("φ (smooth-law sharpness)".into(), format!("{v:.0} 1/m"));
+    }
     match name.strip_suffix("_m") {
         Some(base) if v.abs() < 1e-3 => (base.replace('_', " "), format!("{:.2} µm", v * 1e6)),
         Some(base) => (base.replace('_', " "), format!("{:.3} mm", v * 1e3)),
@@ -86,6 +105,12 @@ fn console_text(s: &gearopt::diagnose::DiagnosisSummary) -> String {
         let runner =
             l.runner_up.as_ref().zip(l.runner_up_delta_bic).map_or(String::new(), |(r, d)| format!(" (runner-up {r}, ΔBIC {d:.1})"));
         out.push_str(&format!("friction law: {}{runner}\n", l.chosen));
+    }
+    if let Some(o) = &s.relief_order {
+        out.push_str(&format!("as built against the order ({}):\n", o.design));
+        for c in &o.checks {
+            out.push_str(&format!("  {}\n", c.text));
+        }
     }
     out.push_str(&format!(
         "gap (RMS residual / RMS signal): nominal {:.4} → calibrated {:.4} → final {:.4}\n",

@@ -80,6 +80,7 @@ pub mod law;
 pub mod linear;
 mod load;
 pub mod naming;
+pub mod order;
 pub mod relief;
 pub mod report;
 pub mod rundata;
@@ -182,7 +183,9 @@ pub fn diagnose_dataset_with(
     let (kinds, revolution) = search::testable_candidates(ds, model, opts, &mut evidence);
     let refinements = kinds.iter().filter(|k| k.refines().is_some_and(|r| kinds.iter().any(|c| c.name() == r))).count();
     progress.start((4 + opts.max_effects * (kinds.len() - refinements) + refinements) as u64);
-    let job = Job { model, opts, progress };
+    let order = opts.relief_order.as_deref().map(|p| crate::model::load_ordered_relief(p, model.pair())).transpose()?;
+    let nominal = order::nominal(order.as_ref(), opts.friction.as_ref())?;
+    let job = Job { model, opts, progress, nominal };
     let mut runs = load::prepare_runs(ds, model, revolution)?;
     let start = job.baseline(&runs)?;
     progress.advance();
@@ -195,7 +198,17 @@ pub fn diagnose_dataset_with(
     if let Some(e) = &found.named_eval {
         gof::set_noise_from_residual(&mut runs, e);
     }
-    let end = job.conclude(&runs, found, start.entry_hints.clone())?;
+    let mut end = job.conclude(&runs, found, start.entry_hints.clone())?;
+    if let Some(o) = &order {
+        let problem = job.problem(&runs, start.entry_hints.clone(), MaximumLikelihood);
+        end.relief_order = order::compare(&problem, &end.st.current.variant, o, opts.calibrate, end.st.k_used, opts.max_iters);
+        if end.relief_order.is_none() {
+            end.st.evidence.push(
+                "the as-built relief could not be compared with the order: its fit has no interval (not identifiable from these data)"
+                    .into(),
+            );
+        }
+    }
     progress.finish();
     Ok(job.diagnosis(ds, runs, start, end, started.elapsed().as_secs_f64()))
 }
@@ -205,6 +218,8 @@ struct Job<'a> {
     model: &'a PairModel,
     opts: &'a DiagnoseOptions,
     progress: &'a dyn Progress,
+    /// The nominal model: no effect, or the ordered relief and the known friction.
+    nominal: ModelVariant,
 }
 
 /// The nominal model's evaluation, the calibrated model and its evaluation, and the
@@ -239,6 +254,7 @@ struct End {
     unexplained: gof::Unexplained,
     naming: Vec<naming::NamingEvidence>,
     adequacy: adequacy::Adequacy,
+    relief_order: Option<order::OrderReport>,
 }
 
 impl<'a> Job<'a> {
@@ -252,7 +268,7 @@ impl<'a> Job<'a> {
     /// Steps 1–2: the nominal model and the calibrated one.
     fn baseline(&self, runs: &[RunData]) -> Result<Start, DiagnoseError> {
         let mut problem = self.problem(runs, vec![], Correlation);
-        let nominal = ModelVariant::nominal();
+        let nominal = self.nominal.clone();
         let baseline = problem.evaluate(&nominal, true)?;
         problem.entry_hints = baseline.fits.iter().map(|f| f.tooth_entry_cycle).collect();
         let cal = search::calibrated(&problem, &nominal, &baseline, self.opts)?;
@@ -318,13 +334,13 @@ impl<'a> Job<'a> {
         let adequacy = adequacy::assess(self.model, runs, &final_eval, unexplained.status, &names, opts.model_form_gap);
         unexplained.remains = adequacy.exit_unexplained;
         unexplained.partial_fits = dropped;
-        Ok(End { st, candidates, friction_law, relief, intervals, final_eval, unexplained, naming, adequacy })
+        Ok(End { st, candidates, friction_law, relief, intervals, final_eval, unexplained, naming, adequacy, relief_order: None })
     }
 
     /// Step 7's input: the summary and the evaluations the report draws.
     fn diagnosis(&self, ds: &Dataset, runs: Vec<RunData>, start: Start, end: End, elapsed_s: f64) -> Diagnosis {
         let Start { baseline, calibrated_eval, .. } = start;
-        let End { st, candidates, friction_law, relief, intervals, final_eval, unexplained, naming, adequacy } = end;
+        let End { st, candidates, friction_law, relief, intervals, final_eval, unexplained, naming, adequacy, relief_order } = end;
         let Outcome { current, named, mut evidence, .. } = st;
         evidence.push(unexplained.text.clone());
         evidence.push(adequacy.sentence.clone());
@@ -338,6 +354,7 @@ impl<'a> Job<'a> {
             naming,
             friction_law,
             relief,
+            relief_order,
             intervals,
             dataset: ds.name.clone(),
             config: self.model.config.path.clone(),

@@ -6,7 +6,7 @@ use super::compare::{is_tooth, ChannelData, ChannelFit, RunData};
 use super::fit::Evaluation;
 use super::{ChannelGap, DiagnoseError, Diagnosis, DiagnosisSummary};
 use crate::model::PairModel;
-use crate::report::{save_figure, write_atomic, Grid, LinePlot, Page, Series, StagedDir};
+use crate::report::{save_figure, save_figure_default, write_atomic, Grid, LinePlot, Page, Series, StagedDir};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -589,12 +589,42 @@ fn relief_section(page: Page, d: &Diagnosis, model: &PairModel, dir: &Path, file
     let path = dir.join("relief-profile-chart.csv");
     write_atomic(&path, &csv)?;
     files.push(path);
-    let fig = crate::optimize::profile::chart_figure(pair, chart);
-    files.extend(save_figure(&fig.into(), &dir.join("relief-profile-chart"), (1200, 900))?);
+    // the optimizer's layout and size (title block, two panels per gear), its band the 95 % interval
+    let fig = crate::optimize::profile::chart_figure_with_band(pair, chart, "95 % interval");
+    files.extend(save_figure_default(&fig.into(), &dir.join("relief-profile-chart"))?);
     Ok(page.figure(
         "relief-profile-chart",
-        "Diagnosed tip relief per gear as a profile chart (same chart as the optimizer's recommendation); the dashed band is the 95 % interval of the diagnosis",
+        "Diagnosed tip relief per gear as a profile chart (same chart as the optimizer's recommendation); the dashed band is the 95 % interval of the diagnosed amount and length",
     ))
+}
+
+/// The as-built relief against the order (`--relief FILE`): per gear and quantity the
+/// ordered and measured values with the 95 % interval, the tolerance and the verdict.
+fn order_section(page: Page, s: &DiagnosisSummary) -> Page {
+    let Some(o) = &s.relief_order else { return page };
+    let show = |q: &str, x: f64| if q == "amount" { format!("{:.2}", x * 1e6) } else { format!("{:.3}", x * 1e3) };
+    let rows = o
+        .checks
+        .iter()
+        .map(|c| {
+            vec![
+                c.gear.clone(),
+                format!("{} ({})", c.quantity, if c.quantity == "amount" { "µm" } else { "mm" }),
+                show(&c.quantity, c.ordered_m),
+                show(&c.quantity, c.measured_m),
+                format!("{} … {}", show(&c.quantity, c.interval_m.0), show(&c.quantity, c.interval_m.1)),
+                c.tolerance_m.map_or("none given".into(), |t| format!("± {}", show(&c.quantity, t))),
+                c.verdict.clone(),
+            ]
+        })
+        .collect();
+    let mut page = page
+        .heading(2, format!("As built against the order ({})", o.design))
+        .table(header(&["gear", "quantity", "ordered", "measured", "95 % interval", "drawing tolerance", "verdict"]), rows);
+    for c in &o.checks {
+        page = page.paragraph(format!("{}.", c.text));
+    }
+    page
 }
 
 /// Writes the report into `out` (atomically) and returns the files.
@@ -605,6 +635,7 @@ pub fn write_report(d: &Diagnosis, model: &PairModel, out: &Path, force: bool) -
     let s = &d.summary;
     let page = Page::new(format!("Diagnosis of {}", s.dataset));
     let page = relief_section(result_section(calibration_section(page, s), s), d, model, &dir, &mut files)?;
+    let page = order_section(page, s);
     let page = candidates_section(gap_section(page, s), s);
     let page = run_figures(page.heading(2, "Figures"), d, &dir, &mut files)?;
     let page = gap_figure(page, s, &dir, &mut files)?;

@@ -38,6 +38,11 @@ pub struct DiagnoseOptions {
     /// Largest overall gap of a residual above the noise that is still a model-form
     /// discrepancy ([`super::adequacy`]); above it the residual is unexplained.
     pub model_form_gap: f64,
+    /// The ordered relief (`--relief FILE`): part of the nominal model, and compared with
+    /// the as-built relief ([`super::order`]).
+    pub relief_order: Option<PathBuf>,
+    /// The known friction (`--friction`): part of the nominal model.
+    pub friction: Option<Effect>,
 }
 
 impl Default for DiagnoseOptions {
@@ -54,6 +59,8 @@ impl Default for DiagnoseOptions {
             explained_gap: 0.03,
             min_gap_reduction: 0.25,
             model_form_gap: 0.10,
+            relief_order: None,
+            friction: None,
         }
     }
 }
@@ -217,6 +224,8 @@ pub struct DiagnosisSummary {
     /// The tip relief, when one is named: shared or per gear (both fits, ΔBIC), linear or
     /// parabolic, and its profile chart per gear.
     pub relief: Option<relief::ReliefReport>,
+    /// The as-built relief against the order (`--relief FILE`, [`super::order`]).
+    pub relief_order: Option<super::order::OrderReport>,
     /// 95 % intervals by effect name (profile likelihood, inflated when the fit is poor).
     pub intervals: serde_json::Map<String, serde_json::Value>,
     /// Dataset name.
