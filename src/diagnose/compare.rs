@@ -472,16 +472,20 @@ fn channel_fit(cd: &ChannelData, sig: &ModelSignals, phi: f64, c0: i64, eps: f64
     let nb = cd.nbins;
     let mut msum = vec![0.0; nb];
     let sm = sig.sampler(cd.channel, c0);
-    // the model at every sample (0 outside the loaded cycles of a one-tooth channel)
-    let mut model = vec![0.0; cd.u.len()];
+    // the model at every sample (0 outside the loaded cycles of a one-tooth channel), kept
+    // per sample only for the residual samples of the report
+    let mut model = if keep_samples { vec![0.0; cd.u.len()] } else { vec![] };
     let ranges = if is_tooth(cd.channel) {
         loaded_ranges(cd, phi, c0, i64::from(sig.pinion_teeth.max(2)))
     } else {
         std::iter::once(0..cd.u.len()).collect()
     };
     for k in ranges.into_iter().flatten() {
-        model[k] = sm.at(cd.u[k] + phi);
-        msum[cd.bin[k]] += model[k];
+        let m = sm.at(cd.u[k] + phi);
+        msum[cd.bin[k]] += m;
+        if keep_samples {
+            model[k] = m;
+        }
     }
     let mbins: Vec<f64> = msum.iter().zip(&cd.count).map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN }).collect();
     let (d, nn) = dc_offset(cd, &mbins);
