@@ -86,3 +86,35 @@ fn example_friction_with_the_reference_stiffness_table_needs_no_stiffness_calibr
     let mu = v["parameters"]["sliding_friction"]["mu"].as_f64().unwrap();
     assert!((mu - 0.045).abs() < 0.15 * 0.045, "μ {mu}");
 }
+
+/// The console summary a person reads (issue 25 item 4) and the as-built relief against
+/// the order (item 3) through the CLI: an export with a 12 µm / 3.5 mm relief on both
+/// gears, diagnosed against an order of 20 µm ± 2 µm: the console (no `--json`) gives the
+/// verdict "out of tolerance" for the amounts, in µm with the 95 % interval, and the
+/// adequacy in one sentence; no JSON on stdout.
+#[test]
+fn console_names_the_relief_against_the_order() {
+    let tmp = tempfile::tempdir().unwrap();
+    let relief = |name: &str, um: f64| {
+        let p = tmp.path().join(name);
+        let tooth = |g: &str| {
+            format!("[{g}]\namount = \"{um} um\"\nlength = \"3.5 mm\"\namount_tolerance = \"2 um\"\nlength_tolerance = \"0.5 mm\"\n")
+        };
+        std::fs::write(&p, format!("name = \"{name}\"\n{}{}", tooth("pinion"), tooth("gear"))).unwrap();
+        p
+    };
+    let (built, order) = (relief("built.toml", 12.0), relief("order.toml", 20.0));
+    let data = tmp.path().join("data");
+    export(&data, &["--friction", "none", "--relief", built.to_str().unwrap()]);
+    let (ok, out, err) =
+        gearopt(&["diagnose", data.to_str().unwrap(), "--config", "configs/nasa-28t.toml", "--relief", order.to_str().unwrap()]);
+    assert!(ok, "{err}\n{out}");
+    println!("{out}");
+    assert!(!out.trim_start().starts_with('{'), "the console summary is text, not JSON: {out}");
+    let amounts: Vec<&str> = out.lines().filter(|l| l.contains("relief amount: measured")).collect();
+    assert_eq!(amounts.len(), 2, "{out}");
+    for l in amounts {
+        assert!(l.contains("µm (95 % interval") && l.contains("out of tolerance"), "{l}");
+    }
+    assert!(out.lines().any(|l| l.starts_with("Explained") || l.starts_with("Unexplained")), "the adequacy sentence: {out}");
+}
