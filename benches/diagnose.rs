@@ -6,6 +6,8 @@
 //! And a 3-run set with unequal per-gear tip reliefs (pinion 9 µm / 4.6 mm, gear 11 µm /
 //! 4.0 mm; 3 operating points, 16 mesh cycles, 2 % noise): the whole workflow including
 //! the shared-vs-per-gear and shape selection (issue 16 target: ≤ 5 s on 2 cores).
+//! And five runs with the tooth channels (issue 25 item 5, target ≤ 10 s), and the oracle
+//! set p01.
 //! Needs `[[bench]] name = "diagnose" harness = false` in Cargo.toml.
 
 #[path = "../tests/diagnose_support/mod.rs"]
@@ -30,9 +32,8 @@ fn diagnose_6_runs(bencher: divan::Bencher) {
     let model = nasa();
     let mut o = export_opts(11);
     o.cycles = 32;
-    let ds =
-        export_dataset(&model, &six_runs(), &[Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu: 0.05 })], &o)
-            .expect("export");
+    let ds = export_dataset(&model, &six_runs(), &[Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.05))], &o)
+        .expect("export");
     let opts = DiagnoseOptions::default();
     bencher.bench_local(|| diagnose_dataset(&ds, &model, &opts).expect("diagnose"));
 }
@@ -66,4 +67,31 @@ fn diagnose_3_runs_per_gear_relief(bencher: divan::Bencher) {
     let ds = export_dataset(&model, &ops(), &[hidden], &export_opts(1602)).expect("export");
     let opts = DiagnoseOptions::default();
     bencher.bench_local(|| diagnose_dataset(&ds, &model, &opts).expect("diagnose"));
+}
+
+/// Five runs with the instrumented-tooth channels (issue 25 item 5, target ≤ 10 s): hidden
+/// Coulomb friction μ = 0.055 at 800–6000 rpm (the issue's first hidden case), DTE, the
+/// pinion bearing forces and the tooth load and friction force, 32 mesh cycles at 100 kHz,
+/// 2 % noise.
+#[divan::bench(sample_count = 3)]
+fn diagnose_5_runs_tooth_channels(bencher: divan::Bencher) {
+    use gearopt::measure::Channel;
+    let model = nasa();
+    let runs = vec![(20.0, rpm(800.0)), (35.0, rpm(2000.0)), (50.0, rpm(3000.0)), (70.0, rpm(4875.0)), (90.0, rpm(6000.0))];
+    let mut o = export_opts(25);
+    o.cycles = 32;
+    o.channels = vec![Channel::Dte, Channel::BearingLoa, Channel::BearingOloa, Channel::NormalLoadTooth, Channel::FrictionForceTooth];
+    let ds =
+        export_dataset(&model, &runs, &[Effect::SlidingFriction(SlidingFriction::new(FrictionKind::Coulomb, 0.055))], &o).expect("export");
+    let opts = DiagnoseOptions::default();
+    bencher.bench_local(|| diagnose_dataset(&ds, &model, &opts).expect("diagnose"));
+}
+
+/// The oracle set p01 (independent model: Coulomb μ 0.035, three runs with the tooth
+/// channels), the whole `diagnose` as the binary runs it.
+#[divan::bench(sample_count = 3)]
+fn diagnose_oracle_p01(bencher: divan::Bencher) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/oracle-sets/p01-coulomb-tooth");
+    let config = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/nasa-28t.toml");
+    bencher.bench_local(|| gearopt::diagnose::diagnose(&dir, Some(&config), None, false).expect("diagnose"));
 }
