@@ -30,6 +30,9 @@ pub(super) fn choose_friction_law(
             _ => String::new(),
         }
     ));
+    if let Some(n) = &rep.not_ranked {
+        st.evidence.push(format!("{label}: {n}"));
+    }
     st.k_used = st.k_used - k_fric + effect.parameters().len();
     st.adopt(i, effect, fitted);
     Some(rep)

@@ -46,8 +46,26 @@ pub struct FrictionLawReport {
     pub runner_up: Option<String>,
     /// BIC(runner-up) − BIC(chosen).
     pub runner_up_delta_bic: Option<f64>,
-    /// Every law that could be fitted, best first.
+    /// Every law that could be fitted and is ranked, best first.
     pub laws: Vec<LawFit>,
+    /// A smooth-law fit left out of the ranking because its φ is beyond the model's
+    /// resolution ([`phi_resolution_limit`]), with the reason.
+    pub not_ranked: Option<String>,
+}
+
+/// Full width of the smooth law's reversal from −0.9 μ to +0.9 μ in units of 1/φ:
+/// (2/π)[arctan u + u/(1 + u²)] = 0.9 at u ≈ 1.33 (eq. 13, [`crate::dynamics::friction::laws::smooth_mu`]).
+pub const SMOOTH_REVERSAL_WIDTH: f64 = 2.66;
+
+/// The sharpest smooth law the dynamic model resolves (1/m): a reversal whose full width
+/// [`SMOOTH_REVERSAL_WIDTH`]/φ is one integration step along the path of contact,
+/// p_b / steps_per_cycle (p_b = 2π r_b / z, the base pitch: one mesh cycle). A sharper φ
+/// only moves Coulomb's sign change within one step (a sub-step shift of the reversal,
+/// a model-form difference between implementations), so such a smooth fit is not told
+/// from Coulomb (eq. 10) and is not ranked.
+pub fn phi_resolution_limit(pair: &crate::geometry::GearPair, steps_per_cycle: usize) -> f64 {
+    let pb = 2.0 * std::f64::consts::PI * pair.pinion.base_radius_m / f64::from(pair.pinion.teeth.max(1));
+    SMOOTH_REVERSAL_WIDTH * steps_per_cycle.max(1) as f64 / pb
 }
 
 /// Compares the laws on top of `v` without its friction (`k_base` parameters in it,
@@ -87,6 +105,27 @@ pub fn select(problem: &Problem<'_>, current: &Fitted, k_base: usize, calibrate:
             }
         })
         .collect();
+    // a smooth fit sharper than the model resolves is Coulomb's sign change moved within a step
+    let limit = phi_resolution_limit(problem.model.pair(), problem.steps_per_cycle);
+    let sharp = |f: &Fitted| match &f.effect {
+        Some(Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Smooth, phi_per_m: Some(p), .. })) => {
+            (*p >= limit).then_some(*p)
+        }
+        _ => None,
+    };
+    let mut not_ranked = None;
+    let fits: Vec<(&SlidingFriction, Fitted)> = fits
+        .into_iter()
+        .filter(|(_, f)| match sharp(f) {
+            Some(p) => {
+                not_ranked = Some(format!(
+                    "smooth law not ranked: its fitted φ = {p:.0} 1/m is beyond the model's resolution ({limit:.0} 1/m: a reversal narrower than one integration step along the path), i.e. Coulomb's reversal moved within a step"
+                ));
+                false
+            }
+            None => true,
+        })
+        .collect();
     let best = fits.iter().map(|(_, f)| f.bic).fold(f64::INFINITY, f64::min);
     let mut laws: Vec<(LawFit, Fitted)> = fits
         .into_iter()
@@ -115,6 +154,7 @@ pub fn select(problem: &Problem<'_>, current: &Fitted, k_base: usize, calibrate:
         runner_up: laws.get(1).map(|l| l.0.law.clone()),
         runner_up_delta_bic: laws.get(1).map(|l| l.0.delta_bic),
         laws: laws.into_iter().map(|l| l.0).collect(),
+        not_ranked,
     };
     Some((report, fitted))
 }
