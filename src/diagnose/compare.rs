@@ -397,7 +397,11 @@ pub fn compare_run(
         PhaseEstimate::MaximumLikelihood => refine_phase(run, sig, phi_corr + rev_off as f64),
     };
     let phi_mesh = phi - rev_off as f64;
-    let entry = tooth_entry_cycle(run, sig, phi, entry_hint);
+    // the hint is the entry cycle at the mesh phase (revolution offset 0, the baseline's
+    // mesh-periodic model); at revolution offset r the same instant is r cycles later in
+    // the model's revolution, so the instrumented tooth is model tooth hint + r
+    let z = i64::from(run.teeth.max(1));
+    let entry = tooth_entry_cycle(run, sig, phi, entry_hint.map(|h| (h + rev_off).rem_euclid(z)));
     let c0 = entry.unwrap_or(0);
     let channels = run.channels.iter().map(|cd| channel_fit(cd, sig, phi, c0, eps, keep_samples)).collect::<Option<Vec<_>>>()?;
     let chi2 = channels.iter().map(|c| c.chi2).sum();
@@ -468,16 +472,20 @@ fn channel_fit(cd: &ChannelData, sig: &ModelSignals, phi: f64, c0: i64, eps: f64
     let nb = cd.nbins;
     let mut msum = vec![0.0; nb];
     let sm = sig.sampler(cd.channel, c0);
-    // the model at every sample (0 outside the loaded cycles of a one-tooth channel)
-    let mut model = vec![0.0; cd.u.len()];
+    // the model at every sample (0 outside the loaded cycles of a one-tooth channel), kept
+    // per sample only for the residual samples of the report
+    let mut model = if keep_samples { vec![0.0; cd.u.len()] } else { vec![] };
     let ranges = if is_tooth(cd.channel) {
         loaded_ranges(cd, phi, c0, i64::from(sig.pinion_teeth.max(2)))
     } else {
         std::iter::once(0..cd.u.len()).collect()
     };
     for k in ranges.into_iter().flatten() {
-        model[k] = sm.at(cd.u[k] + phi);
-        msum[cd.bin[k]] += model[k];
+        let m = sm.at(cd.u[k] + phi);
+        msum[cd.bin[k]] += m;
+        if keep_samples {
+            model[k] = m;
+        }
     }
     let mbins: Vec<f64> = msum.iter().zip(&cd.count).map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN }).collect();
     let (d, nn) = dc_offset(cd, &mbins);
