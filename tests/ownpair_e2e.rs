@@ -156,6 +156,8 @@ fn the_m4_pair_written_by_init_runs_end_to_end_and_is_plausible() {
     o.console("simulate --export-measurement", run(w, &export), 0);
     let text = o.console("diagnose", run(w, &["diagnose", "ds", "--config", "m4.toml", "--out", "dg"]), 0);
     assert!(text.contains("calibration") && text.contains("coulomb"), "{text}");
+    let page = std::fs::read_to_string(w.join("dg/report.md")).unwrap();
+    assert!(page.contains("## Assumed values") && page.contains("`gear.inertia`"), "diagnose report page: {page}");
 
     for d in ["st", "opt", "dg", "ds"] {
         o.all.extend(texts(&w.join(d)));

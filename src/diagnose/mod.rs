@@ -372,6 +372,7 @@ impl<'a> Job<'a> {
             elapsed_s,
             files: vec![],
             warnings: ds.warnings.clone(),
+            assumed: self.model.config.assumed(),
         };
         Diagnosis { summary, runs, baseline, final_eval, variant: current.variant }
     }

@@ -638,7 +638,7 @@ pub fn write_report(d: &Diagnosis, model: &PairModel, out: &Path, force: bool) -
     let page = order_section(page, s);
     let page = candidates_section(gap_section(page, s), s);
     let page = run_figures(page.heading(2, "Figures"), d, &dir, &mut files)?;
-    let page = gap_figure(page, s, &dir, &mut files)?;
+    let page = gap_figure(page, s, &dir, &mut files)?.assumed(&s.assumed);
     let (md, html) = page.save(&dir)?;
     files.push(md);
     files.push(html);

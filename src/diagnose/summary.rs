@@ -260,6 +260,9 @@ pub struct DiagnosisSummary {
     pub files: Vec<PathBuf>,
     /// Reader warnings.
     pub warnings: Vec<String>,
+    /// Physical quantities the config leaves out and gearopt derived from the pair's own
+    /// geometry ([`crate::config::Config::assumed`]).
+    pub assumed: Vec<String>,
 }
 
 /// Result of the in-memory diagnosis (the report is drawn from it).
