@@ -93,6 +93,9 @@ fn main() {
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         let _ = signal_hook::flag::register_conditional_shutdown(sig, EXIT_INTERRUPTED, now.clone());
     }
+    // `ctrlc::set_handler` installs its own sigaction for SIGINT/SIGTERM, which replaces
+    // signal-hook's: from then on only the cleaning thread runs (the flag `now` stays set
+    // but its handler is no longer called).
     gearopt::report::before_first_staging(|| {
         let _ = ctrlc::set_handler(|| {
             gearopt::report::remove_staged();

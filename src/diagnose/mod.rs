@@ -201,7 +201,11 @@ pub fn diagnose_dataset_with(
     let mut end = job.conclude(&runs, found, start.entry_hints.clone())?;
     if let Some(o) = &order {
         let problem = job.problem(&runs, start.entry_hints.clone(), MaximumLikelihood);
-        end.relief_order = order::compare(&problem, &end.st.current.variant, o, opts.calibrate, end.st.k_used, opts.max_iters);
+        // the relief parameters the search counted: those of a named relief (the ordered
+        // relief of the nominal model never entered k_used), replaced by the order's fit
+        let named_relief = end.st.named.iter().find(|n| n.effect.slot() == "tip_relief").map_or(0, |n| n.parameters.len());
+        let k_base = end.st.k_used.saturating_sub(named_relief);
+        end.relief_order = order::compare(&problem, &end.st.current.variant, o, opts.calibrate, k_base, opts.max_iters);
         if end.relief_order.is_none() {
             end.st.evidence.push(
                 "the as-built relief could not be compared with the order: its fit has no interval (not identifiable from these data)"

@@ -131,7 +131,7 @@ pub fn compare(
     v: &ModelVariant,
     order: &OrderedRelief,
     calibrate: bool,
-    k_used: usize,
+    k_base: usize,
     iters: u64,
 ) -> Option<OrderReport> {
     let o = ordered_effect(&order.design).ok()?;
@@ -148,8 +148,8 @@ pub fn compare(
         _ => None,
     });
     let c = FromStarts { inner: registered, starts: std::iter::once(start).chain(named).collect() };
-    // the relief already in the model (the order, or a named relief) is replaced by the fit
-    let k_base = k_used.saturating_sub(v.effects.iter().find(|e| e.slot() == "tip_relief").map_or(0, |e| e.parameters().len()));
+    // k_base: the parameters of the model without any relief fit (the caller leaves out a
+    // named relief's; the ordered relief of the nominal model has none)
     let fitted = fit_candidate(problem, v, &c, calibrate, k_base, iters)?;
     let (_, iv) = intervals(problem, &fitted.variant, registered, calibrate, k_base + 4)?;
     let at = |name: &str| iv.iter().find(|i| i.parameter == name);

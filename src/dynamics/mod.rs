@@ -78,6 +78,11 @@
 //!   moment arm (about the gear before A, about the pinion after D) from its base radius
 //!   beyond what the torque-equivalent load already holds. The static model makes the same
 //!   STE-coordinate idealisation.
+//! - Not modelled: the corner's own curvature in the lubricated friction laws
+//!   (Benedict–Kelley, Xu–Kahraman). They take ρ_p = X_p^c, ρ_g = X_g^c, the rolling radii
+//!   that give the surface speeds; at a corner one body touches with its tip edge (radius
+//!   near zero, or the edge round), so their effective radius and Hertz pressure there are
+//!   those of two involutes. Coulomb and the smooth law do not use them.
 //! - Mesh damping c_i = ρ_c k_i on every slot; k̄ = (1/λ)∫ k_eff ds over the corner grid.
 //! - Meshing events: A and D are no longer jumps (k and e are continuous there; k_eff
 //!   is continuous too), the pitch-point events are kept; the step at τ = Z − λ stays.

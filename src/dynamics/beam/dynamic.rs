@@ -59,9 +59,10 @@ pub struct ReducedPlane {
     pub ground_damping_per_zeta: [f64; MAX_SIZE],
     /// d_h.
     pub ground_damping_housing: [f64; MAX_SIZE],
-    /// First mode a force at the gear excites (Hz, full model, undamped).
+    /// First mode a force at the gear excites (Hz, undamped; from the 20-mode Craig–Bampton
+    /// reduction of the plane, an upper bound of the full model's within about 1e-6).
     pub first_mode_hz: f64,
-    /// The first two such modes of the full model (Hz).
+    /// The first two such modes (Hz; the same reduction, within about 1e-5 of the full model).
     pub excited_modes_hz: Vec<f64>,
     /// Fixed-interface frequencies of the kept modes (Hz).
     pub fixed_interface_hz: Vec<f64>,

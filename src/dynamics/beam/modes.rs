@@ -35,11 +35,16 @@ pub fn torsional_mass_kg(pair: &GearPair, b: &BeamSupports) -> f64 {
 /// Coordinate names of gear `g`'s (0 pinion, 1 gear) plane: LOA (`x`) or OLOA (`y`).
 fn plane_names(b: &BeamSupports, plane: &ReducedPlane, g: usize, axis: char) -> Vec<String> {
     let who = ["p", "g"][g];
+    // the plane keeps its own number of modes (fewer than b.modes when no count meets the
+    // tolerance with fewer coupled modes), so the housing coordinate is there when the size
+    // leaves room for it
+    let kept = plane.fixed_interface_hz.len();
     let mut names = vec![format!("{axis}_{who}")];
-    if plane.size > b.modes + 1 {
+    if plane.size == kept + 2 {
         names.push(format!("{axis}_h{who}"));
     }
-    names.extend((1..=b.modes).map(|j| format!("eta_{axis}{who}{j}")));
+    names.extend((1..=kept).map(|j| format!("eta_{axis}{who}{j}")));
+    debug_assert_eq!(names.len(), plane.size, "one name per reduced coordinate ({kept} modes kept of {})", b.modes);
     names
 }
 
@@ -105,10 +110,11 @@ fn shape(blk: &Block, names: &[String], shapes: &DMatrix<f64>, c: usize, name: S
     let frac = match &blk.v {
         Some(v) => {
             let delta: f64 = v.iter().zip(col.iter()).map(|(a, b)| a * b).sum();
+            // a mode without strain energy (k = 0, a rigid-body mode) has none in the mesh either
             if strain > 0.0 {
                 (k_mean * delta * delta / strain).clamp(0.0, 1.0)
             } else {
-                f64::NAN
+                0.0
             }
         }
         None => 0.0,
