@@ -148,7 +148,7 @@ fn the_m4_pair_written_by_init_runs_end_to_end_and_is_plausible() {
         assert!(keys.iter().all(|k| list.iter().any(|a| a.starts_with(&format!("{k} = ")))), "{what}: {list:?}");
     }
     let page = std::fs::read_to_string(w.join("opt/report.md")).unwrap();
-    assert!(page.contains("## Assumed values") && keys.iter().all(|k| page.contains(&format!("`{k}`"))), "optimize report page: {page}");
+    assert!(page.contains("## Assumed values") && keys.iter().all(|k| page.contains(&format!("| {k} |"))), "optimize report page: {page}");
     assert!(text.contains("assumed: pinion.mass = "), "optimize console: {text}");
 
     // diagnose of an export of the pair: the hidden friction law is read back
@@ -157,7 +157,7 @@ fn the_m4_pair_written_by_init_runs_end_to_end_and_is_plausible() {
     let text = o.console("diagnose", run(w, &["diagnose", "ds", "--config", "m4.toml", "--out", "dg"]), 0);
     assert!(text.contains("calibration") && text.contains("coulomb"), "{text}");
     let page = std::fs::read_to_string(w.join("dg/report.md")).unwrap();
-    assert!(page.contains("## Assumed values") && page.contains("`gear.inertia`"), "diagnose report page: {page}");
+    assert!(page.contains("## Assumed values") && page.contains("| gear.inertia |"), "diagnose report page: {page}");
 
     for d in ["st", "opt", "dg", "ds"] {
         o.all.extend(texts(&w.join(d)));

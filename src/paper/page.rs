@@ -258,13 +258,19 @@ fn loa_ratio_reason(res: &Results) -> String {
     let mesh = super::find_mode(&res.modes, super::MESH_MODE).map(|m| m.name.clone());
     let support: Vec<&crate::dynamics::modal::Mode> =
         res.modes.iter().filter(|m| m.name.starts_with("LOA-") && Some(&m.name) != mesh.as_ref()).collect();
-    let list = support.iter().map(|m| format!("{} {:.0} Hz", m.name, m.frequency_hz)).collect::<Vec<_>>().join(", ");
+    let names = |below: bool| {
+        let l: Vec<String> =
+            support.iter().filter(|m| (m.frequency_hz < fm) == below).map(|m| format!("{} {:.0} Hz", m.name, m.frequency_hz)).collect();
+        l.join(", ")
+    };
+    let (list, below) = (names(false), names(true));
     let c = SweepCurves::new(&res.statics, &res.sweep);
     let r16a: Vec<f64> = (0..c.nd()).flat_map(|d| ratio(&c.loa[d], &c.n[d])).collect();
-    if support.iter().all(|m| m.frequency_hz > fm) {
+    if below.is_empty() {
         format!("The LOA support modes ({list}) are above f_mesh = {fm:.0} Hz, so the bearings transmit ΣN quasi-statically (p-p F_pbx/ΣN median {:.2}, ≈ 1 or above with the mesh-mode amplification); a ratio of 0.05–0.2 needs support modes well below the mesh frequency, i.e. much heavier bearing-supported masses or softer supports.", median(&r16a))
     } else {
-        format!("LOA support modes ({list}) lie below f_mesh = {fm:.0} Hz, so the supports partly isolate the mesh harmonics, but not to the seed's 0.05–0.2: p-p F_pbx/ΣN median {:.2}.", median(&r16a))
+        let above = if list.is_empty() { String::new() } else { format!(" (above it: {list})") };
+        format!("LOA support modes ({below}) lie below f_mesh = {fm:.0} Hz{above}, so the supports partly isolate the mesh harmonics, but not to the seed's 0.05–0.2: p-p F_pbx/ΣN median {:.2}.", median(&r16a))
     }
 }
 

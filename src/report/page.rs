@@ -89,7 +89,7 @@ impl Page {
         let rows = items
             .iter()
             .map(|a| match a.split_once(" = ") {
-                Some((k, v)) => vec![format!("`{k}`"), v.to_string()],
+                Some((k, v)) => vec![k.to_string(), v.to_string()],
                 None => vec![String::new(), a.clone()],
             })
             .collect();
