@@ -174,6 +174,8 @@ impl NativePair {
         let series = crate::study::series(py, &sim)?;
         let mut v = sim.to_json(&[]);
         v["defaults_used"] = serde_json::json!(opts.defaults_used(&self.model)?);
+        // as `simulate --json`: the quantities the config leaves out, derived for this pair
+        v["assumed"] = serde_json::json!(self.model.config.assumed());
         Ok((to_json(&v)?, series))
     }
 
