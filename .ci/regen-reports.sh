@@ -3,7 +3,7 @@
 # folder and compares it with the committed one: text files (json, csv, md, html, svg) must
 # be identical; PNGs are compared by size only (a changed font hinting does not change a
 # number). Usage: .ci/regen-reports.sh [OUT]  (default: a temporary folder). Exit 1 on a
-# difference. Not part of .ci/run (the support bands make it tens of minutes in release on 2 cores).
+# difference. Not part of .ci/run (about 5 minutes in release on 2 cores, most of it the support bands).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-$(mktemp -d)}
