@@ -358,6 +358,20 @@ impl DisplayUnits {
             }
         }
     }
+    /// A length of gear size (diameter, roll length; m) in display units: mm or in.
+    pub fn big(self, m: f64) -> f64 {
+        match self {
+            DisplayUnits::Us => m / us::M_PER_IN,
+            DisplayUnits::Si => m * 1e3,
+        }
+    }
+    /// Gear-size length unit label.
+    pub fn big_unit(self) -> &'static str {
+        match self {
+            DisplayUnits::Us => "in",
+            DisplayUnits::Si => "mm",
+        }
+    }
     /// A torque for console and report text (issue 26 item 6): `45.2 N·m` (SI) or
     /// `400.0 lb-in (45.2 N·m)` (US: the config's units first, SI after).
     pub fn torque_text(self, nm: f64, decimals: usize) -> String {
@@ -386,7 +400,7 @@ impl DisplayUnits {
     pub fn mm_text(self, m: f64, decimals: usize) -> String {
         match self {
             DisplayUnits::Si => format!("{:.decimals$} mm", m * 1e3),
-            DisplayUnits::Us => format!("{:.d$} in ({:.decimals$} mm)", m / us::M_PER_IN, m * 1e3, d = decimals + 1),
+            DisplayUnits::Us => format!("{:.d$} in ({:.decimals$} mm)", self.big(m), m * 1e3, d = decimals + 1),
         }
     }
     /// Forces (N) in display units.

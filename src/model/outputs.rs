@@ -184,7 +184,7 @@ impl PairModel {
         let (p, u) = (self.pair(), self.pair().display_units);
         let us = u == crate::units::DisplayUnits::Us;
         // roll lengths and contact positions: mm, or in with one more decimal
-        let (big, big_unit, big_dec) = if us { (1.0 / crate::units::us::M_PER_IN, "in", 4) } else { (1e3, "mm", 3) };
+        let (big_unit, big_dec) = (u.big_unit(), if us { 4 } else { 3 });
         let mut s = format!(
             "{}: contact ratio {:.4}; single-pair stiffness {:.1}…{:.1} N/µm ({})\n",
             p.name,
@@ -205,7 +205,7 @@ impl PairModel {
         );
         let mut edge = false;
         for r in results {
-            let (a, l) = r.relief.pinion.map_or((0.0, 0.0), |t| (u.length(t.amount_m), t.length_m * big));
+            let (a, l) = r.relief.pinion.map_or((0.0, 0.0), |t| (u.length(t.amount_m), u.big(t.length_m)));
             let (min, at) = match interior_minimum(r) {
                 Some((t, ste)) => (format!("{:.3}", u.length(ste)), format!("{:.1}", u.torque(t))),
                 None => {
@@ -215,7 +215,7 @@ impl PairModel {
             };
             let i = r.torques_nm.iter().enumerate().fold(0, |b, (i, &t)| if t > r.torques_nm[b] { i } else { b });
             let extent = match (r.contact_start_m.get(i), r.contact_end_m.get(i)) {
-                (Some(a), Some(b)) => format!("{:.big_dec$} … {:.big_dec$}", a * big, b * big),
+                (Some(a), Some(b)) => format!("{:.big_dec$} … {:.big_dec$}", u.big(*a), u.big(*b)),
                 _ => "–".to_string(),
             };
             s += &format!("{:<8} {:>12.2} {:>12.big_dec$} {:>16} {:>16} {:>26}\n", r.name, a, l, min, at, extent);

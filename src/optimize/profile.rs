@@ -292,16 +292,10 @@ struct ChartUnits(DisplayUnits);
 
 impl ChartUnits {
     fn big(&self, m: f64) -> f64 {
-        match self.0 {
-            DisplayUnits::Si => m * 1e3,
-            DisplayUnits::Us => m / us::M_PER_IN,
-        }
+        self.0.big(m)
     }
     fn big_unit(&self) -> &'static str {
-        match self.0 {
-            DisplayUnits::Si => "mm",
-            DisplayUnits::Us => "in",
-        }
+        self.0.big_unit()
     }
     /// A diameter or length with its unit (mm: 3 decimals, in: 4).
     fn show(&self, m: f64) -> String {
