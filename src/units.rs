@@ -373,35 +373,80 @@ impl DisplayUnits {
         }
     }
     /// A torque for console and report text (issue 26 item 6): `45.2 N·m` (SI) or
-    /// `400.0 lb-in (45.2 N·m)` (US: the config's units first, SI after).
+    /// `400.0 lb-in (45.2 N·m)` (US: the config's units first, SI after); `–` when not finite.
     pub fn torque_text(self, nm: f64, decimals: usize) -> String {
         match self {
+            _ if !nm.is_finite() => DASH.into(),
             DisplayUnits::Si => format!("{nm:.decimals$} N·m"),
             DisplayUnits::Us => format!("{:.decimals$} lb-in ({nm:.decimals$} N·m)", self.torque(nm)),
         }
     }
-    /// A force for text: `181.0 N` (SI) or `40.7 lb (181.0 N)` (US).
+    /// A force for text: `181.0 N` (SI) or `40.7 lb (181.0 N)` (US); `–` when not finite.
     pub fn force_text(self, n: f64, decimals: usize) -> String {
         match self {
+            _ if !n.is_finite() => DASH.into(),
             DisplayUnits::Si => format!("{n:.decimals$} N"),
             DisplayUnits::Us => format!("{:.decimals$} lb ({n:.decimals$} N)", self.force(n)),
         }
     }
     /// A small length (deflection, relief amount) for text: `4.652 µm` (SI) or
-    /// `183.2 µin (4.652 µm)` (US; µin with one decimal fewer than µm, as 1 µm ≈ 39 µin).
+    /// `183.2 µin (4.652 µm)` (US; µin with one decimal fewer than µm, as 1 µm ≈ 39 µin);
+    /// `–` when not finite.
     pub fn small_text(self, m: f64, decimals: usize) -> String {
-        match self {
-            DisplayUnits::Si => format!("{:.decimals$} µm", m * 1e6),
-            DisplayUnits::Us => format!("{:.d$} µin ({:.decimals$} µm)", self.length(m), m * 1e6, d = decimals.saturating_sub(1)),
-        }
+        self.small_range_text(m, None, decimals)
     }
     /// A length of gear size (roll length, diameter) for text: `5.735 mm` (SI) or
-    /// `0.2258 in (5.735 mm)` (US; one decimal more in inches).
+    /// `0.2258 in (5.735 mm)` (US; one decimal more in inches); `–` when not finite.
     pub fn mm_text(self, m: f64, decimals: usize) -> String {
+        self.mm_range_text(m, None, decimals)
+    }
+    /// A range of small lengths for text: `2.10–6.30 µm` (SI) or `82.7–248.0 µin
+    /// (2.10–6.30 µm)` (US); one value without `hi`.
+    pub fn small_range_text(self, lo: f64, hi: Option<f64>, decimals: usize) -> String {
+        let si = range_of(lo * 1e6, hi.map(|h| h * 1e6), decimals);
         match self {
-            DisplayUnits::Si => format!("{:.decimals$} mm", m * 1e3),
-            DisplayUnits::Us => format!("{:.d$} in ({:.decimals$} mm)", self.big(m), m * 1e3, d = decimals + 1),
+            DisplayUnits::Si => format!("{si} µm"),
+            DisplayUnits::Us => {
+                let us = range_of(self.length(lo), hi.map(|h| self.length(h)), decimals.saturating_sub(1));
+                if us == DASH {
+                    us
+                } else {
+                    format!("{us} µin ({si} µm)")
+                }
+            }
         }
+    }
+    /// A range of gear-size lengths for text: `5.92–7.00 mm` (SI) or `0.2331–0.2756 in
+    /// (5.92–7.00 mm)` (US); one value without `hi`.
+    pub fn mm_range_text(self, lo: f64, hi: Option<f64>, decimals: usize) -> String {
+        let si = range_of(lo * 1e3, hi.map(|h| h * 1e3), decimals);
+        match self {
+            DisplayUnits::Si => format!("{si} mm"),
+            DisplayUnits::Us => {
+                let us = range_of(self.big(lo), hi.map(|h| self.big(h)), decimals + 1);
+                if us == DASH {
+                    us
+                } else {
+                    format!("{us} in ({si} mm)")
+                }
+            }
+        }
+    }
+    /// A small length as a table number in [`DisplayUnits::length_unit`] (µm with
+    /// `decimals`, µin with one fewer); `–` when not finite.
+    pub fn small_cell(self, m: f64, decimals: usize) -> String {
+        let d = if self == DisplayUnits::Us { decimals.saturating_sub(1) } else { decimals };
+        range_of(self.length(m), None, d)
+    }
+    /// A gear-size length as a table number in [`DisplayUnits::big_unit`] (mm with
+    /// `decimals`, in with one more); `–` when not finite.
+    pub fn mm_cell(self, m: f64, decimals: usize) -> String {
+        let d = if self == DisplayUnits::Us { decimals + 1 } else { decimals };
+        range_of(self.big(m), None, d)
+    }
+    /// A force as a table number in [`DisplayUnits::force_unit`]; `–` when not finite.
+    pub fn force_cell(self, n: f64, decimals: usize) -> String {
+        range_of(self.force(n), None, decimals)
     }
     /// Forces (N) in display units.
     pub fn conv_force(self, v: &[f64]) -> Vec<f64> {
@@ -410,6 +455,18 @@ impl DisplayUnits {
     /// Small lengths (m) in display units.
     pub fn conv_length(self, v: &[f64]) -> Vec<f64> {
         v.iter().map(|&x| self.length(x)).collect()
+    }
+}
+
+/// What a text shows for a value that is not finite.
+const DASH: &str = "–";
+
+/// `lo` or `lo–hi` with `decimals`, [`DASH`] when a value is not finite.
+fn range_of(lo: f64, hi: Option<f64>, decimals: usize) -> String {
+    match hi {
+        _ if !lo.is_finite() || hi.is_some_and(|h| !h.is_finite()) => DASH.into(),
+        None => format!("{lo:.decimals$}"),
+        Some(h) => format!("{lo:.decimals$}–{h:.decimals$}"),
     }
 }
 
@@ -433,6 +490,19 @@ mod tests {
         assert_eq!(DisplayUnits::Us.small_text(1e-6, 3), "39.37 µin (1.000 µm)");
         assert_eq!(DisplayUnits::Us.mm_text(0.0254, 3), "1.0000 in (25.400 mm)");
         assert_eq!(DisplayUnits::Si.mm_text(0.0254, 3), "25.400 mm");
+        // ranges and table cells; a value that is not finite is a dash, never NaN
+        assert_eq!(DisplayUnits::Si.small_range_text(2.1e-6, Some(6.3e-6), 2), "2.10–6.30 µm");
+        assert_eq!(DisplayUnits::Us.small_range_text(2.54e-6, Some(5.08e-6), 2), "100.0–200.0 µin (2.54–5.08 µm)");
+        assert_eq!(DisplayUnits::Us.mm_range_text(0.0254, Some(0.0508), 2), "1.000–2.000 in (25.40–50.80 mm)");
+        assert_eq!(DisplayUnits::Us.small_cell(2.54e-6, 2), "100.0");
+        assert_eq!(DisplayUnits::Us.mm_cell(0.0254, 3), "1.0000");
+        assert_eq!(DisplayUnits::Us.force_cell(us::N_PER_LBF, 1), "1.0");
+        for u in [DisplayUnits::Si, DisplayUnits::Us] {
+            for text in [u.small_text(f64::NAN, 2), u.mm_text(f64::INFINITY, 3), u.force_text(f64::NAN, 1), u.torque_text(f64::NAN, 1)] {
+                assert_eq!(text, "–");
+            }
+            assert_eq!(u.small_range_text(1e-6, Some(f64::NAN), 2), "–");
+        }
     }
 
     #[test]

@@ -57,3 +57,77 @@ fn console_text_follows_the_units_of_the_config() {
     let si = console(&["simulate", "--config", "configs/m4-z21-37.toml", "--relief", "long"]);
     assert!(si.contains(" N·m,") && si.contains(" µm") && !si.contains("lb") && !si.contains("µin"), "{si}");
 }
+
+/// A committed objective with a short search (the text, not the optimum, is tested).
+fn quick(name: &str, dir: &Path) -> std::path::PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let obj = std::fs::read_to_string(root.join("objectives").join(name)).unwrap();
+    let short = |line: &str| match line.split_once(" = ").map(|(k, _)| k) {
+        Some("grid") => "grid = 5".to_string(),
+        Some("starts") => "starts = 1".to_string(),
+        Some("local_iterations") => "local_iterations = 10".to_string(),
+        _ => line.to_string(),
+    };
+    let quick: String = obj.lines().map(short).collect::<Vec<_>>().join("\n");
+    assert!(quick.contains("grid = 5") && quick.contains("local_iterations = 10"), "{quick}");
+    let path = dir.join(name);
+    std::fs::write(&path, quick).unwrap();
+    path
+}
+
+fn report(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap()
+}
+
+#[test]
+fn optimizer_and_friction_sensitivity_text_follow_the_units_of_the_config() {
+    let tmp = tempfile::tempdir().unwrap();
+    let obj = quick("balanced.toml", tmp.path());
+    let (o, out) = (obj.to_str().unwrap(), tmp.path().join("opt"));
+    // a US config: relief in µin and in, forces in lb and torques in lb-in, SI after each
+    let us = console(&["optimize", "--config", "configs/nasa-28t.toml", "--objective", o, "--out", out.to_str().unwrap()]);
+    for want in [" µin (", " in (", " lb (", " lb-in ("] {
+        assert!(us.contains(want), "optimize console of a US config lacks {want:?}: {us}");
+    }
+    assert!(!us.contains(" µm over") && !us.contains(" mm of roll length"), "a bare SI relief in the US text: {us}");
+    let page = report(&out, "report.md");
+    for want in ["amount at tip (µin)", "roll length (in)", "mean p-p LOA (lb)", "Design box: amount 0.0–1968.5 µin (0.00–50.00 µm)"]
+    {
+        assert!(page.contains(want), "optimize report of a US config lacks {want:?}");
+    }
+    let svg = report(&out, "vs_torque.svg");
+    assert!(svg.contains("pinion torque (lb-in)") && svg.contains("p-p F_LOA (lb)") && svg.contains("p-p STE (µin)"), "vs_torque axes");
+    // the data files stay SI whatever the config's units
+    let sum: serde_json::Value = serde_json::from_str(&report(&out, "summary.json")).unwrap();
+    assert_eq!(sum["display_units"], "us");
+    let a = sum["optimum"]["pinion"]["amount_m"].as_f64().unwrap();
+    assert!(a > 0.0 && a <= 50e-6, "amount_m in metres: {a}");
+
+    let sens = tmp.path().join("sens");
+    let text = console(&[
+        "friction-sensitivity",
+        "--config",
+        "configs/nasa-28t.toml",
+        "--objective",
+        o,
+        "--mu",
+        "0,0.04",
+        "--out",
+        sens.to_str().unwrap(),
+    ]);
+    assert!(text.contains(" µin (") && text.contains(" in (") && text.contains("W_d = ") && text.contains(" lb ("), "{text}");
+    let page = report(&sens, "index.md");
+    assert!(page.contains("optimum amount (µin)") && page.contains("Friction moves the best relief from "), "{page}");
+
+    // an SI config: µm, mm and N only
+    let si = console(&[
+        "optimize",
+        "--config",
+        "configs/m4-z21-37.toml",
+        "--objective",
+        quick("m4-z21-37.toml", tmp.path()).to_str().unwrap(),
+        "--out",
+        tmp.path().join("si").to_str().unwrap(),
+    ]);
+    assert!(si.contains(" µm over ") && !si.contains("µin") && !si.contains(" lb"), "{si}");
+}

@@ -25,12 +25,13 @@
 //! what = "6 in span, 1 in journals, 6205 ball bearings, rigid housing"
 //! ```
 
-use super::sensitivity::{f1, f2, num};
+use super::sensitivity::{f1, num};
 use super::{run_sensitivity, OptimizeError, Sensitivity, SensitivityJob, SensitivityRow};
 use crate::dynamics::friction::FrictionKind;
 use crate::error::Error;
 use crate::report::{save_figure_default, write_atomic, Figure, Grid, LinePlot, Page, ReportError, Series, StagedDir};
 use crate::study::Progress;
+use crate::units::DisplayUnits;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -258,6 +259,25 @@ fn range((lo, hi): (f64, f64), k: f64, d: usize) -> String {
     }
 }
 
+/// A range of amounts (`amount`) or lengths as a table cell in the config's units.
+fn span(r: (f64, f64), u: DisplayUnits, amount: bool) -> String {
+    if amount {
+        range(r, u.length(1.0), if u == DisplayUnits::Us { 0 } else { 1 })
+    } else {
+        range(r, u.big(1.0), if u == DisplayUnits::Us { 3 } else { 2 })
+    }
+}
+
+/// A relief in words in the config's units: `15.3 µm over 6.06 mm`.
+fn relief_text(amount_m: f64, length_m: f64, u: DisplayUnits) -> String {
+    format!("{} over {}", u.small_text(amount_m, 1), u.mm_text(length_m, 2))
+}
+
+/// A table cell `amount / length` in the config's units (µm / mm or µin / in).
+fn relief_cell(amount_m: f64, length_m: f64, u: DisplayUnits) -> String {
+    format!("{} / {}", u.small_cell(amount_m, 1), u.mm_cell(length_m, 2))
+}
+
 impl Band {
     /// `band.csv`: one row per variant and μ.
     pub fn to_csv(&self) -> Result<Vec<u8>, csv::Error> {
@@ -317,20 +337,25 @@ impl Band {
         (!v.is_empty()).then(|| v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x))))
     }
 
-    /// The band's answer in words (amounts in µm, lengths in mm, worth in %).
+    /// The units of the band's pair (its first variant's config): the text and figure follow them.
+    fn units(&self) -> DisplayUnits {
+        self.variants.first().map_or(DisplayUnits::Si, |v| v.sensitivity.display_units)
+    }
+
+    /// The band's answer in words (amounts in µm, lengths in mm, worth in %; a US pair in µin
+    /// and in with SI after).
     pub fn conclusion(&self) -> String {
+        let u = self.units();
         let (m0, m1) = (self.mu[0], self.mu[self.mu.len() - 1]);
         let Some((v, s)) = self.variants.first().and_then(|v| v.shift().map(|s| (v, s))) else {
             return "no variant was evaluated".into();
         };
         let mut text = format!(
-            "On `{}`, friction moves the recommended relief from {} µm over {} mm (μ = {m0}) to {} µm over {} mm \
+            "On `{}`, friction moves the recommended relief from {} (μ = {m0}) to {} \
              (μ = {m1}); {}. The relief is worth {} % of the total p-p bearing force at μ = {m0} and {} % at μ = {m1}.",
             v.variant.name,
-            f1(s.amount_m.0 * 1e6),
-            f2(s.length_m.0 * 1e3),
-            f1(s.amount_m.1 * 1e6),
-            f2(s.length_m.1 * 1e3),
+            relief_text(s.amount_m.0, s.length_m.0, u),
+            relief_text(s.amount_m.1, s.length_m.1, u),
             if s.regions_overlap {
                 "their 1 % regions overlap, so the move is within the objective's flatness"
             } else {
@@ -347,14 +372,14 @@ impl Band {
         if let (Some(da), Some(dl)) = (self.shift_range(|s| s.amount_m.1 - s.amount_m.0), self.shift_range(|s| s.length_m.1 - s.length_m.0))
         {
             text.push_str(&format!(
-                " Over the {} usable of {} support variants that shift ranges from {} to {} µm in amount and from {} to {} mm \
+                " Over the {} usable of {} support variants that shift ranges from {} to {} in amount and from {} to {} \
                  in length, and in {apart} of them the two 1 % regions do not overlap.",
                 usable.len(),
                 self.variants.len(),
-                f1(da.0 * 1e6),
-                f1(da.1 * 1e6),
-                f2(dl.0 * 1e3),
-                f2(dl.1 * 1e3),
+                u.small_text(da.0, 1),
+                u.small_text(da.1, 1),
+                u.mm_text(dl.0, 2),
+                u.mm_text(dl.1, 2),
             ));
         }
         if let Some((w0, w1)) = self.shift_range(|s| s.worth_percent.1) {
@@ -366,21 +391,20 @@ impl Band {
     /// One block per variant (the CLI's output), then the conclusion.
     pub fn text(&self) -> String {
         let mut s = format!("{}: {} support variants, objective {}\n", self.name, self.variants.len(), self.objective_name);
+        let u = self.units();
         for v in &self.variants {
             s.push_str(&format!("{} ({}):\n", v.variant.name, v.variant.what));
             for r in &v.sensitivity.rows {
                 s.push_str(&format!(
-                    "  μ = {:.3}: optimum {} µm over {} mm (1 % region {} µm, {} mm), recommended {} µm over {} mm, \
-                     bearing force {} N (involute {} N), worth {} %, bound {}, {}\n",
+                    "  μ = {:.3}: optimum {} (1 % region {}, {}), recommended {}, \
+                     bearing force {} (involute {}), worth {} %, bound {}, {}\n",
                     r.mu,
-                    f1(r.relief_amount_m * 1e6),
-                    f2(r.relief_length_m * 1e3),
-                    range(r.region_1pct_amount_m, 1e6, 1),
-                    range(r.region_1pct_length_m, 1e3, 2),
-                    f1(r.recommended_amount_m * 1e6),
-                    f2(r.recommended_length_m * 1e3),
-                    f1(r.recommended_bearing_total_pp_mean_n),
-                    f1(involute_total(r)),
+                    relief_text(r.relief_amount_m, r.relief_length_m, u),
+                    u.small_range_text(r.region_1pct_amount_m.0, Some(r.region_1pct_amount_m.1), 1),
+                    u.mm_range_text(r.region_1pct_length_m.0, Some(r.region_1pct_length_m.1), 2),
+                    relief_text(r.recommended_amount_m, r.recommended_length_m, u),
+                    u.force_text(r.recommended_bearing_total_pp_mean_n, 1),
+                    u.force_text(involute_total(r), 1),
                     f1(r.relief_worth_percent),
                     r.at_bound,
                     r.status
@@ -394,6 +418,7 @@ impl Band {
 
     /// The figure `band`: recommended amount (µm) and roll length (mm) against μ, one line per variant.
     pub fn figure(&self) -> Figure {
+        let u = self.units();
         let panel = |title: &str, y: &str, f: &dyn Fn(&SensitivityRow) -> f64| {
             let mut p = LinePlot::new(title, "μ_avg (–)", y);
             for (i, v) in self.variants.iter().enumerate() {
@@ -408,23 +433,29 @@ impl Band {
                 format!("Recommended relief (shop-holdable point of the 1 % region) against friction over the support band: {}", self.name),
                 2,
             )
-            .with_panel(panel("recommended amount", "amount at the tip (µm)", &|r| r.recommended_amount_m * 1e6))
-            .with_panel(panel("recommended length", "roll length from the tip (mm)", &|r| r.recommended_length_m * 1e3)),
+            .with_panel(panel("recommended amount", &format!("amount at the tip ({})", u.length_unit()), &|r| {
+                u.length(r.recommended_amount_m)
+            }))
+            .with_panel(panel("recommended length", &format!("roll length from the tip ({})", u.big_unit()), &|r| {
+                u.big(r.recommended_length_m)
+            })),
         )
     }
 
     fn page(&self) -> Page {
+        let u = self.units();
+        let (a, l, n) = (u.length_unit(), u.big_unit(), u.force_unit());
         let mut rows = Vec::new();
         for v in &self.variants {
             for r in &v.sensitivity.rows {
                 rows.push(vec![
                     v.variant.name.clone(),
                     format!("{:.3}", r.mu),
-                    format!("{} / {}", f1(r.relief_amount_m * 1e6), f2(r.relief_length_m * 1e3)),
-                    format!("{} / {}", range(r.region_1pct_amount_m, 1e6, 1), range(r.region_1pct_length_m, 1e3, 2)),
-                    format!("{} / {}", f1(r.recommended_amount_m * 1e6), f2(r.recommended_length_m * 1e3)),
-                    f1(r.recommended_bearing_total_pp_mean_n),
-                    f1(involute_total(r)),
+                    relief_cell(r.relief_amount_m, r.relief_length_m, u),
+                    format!("{} / {}", span(r.region_1pct_amount_m, u, true), span(r.region_1pct_length_m, u, false)),
+                    relief_cell(r.recommended_amount_m, r.recommended_length_m, u),
+                    u.force_cell(r.recommended_bearing_total_pp_mean_n, 1),
+                    u.force_cell(involute_total(r), 1),
                     f1(r.relief_worth_percent),
                     r.at_bound.clone(),
                     r.status.clone(),
@@ -437,6 +468,8 @@ impl Band {
             .map(|v| vec![v.variant.name.clone(), v.variant.what.clone(), v.variant.config.display().to_string()])
             .collect();
         let headers = |h: &[&str]| h.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let (opt, region, rec) = (format!("optimum ({a} / {l})"), format!("1 % region ({a} / {l})"), format!("recommended ({a} / {l})"));
+        let (frec, finv) = (format!("F̄ LOA + OLOA, recommended ({n})"), format!("involute ({n})"));
         Page::new(format!("Support band: {}", self.name))
             .paragraph(self.description.clone())
             .heading(2, "Answer")
@@ -445,27 +478,13 @@ impl Band {
             .heading(2, "Variants")
             .table(headers(&["variant", "supports", "config"]), what)
             .heading(2, "Optimum against μ per variant")
-            .table(
-                headers(&[
-                    "variant",
-                    "μ_avg (–)",
-                    "optimum (µm / mm)",
-                    "1 % region (µm / mm)",
-                    "recommended (µm / mm)",
-                    "F̄ LOA + OLOA, recommended (N)",
-                    "involute (N)",
-                    "worth (%)",
-                    "bound",
-                    "status",
-                ]),
-                rows,
-            )
-            .paragraph(
-                "Amounts at the tip in µm, roll lengths from the tip in mm. F̄ is the duty-cycle mean of the p-p pinion \
-                 bearing force (N) over the objective's torques; the worth is 1 − F̄(recommended)/F̄(involute) at the same μ \
+            .table(headers(&["variant", "μ_avg (–)", &opt, &region, &rec, &frec, &finv, "worth (%)", "bound", "status"]), rows)
+            .paragraph(format!(
+                "Amounts at the tip in {a}, roll lengths from the tip in {l}. F̄ is the duty-cycle mean of the p-p pinion \
+                 bearing force ({n}) over the objective's torques; the worth is 1 − F̄(recommended)/F̄(involute) at the same μ \
                  (%). The recommended design is the shop-holdable point of the 1 % region (docs/objective.md). Each \
-                 variant's row is `gearopt friction-sensitivity` on its config.",
-            )
+                 variant's row is `gearopt friction-sensitivity` on its config."
+            ))
             .figure("band", "Recommended relief against μ_avg, one line per support variant (usable optima only).")
     }
 

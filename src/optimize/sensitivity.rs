@@ -24,6 +24,7 @@ use crate::model::PairModel;
 use crate::objective::{Evaluation, Evaluator, Metric, ObjectiveSpec, Reference, Status};
 use crate::report::{save_figure_default, write_atomic, Figure, Grid, LinePlot, Page, ReportError, Series, StagedDir};
 use crate::study::Progress;
+use crate::units::DisplayUnits;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -128,6 +129,9 @@ pub struct Sensitivity {
     pub config_name: String,
     /// Config file.
     pub config_file: PathBuf,
+    /// The config's units, in which the text and figure show their numbers (`us`: µin and in
+    /// with SI after, lb; `si`: µm, mm, N). The numbers of this file stay SI.
+    pub display_units: DisplayUnits,
     /// Friction law whose μ_avg was varied.
     pub friction_model: String,
     /// φ of model IV (1/m), used only by `smooth`.
@@ -229,13 +233,14 @@ pub fn run_sensitivity(job: &SensitivityJob, progress: &dyn Progress) -> Result<
         objective_file: job.objective.clone(),
         config_name: model.config.name.clone(),
         config_file: job.config.clone(),
+        display_units: model.config.units,
         friction_model: friction.model.name().to_string(),
         phi_per_m: friction.phi_per_m,
         load_torques_nm: evs.first().map_or_else(|| spec.torques_nm.clone(), |e| e.spec.torques_nm.clone()),
         speeds_rad_s: speeds,
         amount_bounds_m: spec.bounds.amount_m,
         length_bounds_m: spec.bounds.length_m,
-        reference: reference_text(&spec, &base, friction.mu),
+        reference: reference_text(&spec, &base, friction.mu, model.config.units),
         rows,
         assumed: model.config.assumed(),
     };
@@ -247,12 +252,13 @@ pub fn run_sensitivity(job: &SensitivityJob, progress: &dyn Progress) -> Result<
 }
 
 /// The force terms' reference in words: `W_d = 1487.6 N (design-load)` or the involute at the file's μ.
-fn reference_text(spec: &ObjectiveSpec, base: &Evaluator, mu: f64) -> String {
+fn reference_text(spec: &ObjectiveSpec, base: &Evaluator, mu: f64, u: DisplayUnits) -> String {
     let force = [Metric::LoaPp, Metric::OloaPp, Metric::LoaH1, Metric::OloaH1];
     let refs: Vec<Reference> = spec.terms.iter().filter(|t| force.contains(&t.metric)).map(|t| t.reference).collect();
     let mut parts: Vec<String> = Vec::new();
     if refs.contains(&Reference::DesignLoad) {
-        parts.push(format!("the mean normal load at the design load W_d = {:.1} N (`design-load`)", base.design_load_force_n()));
+        parts
+            .push(format!("the mean normal load at the design load W_d = {} (`design-load`)", u.force_text(base.design_load_force_n(), 1)));
     }
     if refs.contains(&Reference::Involute) {
         parts.push(format!("the perfect involute at each operating point with μ_avg = {mu} (`involute`)"));
@@ -464,24 +470,24 @@ impl Sensitivity {
             let pad = 0.05 * (hi - lo);
             p.with_y_range(lo - pad, hi + pad)
         };
-        let (a, l) = (self.amount_bounds_m, self.length_bounds_m);
+        let (a, l, u) = (self.amount_bounds_m, self.length_bounds_m, self.display_units);
         Figure::Grid(
             Grid::new(format!("Optimum relief against friction: {} on {}", self.objective_name, self.config_name), 2)
                 .with_panel(panel(
                     "relief amount",
-                    "amount at the tip (µm)",
-                    &|r| r.relief_amount_m * 1e6,
-                    [&|r| r.region_1pct_amount_m.0 * 1e6, &|r| r.region_1pct_amount_m.1 * 1e6],
-                    &|r| r.recommended_amount_m * 1e6,
-                    (a.0 * 1e6, a.1 * 1e6),
+                    &format!("amount at the tip ({})", u.length_unit()),
+                    &|r| u.length(r.relief_amount_m),
+                    [&|r| u.length(r.region_1pct_amount_m.0), &|r| u.length(r.region_1pct_amount_m.1)],
+                    &|r| u.length(r.recommended_amount_m),
+                    (u.length(a.0), u.length(a.1)),
                 ))
                 .with_panel(panel(
                     "relief length",
-                    "roll length from the tip (mm)",
-                    &|r| r.relief_length_m * 1e3,
-                    [&|r| r.region_1pct_length_m.0 * 1e3, &|r| r.region_1pct_length_m.1 * 1e3],
-                    &|r| r.recommended_length_m * 1e3,
-                    (l.0 * 1e3, l.1 * 1e3),
+                    &format!("roll length from the tip ({})", u.big_unit()),
+                    &|r| u.big(r.relief_length_m),
+                    [&|r| u.big(r.region_1pct_length_m.0), &|r| u.big(r.region_1pct_length_m.1)],
+                    &|r| u.big(r.recommended_length_m),
+                    (u.big(l.0), u.big(l.1)),
                 )),
         )
     }
@@ -511,25 +517,22 @@ pub(super) fn f1(v: f64) -> String {
     fixed(v, 1)
 }
 
-/// `v` with two decimals, "–" if not finite (shared with the support band).
-pub(super) fn f2(v: f64) -> String {
-    fixed(v, 2)
-}
-
-fn f3(v: f64) -> String {
-    fixed(v, 3)
-}
-
 fn f5(v: f64) -> String {
     fixed(v, 5)
 }
 
-/// A region's envelope: `amount 2.08–6.25 µm × length 5.92–7.00 mm` (– when not mapped).
-fn range_text(a: (f64, f64), l: (f64, f64)) -> String {
+/// A region's envelope: `amount 2.08–6.25 µm × length 5.92–7.00 mm` (– when not mapped),
+/// in the config's units.
+fn range_text(a: (f64, f64), l: (f64, f64), u: DisplayUnits) -> String {
     if !(a.0.is_finite() && l.0.is_finite()) {
         return "not mapped".into();
     }
-    format!("amount {}–{} µm × length {}–{} mm", f2(a.0 * 1e6), f2(a.1 * 1e6), f3(l.0 * 1e3), f3(l.1 * 1e3))
+    format!("amount {} × length {}", u.small_range_text(a.0, Some(a.1), 2), u.mm_range_text(l.0, Some(l.1), 3))
+}
+
+/// A relief in words: `20.66 µm over 5.735 mm` in the config's units.
+fn relief_text(amount_m: f64, length_m: f64, u: DisplayUnits) -> String {
+    format!("{} over {}", u.small_text(amount_m, 2), u.mm_text(length_m, 3))
 }
 
 impl Sensitivity {
@@ -540,17 +543,16 @@ impl Sensitivity {
             "{} on {} ({} friction, force reference {}), optimum relief against μ_avg:\n",
             self.objective_name, self.config_name, self.friction_model, self.reference
         );
+        let u = self.display_units;
         for r in &self.rows {
             s.push_str(&format!(
-                "  μ = {:.3}: optimum {} µm over {} mm, J = {}, bound {}; within 1 %: {}; recommended {} µm over {} mm, relief worth {} % of the bearing force; {}\n",
+                "  μ = {:.3}: optimum {}, J = {}, bound {}; within 1 %: {}; recommended {}, relief worth {} % of the bearing force; {}\n",
                 r.mu,
-                f2(r.relief_amount_m * 1e6),
-                f3(r.relief_length_m * 1e3),
+                relief_text(r.relief_amount_m, r.relief_length_m, u),
                 f5(r.objective),
                 r.at_bound,
-                range_text(r.region_1pct_amount_m, r.region_1pct_length_m),
-                f2(r.recommended_amount_m * 1e6),
-                f3(r.recommended_length_m * 1e3),
+                range_text(r.region_1pct_amount_m, r.region_1pct_length_m, u),
+                relief_text(r.recommended_amount_m, r.recommended_length_m, u),
                 f1(r.relief_worth_percent),
                 r.status
             ));
@@ -568,14 +570,15 @@ impl Sensitivity {
         let joint = overlap(first.region_1pct_amount_m, last.region_1pct_amount_m)
             && overlap(first.region_1pct_length_m, last.region_1pct_length_m);
         let worth: Vec<String> = ok.iter().map(|r| format!("{} % at μ_avg = {}", f1(r.relief_worth_percent), r.mu)).collect();
+        let u = self.display_units;
         Some(format!(
-            "Friction moves the best relief from {} µm over {} mm at μ_avg = {} to {} µm over {} mm at μ_avg = {} (recommended designs {} µm / {} mm and {} µm / {} mm). Within 1 % of J* lie {} at μ_avg = {} and {} at μ_avg = {}: the two envelopes {}. The recommended relief is worth {} of the duty-cycle mean p-p LOA + OLOA pinion bearing force against the perfect involute at the same μ.",
-            f2(first.relief_amount_m * 1e6), f3(first.relief_length_m * 1e3), first.mu,
-            f2(last.relief_amount_m * 1e6), f3(last.relief_length_m * 1e3), last.mu,
-            f2(first.recommended_amount_m * 1e6), f3(first.recommended_length_m * 1e3),
-            f2(last.recommended_amount_m * 1e6), f3(last.recommended_length_m * 1e3),
-            range_text(first.region_1pct_amount_m, first.region_1pct_length_m), first.mu,
-            range_text(last.region_1pct_amount_m, last.region_1pct_length_m), last.mu,
+            "Friction moves the best relief from {} at μ_avg = {} to {} at μ_avg = {} (recommended designs {} and {}). Within 1 % of J* lie {} at μ_avg = {} and {} at μ_avg = {}: the two envelopes {}. The recommended relief is worth {} of the duty-cycle mean p-p LOA + OLOA pinion bearing force against the perfect involute at the same μ.",
+            relief_text(first.relief_amount_m, first.relief_length_m, u), first.mu,
+            relief_text(last.relief_amount_m, last.relief_length_m, u), last.mu,
+            relief_text(first.recommended_amount_m, first.recommended_length_m, u),
+            relief_text(last.recommended_amount_m, last.recommended_length_m, u),
+            range_text(first.region_1pct_amount_m, first.region_1pct_length_m, u), first.mu,
+            range_text(last.region_1pct_amount_m, last.region_1pct_length_m, u), last.mu,
             if joint { "overlap (the change is within the flatness of the objective)" } else { "do not overlap (friction moves the optimum beyond the flatness of the objective)" },
             worth.join(", ")
         ))
@@ -610,45 +613,48 @@ impl Sensitivity {
     }
 
     fn page(&self) -> Page {
+        let u = self.display_units;
+        let (a, l, n) = (u.length_unit(), u.big_unit(), u.force_unit());
         let headers = [
-            "μ_avg",
-            "optimum amount (µm)",
-            "optimum length (mm)",
-            "J*",
-            "at bound",
-            "1 % region: amount (µm)",
-            "1 % region: length (mm)",
-            "5 % region: amount (µm)",
-            "5 % region: length (mm)",
-            "recommended (µm / mm)",
-            "mean p-p LOA (N)",
-            "mean p-p OLOA (N)",
-            "involute mean p-p LOA + OLOA (N)",
-            "recommended mean p-p LOA + OLOA (N)",
-            "relief worth (%)",
-            "evaluations",
-            "status",
+            "μ_avg".to_string(),
+            format!("optimum amount ({a})"),
+            format!("optimum length ({l})"),
+            "J*".into(),
+            "at bound".into(),
+            format!("1 % region: amount ({a})"),
+            format!("1 % region: length ({l})"),
+            format!("5 % region: amount ({a})"),
+            format!("5 % region: length ({l})"),
+            format!("recommended ({a} / {l})"),
+            format!("mean p-p LOA ({n})"),
+            format!("mean p-p OLOA ({n})"),
+            format!("involute mean p-p LOA + OLOA ({n})"),
+            format!("recommended mean p-p LOA + OLOA ({n})"),
+            "relief worth (%)".into(),
+            "evaluations".into(),
+            "status".into(),
         ];
-        let span = |(a, b): (f64, f64), k: f64, d: usize| format!("{} … {}", fixed(a * k, d), fixed(b * k, d));
+        let (am, mm, nf) = (|m: f64| u.small_cell(m, 2), |m: f64| u.mm_cell(m, 3), |x: f64| u.force_cell(x, 1));
+        let span = |(a, b): (f64, f64), c: &dyn Fn(f64) -> String| format!("{} … {}", c(a), c(b));
         let rows = self
             .rows
             .iter()
             .map(|r| {
                 vec![
                     format!("{}", r.mu),
-                    f2(r.relief_amount_m * 1e6),
-                    f3(r.relief_length_m * 1e3),
+                    am(r.relief_amount_m),
+                    mm(r.relief_length_m),
                     f5(r.objective),
                     r.at_bound.clone(),
-                    span(r.region_1pct_amount_m, 1e6, 2),
-                    span(r.region_1pct_length_m, 1e3, 3),
-                    span(r.region_5pct_amount_m, 1e6, 2),
-                    span(r.region_5pct_length_m, 1e3, 3),
-                    format!("{} / {}", f2(r.recommended_amount_m * 1e6), f3(r.recommended_length_m * 1e3)),
-                    f1(r.bearing_loa_pp_mean_n),
-                    f1(r.bearing_oloa_pp_mean_n),
-                    f1(r.involute_bearing_loa_pp_mean_n + r.involute_bearing_oloa_pp_mean_n),
-                    f1(r.recommended_bearing_total_pp_mean_n),
+                    span(r.region_1pct_amount_m, &am),
+                    span(r.region_1pct_length_m, &mm),
+                    span(r.region_5pct_amount_m, &am),
+                    span(r.region_5pct_length_m, &mm),
+                    format!("{} / {}", am(r.recommended_amount_m), mm(r.recommended_length_m)),
+                    nf(r.bearing_loa_pp_mean_n),
+                    nf(r.bearing_oloa_pp_mean_n),
+                    nf(r.involute_bearing_loa_pp_mean_n + r.involute_bearing_oloa_pp_mean_n),
+                    nf(r.recommended_bearing_total_pp_mean_n),
                     f1(r.relief_worth_percent),
                     r.evaluations.to_string(),
                     r.status.clone(),
@@ -661,7 +667,7 @@ impl Sensitivity {
             page = page.paragraph(p);
         }
         page.heading(2, "Optimum against μ_avg")
-            .table(headers.iter().map(|h| h.to_string()).collect(), rows)
+            .table(headers.to_vec(), rows)
             .paragraph("Amounts at the tip and roll lengths along the line of action from the tip (both gears); means are duty-cycle weighted over the objective's torques and speeds; forces are the pinion bearing's. `at bound` names the design bounds the optimum sits on. The 1 % and 5 % regions are the envelopes of the designs with J ≤ 1.01 J* and ≤ 1.05 J* (a curved valley does not fill its envelope); the recommended design is the one of the 1 % region furthest from its boundary and from the design bounds, in manufacturing tolerances; `relief worth` is 100 (1 − its mean p-p LOA + OLOA force / the involute's). `status` is `ok`, `not-converged` (a Nelder–Mead start used up its restarts while still improving), `infeasible: …` or `failed: …`. Data: `sensitivity.csv`, `sensitivity.json` (SI).")
             .figure("optimum_vs_mu", "Optimum relief amount (left) and roll length (right) against μ_avg with the 1 % region's envelope and the recommended design; dashed: the design bounds of the objective file.")
             .assumed(&self.assumed)

@@ -14,24 +14,25 @@ pub(super) fn face_load_csv(f: &FaceLoadOut) -> Result<Vec<u8>, csv::Error> {
 }
 
 /// Write `face-load.csv` and the `face-load` figure; returns the figure's (stem, caption).
-pub(super) fn write_face_load_figure(f: &FaceLoadOut, dir: &Path) -> Result<(String, String), ReportError> {
+pub(super) fn write_face_load_figure(f: &FaceLoadOut, dir: &Path, u: DisplayUnits) -> Result<(String, String), ReportError> {
     let csv = face_load_csv(f).map_err(|e| ReportError::Render { path: dir.join("face-load.csv"), message: e.to_string() })?;
     write_atomic(&dir.join("face-load.csv"), &csv)?;
     let l = &f.load;
     let total: f64 = l.slice_load_n.iter().sum();
-    let title = format!("face load of the {} design at the design load T_p = {:.1} N·m, pair at the pitch point", f.design, l.torque_nm);
+    let title =
+        format!("face load of the {} design at the design load T_p = {}, pair at the pitch point", f.design, u.torque_text(l.torque_nm, 1));
     let label = format!("{}, K_Hβ = {:.3}", f.design, l.face_load_factor);
     crate::contact::figures::write_face_load(dir, &[(label, l.y_m.clone(), l.line_load_n_per_m.clone())], &title)?;
     let caption = format!(
-        "Face load distribution of the {} design at the design load (relief.peak_torque = {:.2} N·m) with the config's misalignment (and with `contact.support_misalignment` the supports' γ' W at this load): line load per slice across the face of the pair at the pitch point ({} slices, {} loaded), K_Hβ = max/mean line load = {:.4}; the slices carry {:.2} N of the mesh load W = T/r_bp = {:.2} N (all pairs at this position: {:.2} N). Data: face-load.csv.",
+        "Face load distribution of the {} design at the design load (relief.peak_torque = {}) with the config's misalignment (and with `contact.support_misalignment` the supports' γ' W at this load): line load per slice across the face of the pair at the pitch point ({} slices, {} loaded), K_Hβ = max/mean line load = {:.4}; the slices carry {} of the mesh load W = T/r_bp = {} (all pairs at this position: {}). Data: face-load.csv (SI).",
         f.design,
-        l.torque_nm,
+        u.torque_text(l.torque_nm, 2),
         l.y_m.len(),
         l.loaded_slices,
         l.face_load_factor,
-        total,
-        l.mesh_load_n,
-        l.position_load_n
+        u.force_text(total, 2),
+        u.force_text(l.mesh_load_n, 2),
+        u.force_text(l.position_load_n, 2)
     );
     Ok(("face-load".into(), caption))
 }
@@ -142,13 +143,14 @@ pub(super) fn figures(
         Ok(())
     };
     let designs: Vec<ReliefDesign> = evals.iter().map(|e| e.design.clone()).collect();
+    let u = units(ev);
     for f in landscape(ev, result, &designs) {
         save(f)?;
     }
     save(convergence(result))?;
     save(vs_torque(ev, &designs))?;
     save(harris(ev, &designs))?;
-    if let Some(f) = pareto(result, evals) {
+    if let Some(f) = pareto(result, evals, u) {
         save(f)?;
     }
     let chart = &summary.manufacturing.chart;
@@ -233,7 +235,12 @@ pub fn interpolated_landscape(
 }
 
 /// Marks the designs inside the map's box; returns the map and the designs outside it.
-pub(super) fn mark_designs(mut hm: HeatMap, designs: &[ReliefDesign], at: &dyn Fn(&ReliefDesign) -> (f64, f64)) -> (HeatMap, Vec<String>) {
+pub(super) fn mark_designs(
+    mut hm: HeatMap,
+    designs: &[ReliefDesign],
+    at: &dyn Fn(&ReliefDesign) -> (f64, f64),
+    u: DisplayUnits,
+) -> (HeatMap, Vec<String>) {
     let (alo, ahi) = (hm.x[0], hm.x[hm.x.len() - 1]);
     let (llo, lhi) = (hm.y[0], hm.y[hm.y.len() - 1]);
     let mut outside = Vec::new();
@@ -242,7 +249,14 @@ pub(super) fn mark_designs(mut hm: HeatMap, designs: &[ReliefDesign], at: &dyn F
         if (alo..=ahi).contains(&a) && (llo..=lhi).contains(&l) {
             hm = hm.with_marker(a, l, d.name.clone());
         } else if d.name != "none" {
-            outside.push(format!("{} ({a:.1} µm, {l:.2} mm)", d.name));
+            outside.push(format!(
+                "{} ({a:.p$} {}, {l:.q$} {})",
+                d.name,
+                u.length_unit(),
+                u.big_unit(),
+                p = lesser(u, 1),
+                q = greater(u, 2)
+            ));
         }
     }
     (hm, outside)
@@ -258,17 +272,23 @@ pub fn landscape(ev: &Evaluator, result: &OptimizeResult, designs: &[ReliefDesig
     let b = ev.spec.bounds;
     let pts: Vec<(f64, f64, f64)> = result.records.iter().map(|r| (r.x[0], r.x[1], map_value(&r.eval))).collect();
     let (x, y, z) = interpolated_landscape(&pts, b.amount_m, b.length_m);
+    let u = units(ev);
+    let (x, y) = if u == DisplayUnits::Si {
+        (x, y)
+    } else {
+        (x.iter().map(|a| u.length(a * 1e-6)).collect(), y.iter().map(|l| u.big(l * 1e-3)).collect())
+    };
     let hm = HeatMap::new(
         format!("Objective J over relief amount and length ({})", ev.spec.name),
-        "relief amount (µm)",
-        "relief roll length (mm)",
+        format!("relief amount ({})", u.length_unit()),
+        format!("relief roll length ({})", u.big_unit()),
         "objective J (–)",
         x,
         y,
         z,
     )
-    .with_points(pts.iter().map(|p| (p.0 * 1e6, p.1 * 1e3)).collect(), "evaluated designs");
-    let (hm, outside) = mark_designs(hm, designs, &|d| (mean_amount(d) * 1e6, mean_length(d) * 1e3));
+    .with_points(pts.iter().map(|p| (u.length(p.0), u.big(p.1))).collect(), "evaluated designs");
+    let (hm, outside) = mark_designs(hm, designs, &|d| (u.length(mean_amount(d)), u.big(mean_length(d))), u);
     let mut cap = format!(
         "Objective J interpolated (natural neighbour, {n} × {n} cells) from all {} evaluations (dots: the {}-point grid, the random samples and the Nelder–Mead steps; grey: nearest evaluation infeasible or not evaluable), with the optimum and the classical designs marked",
         pts.len(),
@@ -280,9 +300,8 @@ pub fn landscape(ev: &Evaluator, result: &OptimizeResult, designs: &[ReliefDesig
     }
     if let Some((c0, c1)) = b.crowning_m {
         cap.push_str(&format!(
-            "; the lead crowning is a design variable ({}…{} µm): the evaluations at every crowning are projected onto the amount–length plane",
-            um(c0),
-            um(c1)
+            "; the lead crowning is a design variable ({}): the evaluations at every crowning are projected onto the amount–length plane",
+            u.small_range_text(c0, Some(c1), 2)
         ));
     }
     vec![(hm.into(), "landscape", cap + ".")]
@@ -295,6 +314,7 @@ pub(super) fn landscape_slices(ev: &Evaluator, result: &OptimizeResult, designs:
     use rayon::prelude::*;
     let best = &result.best().x;
     let (amounts, lengths) = &result.grid_axes;
+    let u = units(ev);
     let mut out = Vec::new();
     for (k, who, stem) in [(0, "pinion", "landscape-pinion"), (2, "gear", "landscape-gear")] {
         let xs: Vec<Vec<f64>> = lengths
@@ -311,20 +331,21 @@ pub(super) fn landscape_slices(ev: &Evaluator, result: &OptimizeResult, designs:
         let j: Vec<f64> = xs.par_iter().map(|x| map_value(&ev.evaluate(&ev.design("slice", x)))).collect();
         let z: Vec<Vec<f64>> = j.chunks(amounts.len()).map(|c| c.to_vec()).collect();
         let other = if k == 0 { "gear" } else { "pinion" };
-        let (oa, ol) = (best[2 - k] * 1e6, best[3 - k] * 1e3);
+        let (ua, ul) = (u.length_unit(), u.big_unit());
+        let held = format!("{} {ua} / {} {ul}", u.small_cell(best[2 - k], 1), u.mm_cell(best[3 - k], 2));
         let hm = HeatMap::new(
-            format!("J over the {who}'s relief, {other} at the optimum's {oa:.1} µm / {ol:.2} mm ({})", ev.spec.name),
-            format!("{who} relief amount (µm)"),
-            format!("{who} relief roll length (mm)"),
+            format!("J over the {who}'s relief, {other} at the optimum's {held} ({})", ev.spec.name),
+            format!("{who} relief amount ({ua})"),
+            format!("{who} relief roll length ({ul})"),
             "objective J (–)",
-            amounts.iter().map(|a| a * 1e6).collect(),
-            lengths.iter().map(|l| l * 1e3).collect(),
+            amounts.iter().map(|&a| u.length(a)).collect(),
+            lengths.iter().map(|&l| u.big(l)).collect(),
             z,
         );
         let tooth = |d: &ReliefDesign| if k == 0 { d.pinion } else { d.gear };
-        let (hm, outside) = mark_designs(hm, designs, &|d| tooth(d).map_or((0.0, 0.0), |r| (r.amount_m * 1e6, r.length_m * 1e3)));
+        let (hm, outside) = mark_designs(hm, designs, &|d| tooth(d).map_or((0.0, 0.0), |r| (u.length(r.amount_m), u.big(r.length_m))), u);
         let mut cap = format!(
-            "Slice through the optimum: J over the {who}'s relief amount and length on a {} × {} grid ({} fresh evaluations), the {other}'s relief held at the optimum's {oa:.1} µm / {ol:.2} mm (grey: infeasible or not evaluable); designs marked at their {who} relief",
+            "Slice through the optimum: J over the {who}'s relief amount and length on a {} × {} grid ({} fresh evaluations), the {other}'s relief held at the optimum's {held} (grey: infeasible or not evaluable); designs marked at their {who} relief",
             amounts.len(),
             lengths.len(),
             xs.len()
@@ -364,21 +385,25 @@ pub fn vs_torque(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
     let (s, w) = ev.speeds();
     let speeds: Vec<(f64, f64)> = s.into_iter().zip(w).collect();
     let sweeps: Vec<Result<Vec<PointResult>, String>> = designs.iter().map(|d| ev.points(d, &torques, true)).collect();
+    let u = units(ev);
+    let tlabel = format!("pinion torque ({})", u.torque_unit());
     let panel = |title: &str, ylabel: &str, f: &dyn Fn(&PointResult) -> f64| {
-        let mut p = LinePlot::new(title, "pinion torque (N·m)", ylabel);
+        let mut p = LinePlot::new(title, &tlabel, ylabel);
         for (i, (d, s)) in designs.iter().zip(&sweeps).enumerate() {
             if let Ok(pts) = s {
                 let (x, y) = speed_weighted(pts, &speeds, f);
+                let x = x.iter().map(|&t| u.torque(t)).collect();
                 p = p.with_series(style(i, &d.name, Series::line(d.name.clone(), x, y)));
             }
         }
-        p.with_vline(ev.spec.largest_duty_torque_nm(), "largest duty-cycle torque")
+        p.with_vline(u.torque(ev.spec.largest_duty_torque_nm()), "largest duty-cycle torque")
     };
+    let (fl, sl) = (u.force_unit(), u.length_unit());
     let grid = Grid::new(format!("p-p responses vs torque {} ({} friction)", speeds_title(&speeds), ev.friction.name()), 2)
-        .with_panel(panel("p-p LOA bearing force", "p-p F_LOA (N)", &|p| Metric::LoaPp.at(p)))
-        .with_panel(panel("p-p OLOA bearing force", "p-p F_OLOA (N)", &|p| Metric::OloaPp.at(p)))
-        .with_panel(panel("p-p static transmission error", "p-p STE (µm)", &|p| Metric::StePp.at(p) * 1e6))
-        .with_panel(panel("p-p dynamic transmission error", "p-p DTE (µm)", &|p| Metric::DtePp.at(p) * 1e6));
+        .with_panel(panel("p-p LOA bearing force", &format!("p-p F_LOA ({fl})"), &|p| u.force(Metric::LoaPp.at(p))))
+        .with_panel(panel("p-p OLOA bearing force", &format!("p-p F_OLOA ({fl})"), &|p| u.force(Metric::OloaPp.at(p))))
+        .with_panel(panel("p-p static transmission error", &format!("p-p STE ({sl})"), &|p| u.length(Metric::StePp.at(p))))
+        .with_panel(panel("p-p dynamic transmission error", &format!("p-p DTE ({sl})"), &|p| u.length(Metric::DtePp.at(p))));
     let failed: Vec<String> =
         designs.iter().zip(&sweeps).filter_map(|(d, s)| s.as_ref().err().map(|e| format!("{}: {e}", d.name))).collect();
     let mut cap = "p-p pinion bearing forces along and off the line of action, p-p STE and p-p DTE vs pinion torque for the perfect involute, the classical short, medium and long reliefs, the STE-only optimum and the optimum".to_string()
@@ -394,15 +419,17 @@ pub(super) fn harris(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
     let model = ev.model;
     let k = |s: f64| model.k(s);
     let ht: Vec<f64> = ev.map_torques();
-    let mut harris = LinePlot::new("Harris map", "pinion torque (N·m)", "p-p STE (µm)");
+    let u = units(ev);
+    let xt: Vec<f64> = ht.iter().map(|&t| u.torque(t)).collect();
+    let mut harris = LinePlot::new("Harris map", format!("pinion torque ({})", u.torque_unit()), format!("p-p STE ({})", u.length_unit()));
     for (i, d) in designs.iter().enumerate() {
-        let y: Vec<f64> = model.static_model(d, &k).harris(&ht).iter().map(|v| v * 1e6).collect();
-        let s = Series::line(d.name.clone(), ht.clone(), y).with_color(i);
+        let y: Vec<f64> = model.static_model(d, &k).harris(&ht).iter().map(|&v| u.length(v)).collect();
+        let s = Series::line(d.name.clone(), xt.clone(), y).with_color(i);
         harris = harris.with_series(if d.name == "optimum" { s } else { s.dashed() });
     }
     let harris = harris
-        .with_vline(model.config.relief_peak_torque_nm, "design load (relief.peak_torque)")
-        .with_vline(ev.spec.largest_duty_torque_nm(), "largest duty-cycle torque");
+        .with_vline(u.torque(model.config.relief_peak_torque_nm), "design load (relief.peak_torque)")
+        .with_vline(u.torque(ev.spec.largest_duty_torque_nm()), "largest duty-cycle torque");
     (
         harris.into(),
         "harris",
@@ -411,13 +438,13 @@ pub(super) fn harris(ev: &Evaluator, designs: &[ReliefDesign]) -> FigureOut {
 }
 
 /// 5. Pareto front of duty-cycle mean p-p STE vs p-p OLOA bearing force (none if no OLOA value is finite).
-pub(super) fn pareto(result: &OptimizeResult, evals: &[Evaluation]) -> Option<FigureOut> {
+pub(super) fn pareto(result: &OptimizeResult, evals: &[Evaluation], u: DisplayUnits) -> Option<FigureOut> {
     let pts: Vec<(f64, f64)> = result
         .records
         .iter()
         .map(|r| {
             if r.eval.status == Status::Ok {
-                (r.eval.term(Metric::StePp).mean_si * 1e6, r.eval.term(Metric::OloaPp).mean_si)
+                (u.length(r.eval.term(Metric::StePp).mean_si), u.force(r.eval.term(Metric::OloaPp).mean_si))
             } else {
                 (f64::NAN, f64::NAN)
             }
@@ -431,19 +458,40 @@ pub(super) fn pareto(result: &OptimizeResult, evals: &[Evaluation]) -> Option<Fi
     let (px, py): (Vec<f64>, Vec<f64>) = front.iter().map(|&i| pts[i]).unzip();
     let pf = LinePlot::new(
         "Pareto front: p-p STE vs p-p OLOA bearing force",
-        "duty-cycle mean p-p STE (µm)",
-        "duty-cycle mean p-p OLOA bearing force (N)",
+        format!("duty-cycle mean p-p STE ({})", u.length_unit()),
+        format!("duty-cycle mean p-p OLOA bearing force ({})", u.force_unit()),
     );
     let mut pf = scatter_all(pf, "evaluations", ax, ay, 7).with_series(Series::line("non-dominated", px, py).with_color(0).with_markers());
     for (i, e) in evals.iter().enumerate() {
         if e.status == Status::Ok && e.term(Metric::OloaPp).mean_si.is_finite() {
             pf = pf.with_series(
-                Series::scatter(e.design.name.clone(), vec![e.term(Metric::StePp).mean_si * 1e6], vec![e.term(Metric::OloaPp).mean_si])
-                    .with_color(i + 1),
+                Series::scatter(
+                    e.design.name.clone(),
+                    vec![u.length(e.term(Metric::StePp).mean_si)],
+                    vec![u.force(e.term(Metric::OloaPp).mean_si)],
+                )
+                .with_color(i + 1),
             );
         }
     }
     Some((pf.into(), "pareto", "Duty-cycle mean p-p STE vs p-p OLOA bearing force of every feasible evaluation, the non-dominated front, the classical designs and the optimum.".into()))
+}
+
+/// Decimals of a small length (µm `d`, µin one fewer) and of a gear-size length (mm `d`, in one more).
+fn lesser(u: DisplayUnits, d: usize) -> usize {
+    if u == DisplayUnits::Us {
+        d.saturating_sub(1)
+    } else {
+        d
+    }
+}
+
+fn greater(u: DisplayUnits, d: usize) -> usize {
+    if u == DisplayUnits::Us {
+        d + 1
+    } else {
+        d
+    }
 }
 
 pub(super) fn mean_length(d: &ReliefDesign) -> f64 {

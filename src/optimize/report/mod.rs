@@ -9,8 +9,7 @@ use crate::model::PairModel;
 use crate::objective::{mean_amount, ConstraintCheck, Evaluation, Evaluator, Metric, Reference, Status};
 use crate::report::{save_figure_default, write_atomic, Figure, Grid, HeatMap, LinePlot, Page, ReportError, Series, StagedDir};
 use crate::study::PointResult;
-use crate::units::rad_s_to_rpm;
-use crate::units::us::NM_PER_LBIN;
+use crate::units::{rad_s_to_rpm, DisplayUnits};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -31,6 +30,12 @@ pub(crate) fn shape_name(s: crate::geometry::relief::Shape) -> &'static str {
     }
 }
 
+/// The units the config is written in: its report's text and figures follow them (issue 26
+/// item 6); the JSON and CSV files stay SI.
+fn units(ev: &Evaluator) -> DisplayUnits {
+    ev.model.config.units
+}
+
 fn f(x: f64, digits: usize) -> String {
     if x.is_finite() {
         format!("{x:.digits$}")
@@ -40,53 +45,50 @@ fn f(x: f64, digits: usize) -> String {
 }
 
 fn design_table(summary: &Summary, ev: &Evaluator) -> (Vec<String>, Vec<Vec<String>>) {
+    let u = units(ev);
+    let (a, l, n) = (u.length_unit(), u.big_unit(), u.force_unit());
     let mut headers: Vec<String> =
-        ["design", "amount p/g (µm)", "length p/g (mm)", "start roll angle p/g (deg)"].iter().map(|s| s.to_string()).collect();
+        vec!["design".into(), format!("amount p/g ({a})"), format!("length p/g ({l})"), "start roll angle p/g (deg)".into()];
     for t in &ev.spec.terms {
         headers.push(format!("{} / ref (w = {})", t.metric.name(), t.weight));
     }
-    headers.extend(
-        [
-            "mean p-p LOA (N)",
-            "mean p-p OLOA (N)",
-            "mean p-p STE (µm)",
-            "p-p STE at largest duty torque (µm)",
-            "p-p STE at design load (µm)",
-            "mean p-p DTE (µm)",
-            "friction loss (W)",
-            "objective J",
-            "worst J (band)",
-            "status",
-        ]
-        .iter()
-        .map(|s| s.to_string()),
-    );
+    headers.extend([
+        format!("mean p-p LOA ({n})"),
+        format!("mean p-p OLOA ({n})"),
+        format!("mean p-p STE ({a})"),
+        format!("p-p STE at largest duty torque ({a})"),
+        format!("p-p STE at design load ({a})"),
+        format!("mean p-p DTE ({a})"),
+        "friction loss (W)".into(),
+        "objective J".into(),
+        "worst J (band)".into(),
+        "status".into(),
+    ]);
     let rows = summary
         .designs
         .iter()
         .map(|r| {
-            let pg = |g: fn(&ToothOut) -> f64, k: f64, d: usize| {
-                let none = if k == 1.0 { "–" } else { "0" };
-                let v = |t: &Option<ToothOut>| t.as_ref().map_or(none.into(), |t| f(g(t) * k, d));
+            let pg = |g: &dyn Fn(&ToothOut) -> String, none: &str| {
+                let v = |t: &Option<ToothOut>| t.as_ref().map_or(none.into(), g);
                 format!("{} / {}", v(&r.design.pinion), v(&r.design.gear))
             };
             let mut row = vec![
                 if r.recommended { format!("{} (recommended)", r.design.name) } else { r.design.name.clone() },
-                pg(|t| t.amount_m, 1e6, 2),
-                pg(|t| t.length_m, 1e3, 3),
-                pg(|t| t.start_roll_angle_deg, 1.0, 2),
+                pg(&|t| u.small_cell(t.amount_m, 2), "0"),
+                pg(&|t| u.mm_cell(t.length_m, 3), "0"),
+                pg(&|t| f(t.start_roll_angle_deg, 2), "–"),
             ];
             for t in &ev.spec.terms {
                 row.push(f(r.terms.get(t.metric.name()).copied().unwrap_or(f64::NAN), 4));
             }
             let m = |k: &str| r.means_si.get(k).copied().unwrap_or(f64::NAN);
             row.extend([
-                f(m("loa_pp"), 1),
-                f(m("oloa_pp"), 1),
-                f(m("ste_pp") * 1e6, 3),
-                f(r.ste_pp_at_peak_m * 1e6, 3),
-                f(r.ste_pp_at_design_load_m * 1e6, 3),
-                f(m("dte_pp") * 1e6, 3),
+                u.force_cell(m("loa_pp"), 1),
+                u.force_cell(m("oloa_pp"), 1),
+                u.small_cell(m("ste_pp"), 3),
+                u.small_cell(r.ste_pp_at_peak_m, 3),
+                u.small_cell(r.ste_pp_at_design_load_m, 3),
+                u.small_cell(m("dte_pp"), 3),
                 f(m("power_loss"), 2),
                 f(r.objective, 4),
                 f(r.worst_objective, 4),
@@ -110,7 +112,7 @@ pub fn write_report(
     let dir = staged.path();
     let mut figs = figures(ev, result, summary, evals, dir)?;
     if let Some(f) = &summary.face_load {
-        figs.push(write_face_load_figure(f, dir)?);
+        figs.push(write_face_load_figure(f, dir, units(ev))?);
     }
     write_data_files(ev, result, summary, dir)?;
     let page = report_page(ev, summary, &figs);
@@ -173,7 +175,7 @@ fn report_page(ev: &Evaluator, summary: &Summary, figs: &[(String, String)]) -> 
         .paragraph(summary.recommendation.clone())
         .assumed(&summary.assumed);
     if let Some(r) = &summary.near_optimal {
-        page = region_section(page, r, &summary.optimum_at_bound);
+        page = region_section(page, r, &summary.optimum_at_bound, units(ev));
     }
     if !summary.constraints.is_empty() {
         page = page.heading(2, "Constraints").table(
@@ -181,7 +183,8 @@ fn report_page(ev: &Evaluator, summary: &Summary, figs: &[(String, String)]) -> 
             summary.constraints.iter().map(|c| vec![c.key.clone(), c.quantity.clone(), c.comparison()]).collect(),
         );
     }
-    let (mh, mrows) = manufacturing_table(&summary.manufacturing);
+    let u = units(ev);
+    let (mh, mrows) = manufacturing_table(&summary.manufacturing, u);
     page = page.heading(2, "Manufacturing recommendation").table(mh, mrows).paragraph(manufacturing_text(ev, &summary.manufacturing));
     page = page.heading(2, "Designs");
     let (h, rows) = design_table(summary, ev);
@@ -190,18 +193,22 @@ fn report_page(ev: &Evaluator, summary: &Summary, figs: &[(String, String)]) -> 
         summary.normalisation
     ));
     page = page.heading(2, "Duty cycle").table(
-        vec!["pinion torque (N·m)".into(), "pinion torque (lb·in)".into(), "weight (–)".into()],
-        spec.torques_nm.iter().zip(&spec.torque_weights).map(|(t, w)| vec![f(*t, 2), f(t / NM_PER_LBIN, 0), f(*w, 4)]).collect(),
+        vec!["pinion torque (N·m)".into(), "pinion torque (lb-in)".into(), "weight (–)".into()],
+        spec.torques_nm
+            .iter()
+            .zip(&spec.torque_weights)
+            .map(|(t, w)| vec![f(*t, 2), f(DisplayUnits::Us.torque(*t), 0), f(*w, 4)])
+            .collect(),
     );
     page = page.paragraph(format!(
-        "Speeds: {}. Design box: amount {}…{} µm, length {:.3}…{:.3} mm{}.{}",
+        "Speeds: {}. Design box: amount {}, length {}{}.{}",
         speeds.iter().zip(&sw).map(|(s, w)| format!("{:.0} rpm (weight {:.3})", rad_s_to_rpm(*s), w)).collect::<Vec<_>>().join(", "),
-        um(spec.bounds.amount_m.0),
-        um(spec.bounds.amount_m.1),
-        spec.bounds.length_m.0 * 1e3,
-        spec.bounds.length_m.1 * 1e3,
-        spec.bounds.crowning_m.map_or(String::new(), |(c0, c1)| format!(", lead crowning {}…{} µm (both gears)", um(c0), um(c1))),
-        spec.robust.map_or(String::new(), |r| format!(" Robustness: {}.", band_text(&r)))
+        u.small_range_text(spec.bounds.amount_m.0, Some(spec.bounds.amount_m.1), 2),
+        u.mm_range_text(spec.bounds.length_m.0, Some(spec.bounds.length_m.1), 3),
+        spec.bounds
+            .crowning_m
+            .map_or(String::new(), |(c0, c1)| format!(", lead crowning {} (both gears)", u.small_range_text(c0, Some(c1), 2))),
+        spec.robust.map_or(String::new(), |r| format!(" Robustness: {}.", band_text(&r, u)))
     ));
     if !summary.band_spread.is_empty() {
         page = page.heading(2, "Spread over the tolerance band").table(
@@ -211,7 +218,7 @@ fn report_page(ev: &Evaluator, summary: &Summary, figs: &[(String, String)]) -> 
         page = page.paragraph(format!(
             "The {} design with pinion and gear deviating independently over the band ({}). Terms are duty-cycle means in the unit shown; constraints are checked at every band point.",
             summary.recommended.clone().or(summary.least_violating.clone()).unwrap_or_default(),
-            spec.robust.map_or(String::new(), |r| band_text(&r))
+            spec.robust.map_or(String::new(), |r| band_text(&r, u))
         ));
     }
     page = page.heading(2, "Defaults and warnings").paragraph(defaults_text(summary, spec));
@@ -225,8 +232,9 @@ fn report_page(ev: &Evaluator, summary: &Summary, figs: &[(String, String)]) -> 
 }
 
 /// The near-optimal regions as a table (report section "Near-optimal region").
-fn region_section(page: Page, r: &crate::optimize::NearOptimal, at_bound: &[String]) -> Page {
-    let headers = ["within", "J up to", "amount (µm)", "roll length (mm)", "designs", "islands", "bounds reached"];
+fn region_section(page: Page, r: &crate::optimize::NearOptimal, at_bound: &[String], u: DisplayUnits) -> Page {
+    let (a, l) = (format!("amount ({})", u.length_unit()), format!("roll length ({})", u.big_unit()));
+    let headers = ["within", "J up to", &a, &l, "designs", "islands", "bounds reached"];
     let rows = r
         .regions
         .iter()
@@ -234,8 +242,8 @@ fn region_section(page: Page, r: &crate::optimize::NearOptimal, at_bound: &[Stri
             vec![
                 format!("{:.0} % of J*", 100.0 * g.tolerance),
                 format!("{:.5}", g.threshold),
-                format!("{} … {}", um(g.amount_m.0), um(g.amount_m.1)),
-                format!("{:.3} … {:.3}", g.length_m.0 * 1e3, g.length_m.1 * 1e3),
+                format!("{} … {}", u.small_cell(g.amount_m.0, 2), u.small_cell(g.amount_m.1, 2)),
+                format!("{} … {}", u.mm_cell(g.length_m.0, 3), u.mm_cell(g.length_m.1, 3)),
                 g.designs.to_string(),
                 g.islands.to_string(),
                 if g.bounds_reached.is_empty() { "none".into() } else { g.bounds_reached.join(", ") },
@@ -243,17 +251,17 @@ fn region_section(page: Page, r: &crate::optimize::NearOptimal, at_bound: &[Stri
         })
         .collect();
     page.heading(2, "Near-optimal region").table(headers.iter().map(|h| h.to_string()).collect(), rows).paragraph(format!(
-        "Every design evaluated with J ≤ (1 + δ) J*, J* = {:.5} at {} µm over {:.3} mm (design bounds the optimum sits on: {}). The ranges are the envelopes of those designs on a lattice of {} µm × {:.3} mm ({} lattice designs{}); a region that is a curved valley does not fill its envelope. The recommended design, {} µm over {:.3} mm (J = {:.5}), is the 1 % design furthest from the region's boundary and the design bounds ({:.2} manufacturing tolerances).",
+        "Every design evaluated with J ≤ (1 + δ) J*, J* = {:.5} at {} over {} (design bounds the optimum sits on: {}). The ranges are the envelopes of those designs on a lattice of {} × {} ({} lattice designs{}); a region that is a curved valley does not fill its envelope. The recommended design, {} over {} (J = {:.5}), is the 1 % design furthest from the region's boundary and the design bounds ({:.2} manufacturing tolerances).",
         r.best_objective,
-        um(r.best_amount_m),
-        r.best_length_m * 1e3,
+        u.small_text(r.best_amount_m, 2),
+        u.mm_text(r.best_length_m, 3),
         if at_bound.is_empty() { "none".into() } else { at_bound.join(", ") },
-        um(r.step_m.0),
-        r.step_m.1 * 1e3,
+        u.small_text(r.step_m.0, 2),
+        u.mm_text(r.step_m.1, 3),
         r.lattice_designs,
         if r.complete { ", every region bracketed" } else { ", stopped at the design budget" },
-        um(r.pick.amount_m),
-        r.pick.length_m * 1e3,
+        u.small_text(r.pick.amount_m, 2),
+        u.mm_text(r.pick.length_m, 3),
         r.pick.objective,
         r.pick.clearance
     ))

@@ -3,18 +3,19 @@
 use super::*;
 
 /// The manufacturing section of the report: one row per relieved gear.
-pub(super) fn manufacturing_table(m: &ManufacturingOut) -> (Vec<String>, Vec<Vec<String>>) {
+pub(super) fn manufacturing_table(m: &ManufacturingOut, u: DisplayUnits) -> (Vec<String>, Vec<Vec<String>>) {
+    let (a, l) = (u.length_unit(), u.big_unit());
     let h = [
-        "gear",
-        "shape",
-        "amount at tip (µm)",
-        "start-of-modification diameter (mm)",
-        "start roll angle (deg)",
-        "roll length (mm)",
-        "tip diameter / roll angle",
-        "tolerance (amount, length)",
-        "start diameter over the band (mm)",
-        "to the shop (rounded)",
+        "gear".to_string(),
+        "shape".into(),
+        format!("amount at tip ({a})"),
+        format!("start-of-modification diameter ({l})"),
+        "start roll angle (deg)".into(),
+        format!("roll length ({l})"),
+        "tip diameter / roll angle".into(),
+        "tolerance (amount, length)".into(),
+        format!("start diameter over the band ({l})"),
+        "to the shop (rounded)".into(),
     ];
     let rows = m
         .chart
@@ -24,23 +25,32 @@ pub(super) fn manufacturing_table(m: &ManufacturingOut) -> (Vec<String>, Vec<Vec
             vec![
                 t.gear.to_string(),
                 shape_name(t.shape).to_string(),
-                f(t.amount_m * 1e6, 2),
-                f(t.start_diameter_m * 1e3, 3),
+                u.small_cell(t.amount_m, 2),
+                u.mm_cell(t.start_diameter_m, 3),
                 f(t.start_roll_angle_deg, 2),
-                f(t.length_m * 1e3, 3),
-                format!("{} mm / {} deg", f(t.tip_diameter_m * 1e3, 3), f(t.tip_roll_angle_deg, 2)),
-                format!("±{} µm, ±{} mm", f(t.amount_tolerance_m * 1e6, 1), f(t.length_tolerance_m * 1e3, 2)),
-                format!("{} … {}", f(t.start_diameter_band_m.0 * 1e3, 2), f(t.start_diameter_band_m.1 * 1e3, 2)),
+                u.mm_cell(t.length_m, 3),
+                format!("{} {l} / {} deg", u.mm_cell(t.tip_diameter_m, 3), f(t.tip_roll_angle_deg, 2)),
+                format!("±{}, ±{}", u.small_text(t.amount_tolerance_m, 1), u.mm_text(t.length_tolerance_m, 2)),
+                format!("{} … {}", u.mm_cell(t.start_diameter_band_m.0, 2), u.mm_cell(t.start_diameter_band_m.1, 2)),
                 format!(
-                    "{} µm at the tip from d = {} mm ({} deg)",
-                    f(t.rounded.amount_m * 1e6, decimals(m.chart.amount_resolution_m * 1e6)),
-                    f(t.rounded.start_diameter_m * 1e3, decimals(m.chart.diameter_resolution_m * 1e3)),
+                    "{} at the tip from d = {} ({} deg)",
+                    u.small_text(t.rounded.amount_m, decimals(m.chart.amount_resolution_m * 1e6)),
+                    shop_diameter(t.rounded.start_diameter_m, decimals(m.chart.diameter_resolution_m * 1e3), u),
                     f(t.rounded.start_roll_angle_deg, 2)
                 ),
             ]
         })
         .collect();
-    (h.iter().map(|s| s.to_string()).collect(), rows)
+    (h.to_vec(), rows)
+}
+
+/// A rounded diameter for the shop: `90.1 mm`, or `3.547 in (90.1 mm)` with two decimals
+/// more in inches than in mm, so the inch value keeps the mm resolution (0.1 mm ≈ 0.004 in).
+fn shop_diameter(m: f64, decimals: usize, u: DisplayUnits) -> String {
+    match u {
+        DisplayUnits::Si => u.mm_text(m, decimals),
+        DisplayUnits::Us => format!("{:.p$} in ({:.decimals$} mm)", u.big(m), m * 1e3, p = decimals + 2),
+    }
 }
 
 /// Decimals that show a resolution of `step` (in display units): 1 → 0, 0.1 → 1, 0.05 → 2.
@@ -56,9 +66,10 @@ pub(super) fn manufacturing_text(ev: &Evaluator, m: &ManufacturingOut) -> String
         format!("NOT A RECOMMENDATION: no design is feasible; this is the least-violating design ({}), for reference only.", m.chart.design)
     };
     s.push_str(&format!(
-        " Rounded to {} µm in amount and {} mm in start-of-modification diameter (objective [manufacturing]); the rounded design has J = {} ({}). The tolerance band (dashed in profile-chart) is the envelope of amount ± tolerance and roll length ± tolerance. Deviation from the involute is negative where material is removed; the roll angle is measured from the base circle.",
+        " Rounded to {} µm in amount and {} mm in start-of-modification diameter (objective [manufacturing]{}); the rounded design has J = {} ({}). The tolerance band (dashed in profile-chart) is the envelope of amount ± tolerance and roll length ± tolerance. Deviation from the involute is negative where material is removed; the roll angle is measured from the base circle.",
         m.chart.amount_resolution_m * 1e6,
         m.chart.diameter_resolution_m * 1e3,
+        if units(ev) == DisplayUnits::Us { "; the US values in the table are these rounded values converted" } else { "" },
         f(m.rounded_objective, 4),
         m.rounded_status
     ));
@@ -73,7 +84,13 @@ pub(super) fn manufacturing_text(ev: &Evaluator, m: &ManufacturingOut) -> String
 }
 
 /// Why nothing is recommended: the least-violating design and how far each constraint is missed.
-pub(super) fn infeasible_text(evals: &[Evaluation], lv: Option<usize>, checks: &[ConstraintCheck], evaluations: usize) -> String {
+pub(super) fn infeasible_text(
+    evals: &[Evaluation],
+    lv: Option<usize>,
+    checks: &[ConstraintCheck],
+    evaluations: usize,
+    u: DisplayUnits,
+) -> String {
     let mut s = format!(
         "No feasible design: none of the {evaluations} designs the optimizer evaluated, nor the classical and STE-only designs, satisfies the constraints, so nothing is recommended."
     );
@@ -83,7 +100,7 @@ pub(super) fn infeasible_text(evals: &[Evaluation], lv: Option<usize>, checks: &
             s.push_str(&format!(
                 " The least-violating design is {} ({}; summed relative violation {:.4}); its constraints: ",
                 e.design.name,
-                describe(&e.design),
+                describe(&e.design, u),
                 e.violation
             ));
             s.push_str(&checks.iter().map(ConstraintCheck::line).collect::<Vec<_>>().join("; "));
@@ -103,7 +120,10 @@ pub(super) fn normalisation_text(ev: &Evaluator) -> String {
         .map(|t| {
             let r = match t.reference {
                 Reference::DesignLoad => {
-                    format!("the mean normal load at the design load, W_d = {wd:.1} N (the same for every point and every μ)")
+                    format!(
+                        "the mean normal load at the design load, W_d = {} (the same for every point and every μ)",
+                        units(ev).force_text(wd, 1)
+                    )
                 }
                 Reference::Involute => "the perfect involute's value at the same torque and speed".into(),
                 Reference::MeanLoad => "the mean normal load W = T/r_bp".into(),
@@ -124,10 +144,6 @@ pub(super) fn normalisation_text(ev: &Evaluator) -> String {
     s
 }
 
-pub(super) fn um(x: f64) -> String {
-    f(x * 1e6, 2)
-}
-
 /// The recommendation paragraph: the recommended design against the best classical relief,
 /// the perfect involute and the STE-only optimum, its robustness, constraints and the designs not eligible.
 pub(super) fn recommendation(
@@ -140,9 +156,9 @@ pub(super) fn recommendation(
     let classical_best = (1..evals.len() - 1)
         .filter(|&i| evals[i].status == Status::Ok && Classical::from_name(&evals[i].design.name).is_some())
         .min_by(|&a, &b| evals[a].cost.total_cmp(&evals[b].cost));
-    let mut s = ranking_text(evals, rows, rec, classical_best);
+    let mut s = ranking_text(evals, rows, rec, classical_best, units(ev));
     if let Some(r) = region {
-        s.push_str(&region_text(r, &evals[evals.len() - 1]));
+        s.push_str(&region_text(r, &evals[evals.len() - 1], units(ev)));
     }
     s.push_str(&worth_text(ev, evals, rec));
     s.push_str(&metrics_text(ev, evals, rows, rec));
@@ -164,30 +180,28 @@ pub(super) fn mu_text(ev: &Evaluator) -> String {
 }
 
 /// One region in words: `amount 2.1–6.3 µm, roll length 5.9–7.0 mm (14 lattice designs)`.
-pub(crate) fn region_range_text(r: &crate::optimize::Region) -> String {
+pub(crate) fn region_range_text(r: &crate::optimize::Region, u: DisplayUnits) -> String {
     let islands = if r.islands > 1 { format!(" in {} separate islands", r.islands) } else { String::new() };
     let bounds =
         if r.bounds_reached.is_empty() { String::new() } else { format!(", reaching the bound {}", r.bounds_reached.join(" and ")) };
     format!(
-        "amount {}–{} µm, roll length {:.3}–{:.3} mm ({} designs{islands}{bounds})",
-        um(r.amount_m.0),
-        um(r.amount_m.1),
-        r.length_m.0 * 1e3,
-        r.length_m.1 * 1e3,
+        "amount {}, roll length {} ({} designs{islands}{bounds})",
+        u.small_range_text(r.amount_m.0, Some(r.amount_m.1), 2),
+        u.mm_range_text(r.length_m.0, Some(r.length_m.1), 3),
         r.designs
     )
 }
 
 /// The near-optimal regions, the bounds the optimum sits on and why the recommended design was picked.
-fn region_text(r: &crate::optimize::NearOptimal, opt: &Evaluation) -> String {
-    let mut s = format!("The landscape is flat near the optimum ({}, J* = {:.5}): ", describe(&opt.design), r.best_objective);
+fn region_text(r: &crate::optimize::NearOptimal, opt: &Evaluation, u: DisplayUnits) -> String {
+    let mut s = format!("The landscape is flat near the optimum ({}, J* = {:.5}): ", describe(&opt.design, u), r.best_objective);
     let parts: Vec<String> =
-        r.regions.iter().map(|g| format!("within {:.0} % of J* lie {}", 100.0 * g.tolerance, region_range_text(g))).collect();
+        r.regions.iter().map(|g| format!("within {:.0} % of J* lie {}", 100.0 * g.tolerance, region_range_text(g, u))).collect();
     s.push_str(&parts.join("; "));
     s.push_str(&format!(
-        " (envelopes of the designs evaluated on a {} µm × {:.3} mm lattice{}).",
-        um(r.step_m.0),
-        r.step_m.1 * 1e3,
+        " (envelopes of the designs evaluated on a {} × {} lattice{}).",
+        u.small_text(r.step_m.0, 2),
+        u.mm_text(r.step_m.1, 3),
         if r.complete { "" } else { ", stopped at its design budget: the regions may be larger" }
     ));
     if !r.best_at_bound.is_empty() {
@@ -197,10 +211,10 @@ fn region_text(r: &crate::optimize::NearOptimal, opt: &Evaluation) -> String {
         ));
     }
     s.push_str(&format!(
-        " The recommended design is the one of the 1 % region furthest from its boundary and from the bounds: {:.2} manufacturing tolerances (±{} µm, ±{:.2} mm) from the nearest design outside the region or bound, J = {:.5} ({:+.2} % of J*). ",
+        " The recommended design is the one of the 1 % region furthest from its boundary and from the bounds: {:.2} manufacturing tolerances (±{}, ±{}) from the nearest design outside the region or bound, J = {:.5} ({:+.2} % of J*). ",
         r.pick.clearance,
-        um(r.tolerance_m.0),
-        r.tolerance_m.1 * 1e3,
+        u.small_text(r.tolerance_m.0, 2),
+        u.mm_text(r.tolerance_m.1, 2),
         r.pick.objective,
         100.0 * (r.pick.objective / r.best_objective - 1.0)
     ));
@@ -219,33 +233,30 @@ fn worth_text(ev: &Evaluator, evals: &[Evaluation], rec: usize) -> String {
         return String::new();
     }
     format!(
-        "At {} the relief is worth {:.1} % of the bearing force: duty-cycle mean p-p LOA + OLOA pinion bearing force {:.1} N against the perfect involute's {:.1} N. ",
+        "At {} the relief is worth {:.1} % of the bearing force: duty-cycle mean p-p LOA + OLOA pinion bearing force {} against the perfect involute's {}. ",
         mu_text(ev),
         100.0 * (1.0 - r / none),
-        r,
-        none
+        units(ev).force_text(r, 1),
+        units(ev).force_text(none, 1)
     )
 }
 
 /// A relief design in words: amount and roll length, once if both gears are equal; the
 /// lead crowning when the design sets it.
-pub(super) fn describe(d: &ReliefDesign) -> String {
-    let crowning = d.crowning_m.map_or(String::new(), |c| format!(", lead crowning {} µm on both gears", um(c)));
-    describe_relief(d) + &crowning
+pub(super) fn describe(d: &ReliefDesign, u: DisplayUnits) -> String {
+    let crowning = d.crowning_m.map_or(String::new(), |c| format!(", lead crowning {} on both gears", u.small_text(c, 2)));
+    describe_relief(d, u) + &crowning
 }
 
-pub(super) fn describe_relief(d: &ReliefDesign) -> String {
+pub(super) fn describe_relief(d: &ReliefDesign, u: DisplayUnits) -> String {
+    let (a, l) = (|m: f64| u.small_text(m, 2), |m: f64| u.mm_text(m, 3));
     match (d.pinion, d.gear) {
         (Some(p), Some(g)) if (p.amount_m - g.amount_m).abs() < 1e-12 && (p.length_m - g.length_m).abs() < 1e-12 => {
-            format!("{} µm over {:.3} mm of roll length on both gears", um(p.amount_m), p.length_m * 1e3)
+            format!("{} over {} of roll length on both gears", a(p.amount_m), l(p.length_m))
         }
-        (Some(p), Some(g)) => format!(
-            "pinion {} µm over {:.3} mm, gear {} µm over {:.3} mm",
-            um(p.amount_m),
-            p.length_m * 1e3,
-            um(g.amount_m),
-            g.length_m * 1e3
-        ),
+        (Some(p), Some(g)) => {
+            format!("pinion {} over {}, gear {} over {}", a(p.amount_m), l(p.length_m), a(g.amount_m), l(g.length_m))
+        }
         _ => "no relief".into(),
     }
 }
@@ -265,10 +276,10 @@ pub(super) fn mean_si(e: &Evaluation, k: Metric) -> f64 {
 }
 
 /// The recommended design and its objective, relative to the best classical relief and the perfect involute.
-pub(super) fn ranking_text(evals: &[Evaluation], rows: &[DesignRow], rec: usize, classical_best: Option<usize>) -> String {
+pub(super) fn ranking_text(evals: &[Evaluation], rows: &[DesignRow], rec: usize, classical_best: Option<usize>, u: DisplayUnits) -> String {
     let r = &evals[rec];
     let none = &evals[0];
-    let mut s = format!("Recommended: the {} design ({}), objective J = {:.5}", rows[rec].design.name, describe(&r.design), r.objective);
+    let mut s = format!("Recommended: the {} design ({}), objective J = {:.5}", rows[rec].design.name, describe(&r.design, u), r.objective);
     if let Some(c) = classical_best {
         let e = &evals[c];
         if c != rec {
@@ -295,52 +306,57 @@ pub(super) fn ranking_text(evals: &[Evaluation], rows: &[DesignRow], rec: usize,
 
 /// The recommended design's mean bearing forces and p-p STE against the perfect involute.
 pub(super) fn metrics_text(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec: usize) -> String {
-    let (r, none, m) = (&evals[rec], &evals[0], mean_si);
+    let (r, none, m, u) = (&evals[rec], &evals[0], mean_si, units(ev));
+    let (n, a) = (|x: f64| u.force_text(x, 1), |x: f64| u.small_text(x, 2));
     let mut s = String::new();
     if r.points.iter().any(|p| Metric::LoaPp.at(p).is_finite()) {
         s.push_str(&format!(
-            "Over the duty cycle its mean p-p LOA bearing force is {} N (involute {} N), mean p-p OLOA bearing force {} N (involute {} N), ",
-            f(m(r, Metric::LoaPp), 1), f(m(none, Metric::LoaPp), 1), f(m(r, Metric::OloaPp), 1), f(m(none, Metric::OloaPp), 1)
+            "Over the duty cycle its mean p-p LOA bearing force is {} (involute {}), mean p-p OLOA bearing force {} (involute {}), ",
+            n(m(r, Metric::LoaPp)),
+            n(m(none, Metric::LoaPp)),
+            n(m(r, Metric::OloaPp)),
+            n(m(none, Metric::OloaPp))
         ));
     }
     s.push_str(&format!(
-        "mean p-p STE {} µm (involute {} µm), p-p STE at the duty cycle's largest torque {:.1} N·m {} µm.",
-        um(m(r, Metric::StePp)),
-        um(m(none, Metric::StePp)),
-        ev.spec.largest_duty_torque_nm(),
-        um(rows[rec].ste_pp_at_peak_m)
+        "mean p-p STE {} (involute {}), p-p STE at the duty cycle's largest torque {} {}.",
+        a(m(r, Metric::StePp)),
+        a(m(none, Metric::StePp)),
+        u.torque_text(ev.spec.largest_duty_torque_nm(), 1),
+        a(rows[rec].ste_pp_at_peak_m)
     ));
     s
 }
 
 /// The recommended design against the STE-only optimum (evaluation `i`): bearing forces, p-p STE at the design load and J.
 pub(super) fn ste_only_text(ev: &Evaluator, evals: &[Evaluation], rows: &[DesignRow], rec: usize, i: usize) -> String {
-    let (r, so, m) = (&evals[rec], &evals[i], mean_si);
+    let (r, so, m, u) = (&evals[rec], &evals[i], mean_si, units(ev));
+    let (n, a) = (|x: f64| u.force_text(x, 1), |x: f64| u.small_text(x, 2));
     let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
     let design_load = ev.model.config.relief_peak_torque_nm;
     let ste_r = rows[rec].ste_pp_at_design_load_m;
     let ste_s = rows[i].ste_pp_at_design_load_m;
     let mut s = format!(
-        " Against the STE-only optimum ({}), the classical design for minimum p-p STE at {:.1} N·m,",
-        describe(&so.design),
-        design_load
+        " Against the STE-only optimum ({}), the classical design for minimum p-p STE at {},",
+        describe(&so.design, u),
+        u.torque_text(design_load, 1)
     );
     if m(r, Metric::OloaPp).is_finite() {
         s.push_str(&format!(
-            " the mean p-p OLOA bearing force is {} N vs {} N ({} %), the mean p-p LOA bearing force {} N vs {} N ({} %),",
-            f(m(r, Metric::OloaPp), 1),
-            f(m(so, Metric::OloaPp), 1),
+            " the mean p-p OLOA bearing force is {} vs {} ({} %), the mean p-p LOA bearing force {} vs {} ({} %),",
+            n(m(r, Metric::OloaPp)),
+            n(m(so, Metric::OloaPp)),
             signed(pct(m(r, Metric::OloaPp), m(so, Metric::OloaPp))),
-            f(m(r, Metric::LoaPp), 1),
-            f(m(so, Metric::LoaPp), 1),
+            n(m(r, Metric::LoaPp)),
+            n(m(so, Metric::LoaPp)),
             signed(pct(m(r, Metric::LoaPp), m(so, Metric::LoaPp)))
         ));
     }
     s.push_str(&format!(
-        " and the p-p STE at {:.1} N·m is {} µm vs {} µm ({} %); objective J {} vs {}.",
-        design_load,
-        um(ste_r),
-        um(ste_s),
+        " and the p-p STE at {} is {} vs {} ({} %); objective J {} vs {}.",
+        u.torque_text(design_load, 1),
+        a(ste_r),
+        a(ste_s),
         signed(pct(ste_r, ste_s)),
         f(r.objective, 5),
         f(so.objective, 5)
@@ -355,7 +371,7 @@ pub(super) fn checks_text(ev: &Evaluator, evals: &[Evaluation], rec: usize, clas
     if let Some(rb) = ev.spec.robust {
         s.push_str(&format!(
             " Over the manufacturing band ({}) its worst case is J = {}, against {} for the best classical design.",
-            band_text(&rb),
+            band_text(&rb, units(ev)),
             f(r.worst_objective, 5),
             classical_best.map_or("– (no feasible classical design)".into(), |c| f(evals[c].worst_objective, 5))
         ));
@@ -394,15 +410,16 @@ pub(super) fn defaults_text(summary: &Summary, spec: &crate::objective::Objectiv
     }
     if let Some(d) = spec.design_load_nm {
         items.push(format!(
-            "Design load (the config's relief.peak_torque, the load of the classical designs and of every percent load): {d:.4} N·m; the duty cycle's largest torque: {:.4} N·m.",
-            spec.largest_duty_torque_nm()
+            "Design load (the config's relief.peak_torque, the load of the classical designs and of every percent load): {}; the duty cycle's largest torque: {}.",
+            summary.display_units.torque_text(d, 4),
+            summary.display_units.torque_text(spec.largest_duty_torque_nm(), 4)
         ));
     }
     items.join(" ")
 }
 
 /// The tolerance band in words: tolerances, independence, grid or Monte Carlo, aggregation.
-pub(super) fn band_text(r: &crate::objective::Robustness) -> String {
+pub(super) fn band_text(r: &crate::objective::Robustness, u: DisplayUnits) -> String {
     use crate::objective::Sampling;
     let how = match r.sampling {
         Sampling::Grid => format!("a {}⁴ grid", r.points),
@@ -424,9 +441,9 @@ pub(super) fn band_text(r: &crate::objective::Robustness) -> String {
         String::new()
     };
     format!(
-        "±{} µm in amount and ±{:.2} mm in roll length, pinion and gear independently, on {how}{misalignment}; the objective is the {} case",
-        um(r.amount_tolerance_m),
-        r.length_tolerance_m * 1e3,
+        "±{} in amount and ±{} in roll length, pinion and gear independently, on {how}{misalignment}; the objective is the {} case",
+        u.small_text(r.amount_tolerance_m, 2),
+        u.mm_text(r.length_tolerance_m, 2),
         match r.mode {
             crate::objective::RobustMode::Worst => "worst",
             crate::objective::RobustMode::Mean => "mean",

@@ -19,8 +19,9 @@ impl Summary {
     /// The text the CLI prints: feasibility first, then the objective, the optimum in µm
     /// and mm, the recommendation (or why there is none) and the constraint checks.
     pub fn text(&self) -> String {
+        let u = self.display_units;
         let tooth = |t: &Option<ToothOut>| {
-            t.as_ref().map_or("none".to_string(), |t| format!("{:.2} µm over {:.3} mm", t.amount_m * 1e6, t.length_m * 1e3))
+            t.as_ref().map_or("none".to_string(), |t| format!("{} over {}", u.small_text(t.amount_m, 2), u.mm_text(t.length_m, 3)))
         };
         let (p, g) = (tooth(&self.optimum.pinion), tooth(&self.optimum.gear));
         let design = if p == g { format!("{p} on both gears") } else { format!("pinion {p}, gear {g}") };
@@ -42,7 +43,7 @@ impl Summary {
         }
         if let Some(r) = &self.near_optimal {
             for g in &r.regions {
-                s.push_str(&format!("within {:.0} % of J*: {}\n", 100.0 * g.tolerance, super::text::region_range_text(g)));
+                s.push_str(&format!("within {:.0} % of J*: {}\n", 100.0 * g.tolerance, super::text::region_range_text(g, u)));
             }
         }
         s.push_str(&self.recommendation);
@@ -137,6 +138,9 @@ pub struct Summary {
     pub objective_name: String,
     /// Pair (config) name.
     pub config_name: String,
+    /// The units of the config, in which the text and figures show their numbers (`us`:
+    /// lb-in, lb, in, µin with SI after; `si`). The numbers of this file stay SI.
+    pub display_units: DisplayUnits,
     /// The optimum design (amounts, lengths in m).
     pub optimum: DesignOut,
     /// Objective J at the optimum.
@@ -382,11 +386,12 @@ pub fn summarize(ev: &Evaluator, result: &OptimizeResult) -> (Summary, Vec<Evalu
     let manufacturing = manufacturing_out(ev, &evals[shown].design, rec.is_some());
     let recommendation = match rec {
         Some(r) => recommendation(ev, &evals, &rows, r, result.region.as_ref()),
-        None => infeasible_text(&evals, lv, &constraints, result.records.len()),
+        None => infeasible_text(&evals, lv, &constraints, result.records.len(), units(ev)),
     };
     let summary = Summary {
         objective_name: ev.spec.name.clone(),
         config_name: ev.model.config.name.clone(),
+        display_units: units(ev),
         optimum: design_out(&opt.design, ev.model),
         objective: opt.objective,
         worst_objective: opt.worst_objective,
