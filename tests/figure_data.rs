@@ -112,9 +112,11 @@ fn separate_coupling_shows_the_pinion_and_gear_slices_through_the_optimum() {
         assert_eq!(n, 25, "a 5 × 5 slice");
         // not a grey field: every point of the slice is evaluated and feasible here
         assert_eq!(h.z.iter().flatten().filter(|v| v.is_finite()).count(), n, "{caption}");
-        // the other gear is held at the optimum's relief, named in the title
+        // the other gear is held at the optimum's relief, named in the title in the units of
+        // the (inch) config: 1 µin = 25.4 nm, 1 in = 25.4 mm
         let other = if k == 0 { (best[2], best[3]) } else { (best[0], best[1]) };
-        assert!(h.title.contains(&format!("{:.1} µm / {:.2} mm", other.0 * 1e6, other.1 * 1e3)), "{}", h.title);
+        assert!(h.title.contains(&format!("{:.0} µin / {:.3} in", other.0 / 25.4e-9, other.1 / 0.0254)), "{}", h.title);
+        assert!(h.x_label.contains("(µin)") && h.y_label.contains("(in)"), "{} / {}", h.x_label, h.y_label);
         // the slice's minimum is no better than the optimum the optimizer found (to its tolerance)
         let min = h.z.iter().flatten().cloned().fold(f64::INFINITY, f64::min);
         assert!(min >= result.best().eval.objective - 1e-3, "{min} vs {}", result.best().eval.objective);

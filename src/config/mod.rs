@@ -216,7 +216,8 @@ impl Config {
         let keys = [("pinion", "pinion.mass", "pinion.inertia", &self.pair.pinion), ("gear", "gear.mass", "gear.inertia", &self.pair.gear)];
         for (who, mass, inertia, g) in keys {
             let (m, j) = (self.gives(mass), self.gives(inertia));
-            let disk = format!("a solid disk of the reference diameter {:.1} mm and the face width", 2e3 * g.pitch_radius_m);
+            let d = self.pair.display_units.mm_text(2.0 * g.pitch_radius_m, 1);
+            let disk = format!("a solid disk of the reference diameter {d} and the face width");
             if !m {
                 out.push(format!("{who}.mass = {:.3} kg ({disk})", g.mass_kg));
             }
