@@ -438,7 +438,7 @@ pub(crate) struct XStage<'a> {
 
 /// The three stages of a step within mesh cycle `cycle`, with ε.
 #[inline(always)]
-fn xstages<'a>(ke: &KinematicError, cycle: usize, j: usize, s: &'a [Stage; 3]) -> [XStage<'a>; 3] {
+pub(crate) fn xstages<'a>(ke: &KinematicError, cycle: usize, j: usize, s: &'a [Stage; 3]) -> [XStage<'a>; 3] {
     let x = |k: usize| {
         let (e, de) = ke.at_step(cycle, j, k);
         XStage { s: &s[k], e, de }
@@ -519,6 +519,23 @@ type PassState<const N: usize, const Y: usize> = (([f64; N], [f64; 3]), Oloa<Y>)
 /// As [`output_pass`] over the `ke.cycles` mesh cycles of the excitation period, with the
 /// kinematic error; `n_out` samples per mesh cycle.
 pub(crate) fn output_pass_ex<const N: usize, const Y: usize>(
+    co: &Coefs,
+    steps: &[Step],
+    st: &[[Stage; 3]],
+    ke: &KinematicError,
+    z0: &[f64; N],
+    a0: f64,
+    n_out: usize,
+) -> Pass<N, Y> {
+    if co.p.beam.is_some() {
+        // the same RK4, Φ_y by its step matrices (docs/shafts.md §5)
+        return super::beam::pass::output_pass_ex(co, steps, st, ke, z0, a0, n_out);
+    }
+    output_pass_rk4(co, steps, st, ke, z0, a0, n_out)
+}
+
+/// [`output_pass_ex`] with Φ_y integrated column by column (any layout).
+pub(crate) fn output_pass_rk4<const N: usize, const Y: usize>(
     co: &Coefs,
     steps: &[Step],
     st: &[[Stage; 3]],

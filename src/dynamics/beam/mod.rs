@@ -29,6 +29,7 @@ pub mod dynamic;
 mod element;
 mod model;
 pub mod modes;
+pub(crate) mod pass;
 mod reduce;
 
 pub use dynamic::{BeamSupports, GearOnShaft, ReducedPlane};
