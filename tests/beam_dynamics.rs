@@ -199,3 +199,40 @@ fn with_beam_shafts_a_zero_kinematic_error_is_simulate_and_runout_is_periodic() 
     let excited = simulate_excited(&problem.plant, &mesh, &op, &[runout(5e-6)]).expect("valid");
     assert!(excited.status.is_converged() && excited.periodic_residual < 1e-6, "{:?} {}", excited.status, excited.periodic_residual);
 }
+
+#[test]
+fn the_force_ratios_converge_under_rk4_step_refinement() {
+    // The same 256 output samples per mesh period, the RK4 step refined through
+    // `max_omega_h` (ω_max h ≤ max_omega_h, ω_max the solver's trace bound of the highest
+    // natural frequency; 1.0 gives one step per output interval, 258 per period, the count an
+    // exact largest-eigenvalue bound would give at the default 0.5). The ratios converge like
+    // h⁴ towards the finest; the default grid (514 steps) is within 2e-8 of it, the 258-step one
+    // ~2e-7 off along the LOA (so the exact bound was not taken: docs/shafts.md §5). Evidence
+    // for the value pinned in `simulate_on_the_rig_transmits_the_beam_force_ratio`.
+    let run_at = |w: f64| {
+        let s = run_with(rig_with("beam", |t| t), DynamicSettings { max_omega_h: w, ..DynamicSettings::default() });
+        assert!(s.status.is_converged(), "{:?}", s.status);
+        (s.integration_steps_per_cycle, ratios(&s))
+    };
+    let runs: Vec<(usize, (f64, f64))> = [1.0, 0.5, 0.25, 0.125, 0.0625].into_iter().map(run_at).collect();
+    let (_, best) = runs[runs.len() - 1];
+    for (steps, r) in &runs {
+        println!(
+            "{steps:5} RK4 steps per mesh period: LOA {:.12} ({:+.2e}), OLOA {:.12} ({:+.2e}) relative to the finest",
+            r.0,
+            r.0 / best.0 - 1.0,
+            r.1,
+            r.1 / best.1 - 1.0
+        );
+    }
+    // the error to the finest falls with every refinement, by at least (h_i/h_j)⁴/2 (4th order),
+    // down to the round-off floor of the periodic solve (~2e-11 off the LOA)
+    let e = |x: &(usize, (f64, f64))| ((x.1 .0 / best.0 - 1.0).abs(), (x.1 .1 / best.1 - 1.0).abs());
+    for w in runs[..runs.len() - 1].windows(2) {
+        let (a, b) = (e(&w[0]), e(&w[1]));
+        let gain = (w[1].0 as f64 / w[0].0 as f64).powi(4) / 2.0;
+        assert!(b.0 <= a.0 / gain + 5e-11 && b.1 <= a.1 / gain + 5e-11, "{runs:?}");
+    }
+    let default = runs.iter().find(|r| r.0 == 514).expect("the default grid: 514 steps");
+    assert!(e(default).0 < 2e-8 && e(default).1 < 2e-8, "{runs:?}");
+}
