@@ -139,10 +139,8 @@ fn coupled_frequencies(k: &DMatrix<f64>, m: &DMatrix<f64>, dofs: &[usize]) -> Ve
     let shapes = linv.transpose() * &eig.eigenvectors;
     let weight: Vec<f64> = (0..n).map(|c| dofs.iter().map(|&i| shapes[(i, c)].powi(2)).sum()).collect();
     let max = weight.iter().copied().fold(0.0, f64::max);
-    let mut f: Vec<f64> = (0..n)
-        .filter(|&c| weight[c] >= 1e-9 * max)
-        .map(|c| eig.eigenvalues[c].max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
-        .collect();
+    let mut f: Vec<f64> =
+        (0..n).filter(|&c| weight[c] >= 1e-9 * max).map(|c| eig.eigenvalues[c].max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
     f.sort_by(f64::total_cmp);
     f
 }
