@@ -5,11 +5,13 @@
 //! stiffness profile is built outside the timed loop (as in `steady_state`).
 //!
 //! Target (issue 24): the beam steady state takes ≤ 2 × the lumped one. NOT MET. Measured
-//! (release, 2 shared cores at load 8.5–10, divan, 200 samples): lumped fastest 143–152 µs,
-//! beam fastest 2.53–2.76 ms, i.e. 17× (20× before the in-place monodromy). The beam layout
-//! takes 514 RK4 steps per mesh cycle against 258 (the RK4 trace bound of its 33.7 kHz
-//! reduced modes) and its monodromy has N (N + 1) = 342 entries against 42; docs/shafts.md
-//! §5 has the figures and what would close the gap.
+//! (release, 2 shared cores, divan, 200 samples, fastest / median): at load 7–8 beam 2.405 ms
+//! / 8.52 ms, lumped 185.6 / 194.5 µs (13×); after the OLOA transition matrices by their RK4
+//! step matrices (`dynamics::beam::pass`), at load 11.8, beam 1.428 / 1.565 ms, lumped
+//! 178.9 / 183.7 µs (8.0×). The beam layout takes 514 RK4 steps per mesh cycle against 258
+//! (the RK4 trace bound of its 33.7 kHz reduced modes; the 258-step grid moves the force
+//! ratios by 2e-7, beyond their pins) and its monodromy has N (N + 1) = 342 entries against
+//! 42; docs/shafts.md §5 has the figures and what would close the gap.
 //!
 //! Run with `cargo bench --bench beam` from the crate root.
 

@@ -13,7 +13,8 @@
 //! 300 rpm, where the mesh period is 16 × longer and the fastest mode is unchanged.
 //!
 //! Since issue 24 the rig config runs its beam-element shafts (`rig.support_layout =
-//! "beam"`, 18 LOA states): about 18 × the lumped time (`benches/beam.rs`), outside the
+//! "beam"`, 18 LOA states): about 8 × the lumped time at 4875 rpm (1.37 ms against
+//! 166.7 µs fastest at load 11.8; `benches/beam.rs`, docs/shafts.md §5), outside the
 //! issue-10 targets, which hold for the lumped layout.
 //!
 //! Run with `cargo bench --bench steady_state` from the crate root.

@@ -177,7 +177,7 @@ mod tests {
         let plant = Plant::new(pair, &c.rig, &friction, &DynamicSettings::default());
         let p = Params::new(&plant, &mesh, &OperatingPoint { torque_nm: 45.0, speed_rad_s: 510.0 }).unwrap();
         assert_eq!(p.beam.map(|b| b.modes), Some(3));
-        let lp = LinearPeriod::<18>::new::<342>(&p, &mesh, &friction, plant.settings.max_omega_h).ok().expect("periodic");
+        let lp = LinearPeriod::<18>::new::<342>(&p, &mesh, &friction, plant.settings.max_omega_h).expect("periodic");
         let st = &lp.st;
         let ke = KinematicError::none();
         let n = p.samples_per_cycle;
