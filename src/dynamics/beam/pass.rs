@@ -10,13 +10,14 @@
 //!
 //!   y_{n+1} = R(h) y_n,  R(h) = I + hA + (hA)²/2 + (hA)³/6 + (hA)⁴/24
 //!
-//! (Butcher 2016, *Numerical Methods for ODEs*, §23: the stability function of RK4), so the
+//! (the stability function of a 4-stage explicit method of order 4, the Taylor polynomial of
+//! e^z: Hairer & Wanner, *Solving ODEs II*, §IV.2), so the
 //! generic pass's Φ_y(t_k), the RK4 columns integrated from the unit vectors, is the product
 //! of the R(h_n) of the steps before t_k. Here Φ_y is advanced from output time to output
 //! time by R(h)^m (the m equal sub-steps of that interval, one matrix per distinct (h, m)),
 //! not by integrating Y columns of Y states with four stages per step: the generic pass spent
 //! ~40 % of a beam steady state there (perf, 8 × 8 per gear). The two agree to round-off
-//! (unit test, 1e-13 relative); the periodic OLOA start y₀ = (I − Φ_y(T))⁻¹ y_part(T) of the
+//! (unit test: 1e-12 of Φ_y's largest entry); the periodic OLOA start y₀ = (I − Φ_y(T))⁻¹ y_part(T) of the
 //! solution assembly is unchanged.
 
 use crate::dynamics::excitation::KinematicError;
