@@ -72,7 +72,12 @@ fn golden_path() -> PathBuf {
 fn path_extent_outputs_are_byte_identical_to_the_golden() {
     let mut out = String::from("{\n");
     for (i, (label, name, design, formulation)) in GOLDEN_CASES.iter().enumerate() {
-        let json = short_run_json(config(name, Some("path")), *design, *formulation);
+        let mut cfg = config(name, Some("path"));
+        // the golden's k(s) was integrated with 400 panels (the default until the
+        // convergence criterion of tests/compliance_convergence.rs chose 64; the change
+        // moves the outputs by < 1e-8 relative, the golden freezes them to the byte)
+        cfg.statics.integration_points = 400;
+        let json = short_run_json(cfg, *design, *formulation);
         out.push_str(&format!("{:?}: {json}{}\n", label, if i + 1 < GOLDEN_CASES.len() { "," } else { "" }));
     }
     out.push_str("}\n");

@@ -124,8 +124,7 @@ fn integrate_along_tooth<F: Fn(f64, f64) -> f64>(profile: &ToothProfile, load: &
     let (r0, r1) = (profile.form_radius_m(), load.radius_m);
     if r1 > r0 {
         add_gl3_panels(&mut sum, r0, r1, n, |r, scale| {
-            let (x, y) = profile.involute_point(r);
-            let dy = profile.involute_derivative(r).1;
+            let ((x, y), (_, dy)) = profile.involute_point_and_derivative(r);
             scale * f(x, y) * dy
         });
     }
@@ -197,8 +196,8 @@ impl ToothIntegrals {
     fn involute_panel(profile: &ToothProfile, y0: f64, r_lo: f64, r_hi: f64) -> Moments {
         let mut m = Moments::default();
         for (r, scale) in gl3_nodes(r_lo, r_hi, 1) {
-            let (x, y) = profile.involute_point(r);
-            m.add(x, y - y0, scale * profile.involute_derivative(r).1);
+            let ((x, y), (_, dy)) = profile.involute_point_and_derivative(r);
+            m.add(x, y - y0, scale * dy);
         }
         m
     }

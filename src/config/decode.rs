@@ -386,7 +386,7 @@ pub(super) fn static_counts(c: &Ctx<'_>, st: Option<&RawStatic>, path: &Path) ->
         face_slices: c.count("static.face_slices", st.and_then(|s| s.face_slices), 1, 1, 200)?,
         stiffness_table: st.and_then(|s| s.stiffness_table.as_deref()).map(|p| table_path(c, path, p)).transpose()?,
         stiffness_points: c.count("static.stiffness_points", st.and_then(|s| s.stiffness_points), 201, 11, 10_001)?,
-        integration_points: c.count("static.integration_points", st.and_then(|s| s.integration_points), 400, 20, 100_000)?,
+        integration_points: c.count("static.integration_points", st.and_then(|s| s.integration_points), 64, 20, 100_000)?,
     })
 }
 
