@@ -31,8 +31,10 @@
 //! involute from the form circle to the tip circle; for a contact at radius r_c the
 //! involute part is the sum over the panels below r_c plus one panel [r_j, r_c] with the
 //! same rule. This is the same integral as the direct quadrature ([`bending_compliance`]
-//! etc., kept as the reference); the two agree to ≈ 1e-12 relative at the default panel
-//! count (tests/compliance_stiffness.rs).
+//! etc., kept as the reference); the two agree to 5e-9 relative or better at 400 panels
+//! (tests/compliance_stiffness.rs). The default panel count (64, `static.integration_points`)
+//! is the one that keeps k(s), the static STE and mesh stiffness of every shipped config
+//! within 1e-6 of a 6400-panel reference (tests/compliance_convergence.rs).
 //!
 //! Modulus E': plane stress E for a narrow face, plane strain E/(1 − ν²) for a wide one;
 //! this crate uses plane strain when b > 5 m (see [`beam_modulus`]). Both test pairs
