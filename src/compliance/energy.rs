@@ -31,8 +31,10 @@
 //! involute from the form circle to the tip circle; for a contact at radius r_c the
 //! involute part is the sum over the panels below r_c plus one panel [r_j, r_c] with the
 //! same rule. This is the same integral as the direct quadrature ([`bending_compliance`]
-//! etc., kept as the reference); the two agree to ≈ 1e-12 relative at the default panel
-//! count (tests/compliance_stiffness.rs).
+//! etc., kept as the reference); the two agree to 5e-9 relative or better at 400 panels
+//! (tests/compliance_stiffness.rs). The default panel count (64, `static.integration_points`)
+//! is the one that keeps k(s), the static STE and mesh stiffness of every shipped config
+//! within 1e-6 of a 6400-panel reference (tests/compliance_convergence.rs).
 //!
 //! Modulus E': plane stress E for a narrow face, plane strain E/(1 − ν²) for a wide one;
 //! this crate uses plane strain when b > 5 m (see [`beam_modulus`]). Both test pairs
@@ -124,8 +126,7 @@ fn integrate_along_tooth<F: Fn(f64, f64) -> f64>(profile: &ToothProfile, load: &
     let (r0, r1) = (profile.form_radius_m(), load.radius_m);
     if r1 > r0 {
         add_gl3_panels(&mut sum, r0, r1, n, |r, scale| {
-            let (x, y) = profile.involute_point(r);
-            let dy = profile.involute_derivative(r).1;
+            let ((x, y), (_, dy)) = profile.involute_point_and_derivative(r);
             scale * f(x, y) * dy
         });
     }
@@ -197,8 +198,8 @@ impl ToothIntegrals {
     fn involute_panel(profile: &ToothProfile, y0: f64, r_lo: f64, r_hi: f64) -> Moments {
         let mut m = Moments::default();
         for (r, scale) in gl3_nodes(r_lo, r_hi, 1) {
-            let (x, y) = profile.involute_point(r);
-            m.add(x, y - y0, scale * profile.involute_derivative(r).1);
+            let ((x, y), (_, dy)) = profile.involute_point_and_derivative(r);
+            m.add(x, y - y0, scale * dy);
         }
         m
     }
