@@ -28,6 +28,7 @@
 //! which the record starts is searched over all z_p offsets ([`revolution_offset`]). The
 //! noise σ is then estimated from samples sorted by revolution phase.
 
+use super::rundata::BinSum;
 pub use super::rundata::{is_tooth, noise_sigma, phase_sorted_sigma, ChannelData, RunData, MESH_BINS};
 
 use super::variant::ModelSignals;
@@ -306,9 +307,9 @@ fn refine_phase(run: &RunData, sig: &ModelSignals, phi0: f64) -> f64 {
 pub fn model_bins(cd: &ChannelData, sig: &ModelSignals, u0: f64, entry: i64) -> Vec<f64> {
     let m = sig.sampler(cd.channel, entry);
     let mut msum = vec![0.0; cd.nbins];
-    for (&b, &u) in cd.bin.iter().zip(&cd.u) {
-        msum[b] += m.at(u + u0);
-    }
+    let mut acc = BinSum::default();
+    m.for_each_at(&cd.u, u0, 0..cd.u.len(), |k, v| acc.add(&mut msum, cd.bin[k], v));
+    acc.flush(&mut msum);
     msum.iter().zip(&cd.count).map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN }).collect()
 }
 
@@ -440,11 +441,10 @@ fn tooth_entry_cycle(run: &RunData, sig: &ModelSignals, phi: f64, entry_hint: Op
         Some(h) => vec![h, (h - 1).rem_euclid(z), (h + 1).rem_euclid(z)],
         None => (0..z).collect(),
     };
-    let sums: Vec<(f64, f64)> =
-        run.channels.iter().filter(|c| is_tooth(c.channel)).map(|cd| (cd.y.iter().sum(), cd.y.iter().map(|y| y * y).sum())).collect();
     for c0 in tries {
         let mut s = 0.0;
-        for (cd, &(sy, syy)) in run.channels.iter().filter(|c| is_tooth(c.channel)).zip(&sums) {
+        for cd in run.channels.iter().filter(|c| is_tooth(c.channel)) {
+            let (sy, syy) = (cd.sum_y, cd.sum_yy);
             // Σ (r − d)² = Σ r² − N d², r = y − m, d = mean r; m = 0 outside the loaded cycles
             let (mut sm1, mut sym, mut smm) = (0.0, 0.0, 0.0);
             let sm = sig.sampler(cd.channel, c0);
@@ -480,13 +480,18 @@ fn channel_fit(cd: &ChannelData, sig: &ModelSignals, phi: f64, c0: i64, eps: f64
     } else {
         std::iter::once(0..cd.u.len()).collect()
     };
-    for k in ranges.into_iter().flatten() {
-        let m = sm.at(cd.u[k] + phi);
-        msum[cd.bin[k]] += m;
+    let mut acc = BinSum::default();
+    for range in ranges {
         if keep_samples {
-            model[k] = m;
+            sm.for_each_at(&cd.u, phi, range, |k, m| {
+                acc.add(&mut msum, cd.bin[k], m);
+                model[k] = m;
+            });
+        } else {
+            sm.for_each_at(&cd.u, phi, range, |k, m| acc.add(&mut msum, cd.bin[k], m));
         }
     }
+    acc.flush(&mut msum);
     let mbins: Vec<f64> = msum.iter().zip(&cd.count).map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN }).collect();
     let (d, nn) = dc_offset(cd, &mbins);
     let tol = (eps * cd.rms_avg).powi(2);
@@ -635,6 +640,8 @@ mod tests {
             noise_sigma: 1.0,
             rms_avg,
             scale: 1.0,
+            sum_y: 0.0,
+            sum_yy: 0.0,
         };
         RunData {
             file: "synthetic".into(),
@@ -678,6 +685,25 @@ mod tests {
             assert!(fit(PhaseEstimate::MaximumLikelihood) <= fit(PhaseEstimate::Correlation));
         }
         assert!(worst.1 < 1e-5 && worst.1 < 0.1 * worst.0, "phase errors: correlation {:.2e}, ML {:.2e} cycle", worst.0, worst.1);
+    }
+
+    /// The comparison's inner loop gives exactly the sampler's values, over ascending
+    /// samples (several per model step, and steps of more than a period), a phase that
+    /// wraps, a negative time and a non-finite one.
+    #[test]
+    fn for_each_at_equals_the_sampler_bit_for_bit() {
+        let sig = signals(64, 3);
+        let m = sig.sampler(Channel::Dte, 0);
+        let mut u: Vec<f64> = (0..5000).map(|k| k as f64 * 0.0137).collect();
+        u.extend((0..50).map(|k| 70.0 + k as f64 * 3.7));
+        u.extend([1.5, -0.25, f64::NAN, 2.0]);
+        for phi in [0.0, 0.37, 2.999, -3.2, 1e3] {
+            let mut got = vec![f64::NAN; u.len()];
+            m.for_each_at(&u, phi, 0..u.len(), |k, v| got[k] = v);
+            for (k, &x) in u.iter().enumerate() {
+                assert_eq!(got[k].to_bits(), m.at(x + phi).to_bits(), "φ {phi}, sample {k} at u {x}");
+            }
+        }
     }
 
     #[test]
@@ -736,6 +762,8 @@ mod tests {
             rms_avg: 1.0,
             scale: 1.0,
             harmonics: vec![],
+            sum_y: 0.0,
+            sum_yy: 0.0,
         };
         for (phi, c0) in [(0.0, 0), (0.37, 5), (27.9, 27), (3.5, -2)] {
             let m = sig.sampler(Channel::NormalLoadTooth, c0);

@@ -97,7 +97,7 @@ pub(super) fn effect_intervals(
     let mut named = std::mem::take(&mut st.named);
     for n in named.iter_mut() {
         let Some(cand) = n.effect.candidate() else { continue };
-        if cand.fitted_params(&st.current.variant).is_none() {
+        if cand.fitted_params(problem.model, &st.current.variant).is_none() {
             continue;
         }
         let res = interval::intervals(problem, &st.current.variant, cand, opts.calibrate, st.k_used);

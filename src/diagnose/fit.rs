@@ -9,7 +9,8 @@
 use super::candidates::Candidate;
 use super::candidates::Effect;
 use super::compare::{channel_gap, compare_run, overall_gap, PhaseEstimate, RunData, RunFit};
-use super::variant::{Calibration, ModelVariant};
+use super::memo::Memo;
+use super::variant::{Calibration, ModelSignals, ModelVariant};
 use super::{linear, DiagnoseError};
 use crate::model::PairModel;
 use argmin::core::{CostFunction, Executor};
@@ -52,12 +53,19 @@ pub struct Problem<'a> {
     pub entry_hints: Vec<Option<i64>>,
     /// How the mesh phase of each run is estimated.
     pub phase: PhaseEstimate,
+    /// The diagnosis's memo of simulations (one per diagnosis and pair model).
+    pub memo: &'a Memo,
 }
 
 impl<'a> Problem<'a> {
     /// Bins used (n of the BIC).
     pub fn n_data(&self) -> usize {
         self.runs.iter().flat_map(|r| r.channels.iter()).map(|c| c.count.iter().filter(|&&n| n > 0).count()).sum()
+    }
+
+    /// The signals of `v` at `op`, simulated once per diagnosis ([`Memo`]).
+    pub fn signals(&self, v: &ModelVariant, op: &crate::dynamics::OperatingPoint) -> Result<std::sync::Arc<ModelSignals>, DiagnoseError> {
+        self.memo.signals(self.model, v, op, self.steps_per_cycle)
     }
 
     /// Simulates every run with `v` and compares: per run the comparison, or why the
@@ -67,7 +75,7 @@ impl<'a> Problem<'a> {
             .par_iter()
             .enumerate()
             .map(|(i, r)| {
-                let sig = v.signals(self.model, &r.op, self.steps_per_cycle)?;
+                let sig = self.signals(v, &r.op)?;
                 compare_run(r, &sig, self.eps, keep, self.entry_hints.get(i).copied().flatten(), self.phase)
                     .ok_or_else(|| DiagnoseError::NoSteadyState { run: r.file.clone() })
             })
@@ -292,7 +300,7 @@ fn nelder_mead_fit(cost: Cost<'_, '_>, starts: &[Vec<f64>], k_eff: usize, iters:
 /// (cov = 2 H⁻¹). `None` where not identifiable or where a perturbed variant cannot be
 /// simulated.
 pub fn uncertainty(problem: &Problem<'_>, v: &ModelVariant, candidate: &dyn Candidate) -> Vec<Option<f64>> {
-    let Some(p) = candidate.fitted_params(v) else { return vec![] };
+    let Some(p) = candidate.fitted_params(problem.model, v) else { return vec![] };
     let d = p.len();
     let f = |q: &[f64]| problem.evaluate(&candidate.apply(q, v), false).ok().map(|e| e.chi2);
     let Some(hess) = hessian(&f, &p) else { return vec![None; d] };

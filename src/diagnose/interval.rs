@@ -221,7 +221,7 @@ pub fn intervals(
     calibrate: bool,
     k_params: usize,
 ) -> Option<(ModelVariant, Vec<Interval>)> {
-    let p = candidate.fitted_params(v)?;
+    let p = candidate.fitted_params(problem.model, v)?;
     let o = Objective { problem, v, candidate, calibrate, k_params };
     let mut q = p.clone();
     if calibrate {

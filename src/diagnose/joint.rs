@@ -183,7 +183,7 @@ impl Search<'_, '_> {
             .iter()
             .filter_map(|n| {
                 let cand = n.effect.candidate()?;
-                let params = cand.fitted_params(&self.current.variant).unwrap_or_default();
+                let params = cand.fitted_params(self.problem.model, &self.current.variant).unwrap_or_default();
                 Some(Member { cand, params, named: true })
             })
             .collect();
@@ -191,7 +191,7 @@ impl Search<'_, '_> {
             fits.iter().filter(|(k, f)| f.bic.is_finite() && k.revolution_basis().is_none()).collect();
         singles.sort_by(|x, y| x.1.bic.total_cmp(&y.1.bic));
         for (k, f) in singles.into_iter().take(POOL_CANDIDATES) {
-            pool.push(Member { cand: *k, params: k.fitted_params(&f.variant).unwrap_or_default(), named: false });
+            pool.push(Member { cand: *k, params: k.fitted_params(self.problem.model, &f.variant).unwrap_or_default(), named: false });
         }
         pool
     }

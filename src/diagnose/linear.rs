@@ -123,7 +123,7 @@ fn lstsq(cols: &[Vec<f64>], target: &[f64]) -> Vec<f64> {
 
 /// Rows and basis of run `i` (`None` when a simulation fails).
 fn prepare(problem: &Problem<'_>, base: &ModelVariant, units: &[Effect], i: usize, r: &RunData) -> Option<Prepared> {
-    let sb = base.signals(problem.model, &r.op, problem.steps_per_cycle).ok().filter(|s| s.ok)?;
+    let sb = problem.signals(base, &r.op).ok().filter(|s| s.ok)?;
     let f = compare_run(r, &sb, problem.eps, false, problem.entry_hints.get(i).copied().flatten(), problem.phase)?;
     let u0 = f.phase_cycles + f.revolution_offset as f64;
     let base_bins: Vec<Vec<f64>> =
@@ -131,7 +131,7 @@ fn prepare(problem: &Problem<'_>, base: &ModelVariant, units: &[Effect], i: usiz
     let rows = run_rows(r, &base_bins, problem.eps);
     let mut basis = Vec::new();
     for u in units {
-        let su = base.with(u.clone()).signals(problem.model, &r.op, problem.steps_per_cycle).ok().filter(|s| s.ok)?;
+        let su = problem.signals(&base.with(u.clone()), &r.op).ok().filter(|s| s.ok)?;
         let b: Vec<Vec<f64>> = r
             .channels
             .iter()

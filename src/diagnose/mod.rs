@@ -79,6 +79,7 @@ pub mod joint;
 pub mod law;
 pub mod linear;
 mod load;
+pub mod memo;
 pub mod naming;
 pub mod order;
 pub mod relief;
@@ -185,7 +186,7 @@ pub fn diagnose_dataset_with(
     progress.start((4 + opts.max_effects * (kinds.len() - refinements) + refinements) as u64);
     let order = opts.relief_order.as_deref().map(|p| crate::model::load_ordered_relief(p, model.pair())).transpose()?;
     let nominal = order::nominal(order.as_ref(), opts.friction.as_ref())?;
-    let job = Job { model, opts, progress, nominal };
+    let job = Job { model, opts, progress, nominal, memo: memo::Memo::default() };
     let mut runs = load::prepare_runs(ds, model, revolution)?;
     let start = job.baseline(&runs)?;
     progress.advance();
@@ -224,6 +225,8 @@ struct Job<'a> {
     progress: &'a dyn Progress,
     /// The nominal model: no effect, or the ordered relief and the known friction.
     nominal: ModelVariant,
+    /// The simulations of this diagnosis ([`memo`]).
+    memo: memo::Memo,
 }
 
 /// The nominal model's evaluation, the calibrated model and its evaluation, and the
@@ -262,11 +265,19 @@ struct End {
 }
 
 impl<'a> Job<'a> {
-    fn problem<'r>(&self, runs: &'r [RunData], entry_hints: Vec<Option<i64>>, phase: compare::PhaseEstimate) -> Problem<'r>
+    fn problem<'r>(&'r self, runs: &'r [RunData], entry_hints: Vec<Option<i64>>, phase: compare::PhaseEstimate) -> Problem<'r>
     where
         'a: 'r,
     {
-        Problem { model: self.model, runs, eps: self.opts.model_tolerance, steps_per_cycle: self.opts.steps_per_cycle, entry_hints, phase }
+        Problem {
+            model: self.model,
+            runs,
+            eps: self.opts.model_tolerance,
+            steps_per_cycle: self.opts.steps_per_cycle,
+            entry_hints,
+            phase,
+            memo: &self.memo,
+        }
     }
 
     /// Steps 1–2: the nominal model and the calibrated one.

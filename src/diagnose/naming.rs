@@ -139,7 +139,7 @@ fn per_run(problem: &Problem<'_>, v: &ModelVariant, base: &ModelVariant, n: &Nam
     if cand.revolution_basis().is_some() || problem.runs.len() < 2 {
         return vec![];
     }
-    let Some(p0) = cand.fitted_params(v).filter(|p| !p.is_empty()) else { return vec![] };
+    let Some(p0) = cand.fitted_params(problem.model, v).filter(|p| !p.is_empty()) else { return vec![] };
     let names: Vec<String> = n.parameters.iter().map(|p| p.name.clone()).collect();
     (0..problem.runs.len())
         .into_par_iter()
@@ -153,7 +153,7 @@ fn per_run(problem: &Problem<'_>, v: &ModelVariant, base: &ModelVariant, n: &Nam
             // κ held at the joint fit's value: on one run a relief and κ trade off (a relief
             // looks like a stiffer mesh), the calibration is a property of the pair
             let f = fit::fit_candidate(&sub, base, &start, false, 0, opts.max_iters)?;
-            let p = cand.fitted_params(&f.variant)?;
+            let p = cand.fitted_params(problem.model, &f.variant)?;
             let e = sub.evaluate(&f.variant, false).ok()?;
             let (chi2, _, dof, _) = super::gof::statistics(sub.runs, &e, p.len());
             let birge = (chi2 / dof as f64).max(1.0).sqrt();

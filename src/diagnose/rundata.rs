@@ -44,6 +44,11 @@ pub struct ChannelData {
     pub scale: f64,
     /// Ȳ'_h = Σ_b ȳ_b e^{-i2πh x_b}, h = 0…B/2−1 (mesh-periodic channels; for the phase search).
     pub harmonics: Vec<(f64, f64)>,
+    /// Σ y and Σ y² over the samples (the entry-cycle search of the one-tooth channels,
+    /// `compare::tooth_entry_cycle`, every comparison).
+    pub sum_y: f64,
+    /// Σ y² over the samples.
+    pub sum_yy: f64,
 }
 
 /// One measured run, prepared for comparison.
@@ -252,6 +257,76 @@ impl Fold {
         let harmonics = if is_tooth(ch) { vec![] } else { bin_harmonics(&mesh_avg, h_max) };
         let sigma = if is_tooth(ch) { sigma } else { phase_sorted_sigma(&t, &y, fold) };
         let u = t.iter().map(|&tk| tk / period).collect();
-        Some(ChannelData { channel: ch, t, u, y, bin, nbins, count, avg, sigma, noise_sigma: sigma, rms_avg, scale, harmonics })
+        let (sum_y, sum_yy) = (y.iter().sum(), y.iter().map(|v| v * v).sum());
+        Some(ChannelData {
+            channel: ch,
+            t,
+            u,
+            y,
+            bin,
+            nbins,
+            count,
+            avg,
+            sigma,
+            noise_sigma: sigma,
+            rms_avg,
+            scale,
+            harmonics,
+            sum_y,
+            sum_yy,
+        })
+    }
+}
+
+/// Sums per bin of consecutive samples, `sums[b] += x` in sample order: the running sum of
+/// the current bin is kept in a register while the samples stay in it (a record's
+/// consecutive samples mostly share a bin) and written back when they leave it, the same
+/// additions in the same order as `sums[b] += x` per sample (bit-identical sums).
+#[derive(Default)]
+pub(crate) struct BinSum {
+    bin: Option<usize>,
+    sum: f64,
+}
+
+impl BinSum {
+    #[inline]
+    pub(crate) fn add(&mut self, sums: &mut [f64], b: usize, x: f64) {
+        match self.bin {
+            Some(cur) if cur == b => self.sum += x,
+            _ => {
+                self.flush(sums);
+                self.bin = Some(b);
+                self.sum = sums[b] + x;
+            }
+        }
+    }
+
+    #[inline]
+    pub(crate) fn flush(&mut self, sums: &mut [f64]) {
+        if let Some(cur) = self.bin.take() {
+            sums[cur] = self.sum;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Per-bin sums in a register equal `sums[b] += x` per sample, bit for bit.
+    #[test]
+    fn bin_sums_equal_the_per_sample_sums() {
+        let bins: Vec<usize> = (0..3000).map(|k| (k / 7 + k % 3) % 13).collect();
+        let x: Vec<f64> = (0..3000).map(|k| (k as f64 * 0.731).sin() * 1e3 + 0.1).collect();
+        let mut direct = vec![0.0; 13];
+        for (&b, &v) in bins.iter().zip(&x) {
+            direct[b] += v;
+        }
+        let (mut sums, mut acc) = (vec![0.0; 13], BinSum::default());
+        for (&b, &v) in bins.iter().zip(&x) {
+            acc.add(&mut sums, b, v);
+        }
+        acc.flush(&mut sums);
+        assert_eq!(sums.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), direct.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
     }
 }

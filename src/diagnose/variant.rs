@@ -10,6 +10,7 @@
 
 use super::candidates::{Build, Effect};
 use super::DiagnoseError;
+use crate::contact::MeshStiffnessProfile;
 use crate::dynamics::friction::{FrictionModel, Lubricant};
 use crate::dynamics::{self, DynamicSettings, DynamicSolution, OperatingPoint};
 use crate::geometry::relief::ReliefDesign;
@@ -108,8 +109,24 @@ impl ModelVariant {
         steps_per_cycle: usize,
         progress: &dyn Progress,
     ) -> Result<ModelSignals, DiagnoseError> {
+        self.signals_with(model, op, steps_per_cycle, |m, relief, torque| {
+            std::sync::Arc::new(m.mesh_profile_observed(relief, torque, progress))
+        })
+    }
+
+    /// As [`ModelVariant::signals`], the static mesh profile of the variant's pair model
+    /// (its calibrated stiffness), relief and torque from `profile` (the diagnosis's memo,
+    /// [`super::memo::Memo`]: the profile does not depend on the rest of the variant).
+    pub fn signals_with(
+        &self,
+        model: &PairModel,
+        op: &OperatingPoint,
+        steps_per_cycle: usize,
+        profile: impl FnOnce(&PairModel, &ReliefDesign, f64) -> std::sync::Arc<MeshStiffnessProfile>,
+    ) -> Result<ModelSignals, DiagnoseError> {
         let (problem, relief) = self.problem(model, steps_per_cycle)?;
-        let sol = problem.simulate_observed(&relief, op, progress).map_err(|e| DiagnoseError::Simulation { message: e.to_string() })?;
+        let mesh = profile(&problem.model, &relief, op.torque_nm);
+        let sol = dynamics::simulate(&problem.plant, &mesh, op).map_err(|e| DiagnoseError::Simulation { message: e.to_string() })?;
         let excited = !problem.plant.excitation.is_empty();
         let cycles = if excited { dynamics::excitation_period_cycles(model.pair()).unwrap_or(1) } else { 1 };
         Ok(ModelSignals::from_solution(&sol, model.pair().pinion.teeth, cycles))
@@ -228,6 +245,47 @@ impl Sampler<'_> {
         match self.pairs {
             Some(p) => self.tooth_at(p, u),
             None => self.series_at(u),
+        }
+    }
+
+    /// `f(k, self.at(u[k] + phi))` for every k of `range`, in order, with the same values
+    /// as [`Sampler::at`]; for a mesh-periodic series over ascending `u` (the samples of a
+    /// record) the period index is advanced from the previous sample's instead of a
+    /// remainder per sample (the comparison's inner loop).
+    #[inline]
+    pub fn for_each_at(&self, u: &[f64], phi: f64, range: std::ops::Range<usize>, mut f: impl FnMut(usize, f64)) {
+        let len = self.len;
+        if self.pairs.is_some() || self.v.len() != len || len == 0 {
+            for k in range {
+                f(k, self.at(u[k] + phi));
+            }
+            return;
+        }
+        let (n, len64) = (self.n as f64, len as u64);
+        // the last sample's floor(x) and its index in the period (floor(x) mod len)
+        let mut last: Option<(u64, usize)> = None;
+        for k in range {
+            let x = (u[k] + phi) * n;
+            if !(0.0..9.0e15).contains(&x) {
+                f(k, self.at(u[k] + phi));
+                continue;
+            }
+            let j0 = x as u64;
+            let j = match last {
+                Some((l0, lj)) if j0 >= l0 && j0 - l0 < len64 => {
+                    let j = lj + (j0 - l0) as usize;
+                    if j >= len {
+                        j - len
+                    } else {
+                        j
+                    }
+                }
+                _ => (j0 % len64) as usize,
+            };
+            last = Some((j0, j));
+            let w = x - j0 as f64;
+            let j1 = if j + 1 == len { 0 } else { j + 1 };
+            f(k, self.v[j] * (1.0 - w) + self.v[j1] * w);
         }
     }
 

@@ -79,7 +79,7 @@ impl Candidate for BearingStiffness {
     fn effect(&self, p: &[f64]) -> Effect {
         Effect::BearingStiffness(BearingStiffness { loa_scale: p[0], oloa_scale: *p.get(1).unwrap_or(&p[0]) })
     }
-    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>> {
+    fn fitted_params(&self, _: &PairModel, v: &ModelVariant) -> Option<Vec<f64>> {
         let b = find(v, |e| match e {
             Effect::BearingStiffness(b) => Some(b),
             _ => None,

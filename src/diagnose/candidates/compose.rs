@@ -43,8 +43,8 @@ impl Candidate for FromStarts<'_> {
     fn effect(&self, params: &[f64]) -> Effect {
         self.inner.effect(params)
     }
-    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>> {
-        self.inner.fitted_params(v)
+    fn fitted_params(&self, model: &PairModel, v: &ModelVariant) -> Option<Vec<f64>> {
+        self.inner.fitted_params(model, v)
     }
     fn refines(&self) -> Option<&'static str> {
         self.inner.refines()
@@ -101,7 +101,7 @@ impl Candidate for Joint<'_> {
     fn apply(&self, p: &[f64], base: &ModelVariant) -> ModelVariant {
         self.parts.iter().zip(self.split(p)).fold(base.clone(), |v, (c, q)| c.apply(q, &v))
     }
-    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>> {
-        self.parts.iter().map(|c| c.fitted_params(v)).collect::<Option<Vec<_>>>().map(|v| v.concat())
+    fn fitted_params(&self, model: &PairModel, v: &ModelVariant) -> Option<Vec<f64>> {
+        self.parts.iter().map(|c| c.fitted_params(model, v)).collect::<Option<Vec<_>>>().map(|v| v.concat())
     }
 }

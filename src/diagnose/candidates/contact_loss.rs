@@ -47,7 +47,7 @@ impl Candidate for ContactLoss {
     fn effect(&self, _: &[f64]) -> Effect {
         Effect::ContactLoss(ContactLoss {})
     }
-    fn fitted_params(&self, _: &ModelVariant) -> Option<Vec<f64>> {
+    fn fitted_params(&self, _: &PairModel, _: &ModelVariant) -> Option<Vec<f64>> {
         None
     }
 }

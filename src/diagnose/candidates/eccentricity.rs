@@ -85,7 +85,7 @@ impl Candidate for Eccentricity {
     fn effect(&self, p: &[f64]) -> Effect {
         Eccentricity::pinion(p[0], p[1])
     }
-    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>> {
+    fn fitted_params(&self, _: &PairModel, v: &ModelVariant) -> Option<Vec<f64>> {
         let e = find(v, |e| match e {
             Effect::Eccentricity(e) => Some(e),
             _ => None,

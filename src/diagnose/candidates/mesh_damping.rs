@@ -57,7 +57,7 @@ impl Candidate for MeshDamping {
     fn effect(&self, p: &[f64]) -> Effect {
         Effect::MeshDamping(MeshDamping { ratio: p[0] })
     }
-    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>> {
+    fn fitted_params(&self, _: &PairModel, v: &ModelVariant) -> Option<Vec<f64>> {
         let m = find(v, |e| match e {
             Effect::MeshDamping(m) => Some(m),
             _ => None,

@@ -290,7 +290,7 @@ pub trait Candidate: Sync {
 
     /// The physical parameters of this candidate's effect in `v` whose uncertainty is
     /// estimated (`None`: the effect is absent or has no such parameter).
-    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>>;
+    fn fitted_params(&self, model: &PairModel, v: &ModelVariant) -> Option<Vec<f64>>;
 
     /// For a once-per-revolution candidate: its linear basis (it is then fitted by linear
     /// least squares and needs records of at least one pinion revolution).

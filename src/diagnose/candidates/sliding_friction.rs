@@ -147,16 +147,60 @@ impl Candidate for SlidingFriction {
         let phi_per_m = if self.fits_phi() { p.get(1).copied() } else { None };
         Effect::SlidingFriction(SlidingFriction { model: self.model, mu: p.first().copied().unwrap_or(0.0), phi_per_m })
     }
-    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>> {
+    /// In the order and units of [`Candidate::bounds`]: μ, then the smooth law's φ (1/m),
+    /// the config's when the effect has none (a smooth law at the config's φ, as
+    /// `--friction mu=…,model=smooth` gives it: its φ is still one of the two parameters the
+    /// bounds, the intervals and the refits count).
+    fn fitted_params(&self, model: &PairModel, v: &ModelVariant) -> Option<Vec<f64>> {
         let found = find(v, |e| match e {
             Effect::SlidingFriction(f) => Some(f),
             _ => None,
         })?;
         match (self.model.uses_mu(), self.fits_phi()) {
-            // a smooth law at the config's φ (`phi_per_m` None) has μ alone as its parameter
-            (true, true) => Some(found.phi_per_m.map_or_else(|| vec![found.mu], |phi| vec![found.mu, phi])),
+            (true, true) => Some(vec![found.mu, found.phi(model)]),
             (true, false) => Some(vec![found.mu]),
             _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn nasa() -> PairModel {
+        PairModel::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/nasa-28t.toml"), None).expect("config")
+    }
+
+    /// The fitted parameters are the bounds' vector (one value per bound, in its order and
+    /// units, inside it) for every law, the smooth law at the config's φ included; with μ
+    /// alone there, the intervals' κ took φ's bounds (κ clamped to ≥ 100) and the refits
+    /// started φ at the value of μ (0.05 1/m).
+    #[test]
+    fn fitted_parameters_match_the_bounds() {
+        let model = nasa();
+        let phi_config = model.config.phi_per_m();
+        let cases = [
+            (FrictionKind::Coulomb, None, vec![0.05]),
+            (FrictionKind::Smooth, Some(2000.0), vec![0.05, 2000.0]),
+            (FrictionKind::Smooth, None, vec![0.05, phi_config]),
+            (FrictionKind::BenedictKelley, None, vec![]),
+        ];
+        for (kind, phi_per_m, expected) in cases {
+            let law = LAWS.iter().find(|l| l.model == kind).expect("law");
+            let v = ModelVariant::nominal().with(Effect::SlidingFriction(SlidingFriction { model: kind, mu: 0.05, phi_per_m }));
+            let bounds = law.bounds(&model, &v);
+            let p = law.fitted_params(&model, &v).unwrap_or_default();
+            assert_eq!(p, expected, "{kind:?}, φ {phi_per_m:?}");
+            assert_eq!(p.len(), bounds.len(), "{kind:?}, φ {phi_per_m:?}: parameters {p:?}, bounds {bounds:?}");
+            for (x, (lo, hi)) in p.iter().zip(&bounds) {
+                assert!((lo..=hi).contains(&x), "{kind:?}: {x} outside {lo}…{hi}");
+            }
+            // and the effect at those parameters is the law at the same μ and φ
+            if !p.is_empty() {
+                let Effect::SlidingFriction(f) = law.effect(&p) else { panic!("not friction") };
+                assert_eq!((f.mu, f.phi(&model)), (0.05, phi_per_m.unwrap_or(phi_config)));
+            }
         }
     }
 }

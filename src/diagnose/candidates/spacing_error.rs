@@ -91,7 +91,7 @@ impl Candidate for SpacingError {
     fn effect(&self, p: &[f64]) -> Effect {
         Effect::SpacingError(SpacingError { deviations_m: p.to_vec() })
     }
-    fn fitted_params(&self, _: &ModelVariant) -> Option<Vec<f64>> {
+    fn fitted_params(&self, _: &PairModel, _: &ModelVariant) -> Option<Vec<f64>> {
         None
     }
     fn revolution_basis(&self) -> Option<&dyn RevolutionBasis> {

@@ -171,7 +171,7 @@ impl Candidate for TipRelief {
     fn effect(&self, p: &[f64]) -> Effect {
         Effect::TipRelief(TipRelief { amount_m: p[0], length_m: p[1], side: GearSide::Both, shape: self.shape })
     }
-    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>> {
+    fn fitted_params(&self, _: &PairModel, v: &ModelVariant) -> Option<Vec<f64>> {
         let r = find(v, |e| match e {
             Effect::TipRelief(r) => Some(r),
             _ => None,

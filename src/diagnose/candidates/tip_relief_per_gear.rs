@@ -146,7 +146,7 @@ impl Candidate for TipReliefPerGear {
             shape: self.shape,
         })
     }
-    fn fitted_params(&self, v: &ModelVariant) -> Option<Vec<f64>> {
+    fn fitted_params(&self, _: &PairModel, v: &ModelVariant) -> Option<Vec<f64>> {
         let r = find(v, |e| match e {
             Effect::TipReliefPerGear(r) => Some(r),
             _ => None,
