@@ -318,7 +318,7 @@ mod tests {
     fn bin_sums_equal_the_per_sample_sums() {
         let bins: Vec<usize> = (0..3000).map(|k| (k / 7 + k % 3) % 13).collect();
         let x: Vec<f64> = (0..3000).map(|k| (k as f64 * 0.731).sin() * 1e3 + 0.1).collect();
-        let mut direct = vec![0.0; 13];
+        let mut direct = [0.0; 13];
         for (&b, &v) in bins.iter().zip(&x) {
             direct[b] += v;
         }
