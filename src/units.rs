@@ -405,6 +405,7 @@ impl DisplayUnits {
     pub fn small_range_text(self, lo: f64, hi: Option<f64>, decimals: usize) -> String {
         let si = range_of(lo * 1e6, hi.map(|h| h * 1e6), decimals);
         match self {
+            _ if si == DASH => si,
             DisplayUnits::Si => format!("{si} µm"),
             DisplayUnits::Us => {
                 let us = range_of(self.length(lo), hi.map(|h| self.length(h)), decimals.saturating_sub(1));
@@ -421,6 +422,7 @@ impl DisplayUnits {
     pub fn mm_range_text(self, lo: f64, hi: Option<f64>, decimals: usize) -> String {
         let si = range_of(lo * 1e3, hi.map(|h| h * 1e3), decimals);
         match self {
+            _ if si == DASH => si,
             DisplayUnits::Si => format!("{si} mm"),
             DisplayUnits::Us => {
                 let us = range_of(self.big(lo), hi.map(|h| self.big(h)), decimals + 1);
