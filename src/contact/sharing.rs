@@ -30,11 +30,22 @@ pub struct Sharing {
 /// Exact solution for uncoupled slices with stiffness `k` (N/m) and separation `e` (m).
 /// With W = 0 the approach is the smallest separation and all loads are 0.
 pub fn solve_exact(k: &[f64], e: &[f64], w: f64) -> Sharing {
+    let (mut order, mut loads) = (Vec::new(), Vec::new());
+    let (approach_m, solved) = solve_exact_into(k, e, w, &mut order, &mut loads);
+    Sharing { approach_m, loads_n: loads, solved }
+}
+
+/// [`solve_exact`] into caller-owned buffers (the static sweep reuses them at every mesh
+/// position): `order` is scratch, `loads` receives the slice loads; returns (δ, solved).
+pub(crate) fn solve_exact_into(k: &[f64], e: &[f64], w: f64, order: &mut Vec<usize>, loads: &mut Vec<f64>) -> (f64, bool) {
     let n = k.len();
-    let mut order: Vec<usize> = (0..n).filter(|&j| k[j] > 0.0).collect();
+    order.clear();
+    order.extend((0..n).filter(|&j| k[j] > 0.0));
     order.sort_by(|&a, &b| e[a].total_cmp(&e[b]));
+    loads.clear();
     if order.is_empty() {
-        return Sharing { approach_m: f64::NAN, loads_n: vec![0.0; n], solved: false };
+        loads.resize(n, 0.0);
+        return (f64::NAN, false);
     }
     // Add slices in order of separation until the next one would not be touched.
     let (mut sum_k, mut sum_ke) = (0.0, 0.0);
@@ -48,8 +59,8 @@ pub fn solve_exact(k: &[f64], e: &[f64], w: f64) -> Sharing {
             _ => break,
         }
     }
-    let loads = (0..n).map(|j| if k[j] > 0.0 { (k[j] * (delta - e[j])).max(0.0) } else { 0.0 }).collect();
-    Sharing { approach_m: delta, loads_n: loads, solved: true }
+    loads.extend((0..n).map(|j| if k[j] > 0.0 { (k[j] * (delta - e[j])).max(0.0) } else { 0.0 }));
+    (delta, true)
 }
 
 /// QP solution with Clarabel for a symmetric positive definite compliance matrix

@@ -19,7 +19,7 @@
 use super::extended::{corner_contact, ContactExtent};
 use super::face::FaceWidth;
 use super::profile::{CornerGrid, MeshStiffnessProfile};
-use super::sharing::{solve_active_set, solve_exact, solve_qp, Sharing};
+use super::sharing::{solve_active_set, solve_exact_into, solve_qp, Sharing};
 use crate::geometry::relief::ReliefDesign;
 use crate::geometry::GearPair;
 use serde::Serialize;
@@ -102,6 +102,28 @@ pub struct PositionSolution {
     pub solved: bool,
 }
 
+/// Scratch of one position solve, reused across the positions of a sweep.
+#[derive(Default)]
+struct PositionWork {
+    /// Candidates in use ([`OFFSETS`] prefix).
+    candidates: usize,
+    /// Kinematic position s of each candidate (m from A).
+    s_m: [f64; 4],
+    /// (stiffness, profile separation) of each candidate ([`StaticModel::pair_state`]).
+    state: [(f64, f64); 4],
+    /// Slice stiffnesses, separations (candidate-major) and each candidate's φ.
+    k: Vec<f64>,
+    e: Vec<f64>,
+    phi: Vec<f64>,
+    /// Slice loads (N), candidate-major.
+    loads: Vec<f64>,
+    /// Scratch of the exact solver.
+    order: Vec<usize>,
+    /// Loaded approach δ (m) and the solver's success.
+    approach_m: f64,
+    solved: bool,
+}
+
 impl StaticSolution {
     /// The load of one tooth pair through the mesh, (s from A in m, load in N) in order of
     /// s: pair #1 at s = τ, pair #0 at τ + λ and, with extended contact, the outer pairs at
@@ -177,32 +199,57 @@ impl StaticModel<'_> {
 
     /// [`StaticModel::solve_position`] with the face's part at this load already built.
     fn solve_position_with(&self, tau: f64, w: f64, face: &FaceAt) -> PositionSolution {
+        let mut work = PositionWork::default();
+        self.solve_into(tau, w, face, &mut work);
+        let ns = self.slices.max(1);
+        PositionSolution {
+            approach_m: work.approach_m,
+            s_m: work.s_m[..work.candidates].to_vec(),
+            slice_load_n: work.loads.chunks(ns).map(<[f64]>::to_vec).collect(),
+            solved: work.solved,
+        }
+    }
+
+    /// Solve one mesh position into `work` (its buffers are reused from position to
+    /// position: the sweep of [`StaticModel::solve_observed`] allocates nothing per
+    /// position on the exact path). The pair states of the candidates stay in `work`.
+    fn solve_into(&self, tau: f64, w: f64, face: &FaceAt, work: &mut PositionWork) {
         let ns = self.slices.max(1);
         let lambda = self.pair.base_pitch_m;
-        let s_m: Vec<f64> = OFFSETS[..self.candidates()].iter().map(|m| tau + m * lambda).collect();
+        let nc = self.candidates();
         let (lead, coupled) = (&face.lead, face.coupled);
-        let (mut k, mut e, mut phi) = (Vec::with_capacity(s_m.len() * ns), Vec::with_capacity(s_m.len() * ns), Vec::new());
+        work.candidates = nc;
+        work.k.clear();
+        work.e.clear();
+        work.phi.clear();
         let mut physical = true;
-        for &s in &s_m {
+        for (c, m) in OFFSETS[..nc].iter().enumerate() {
+            let s = tau + m * lambda;
             let (ks, es, ph) = self.pair_state(s);
+            work.s_m[c] = s;
+            work.state[c] = (ks, es);
             // the local part of a loaded pair's compliance must be a fraction 0 ≤ φ < 1 of it
             physical &= !coupled || ks <= 0.0 || (0.0..1.0).contains(&ph);
-            phi.push(ph);
+            work.phi.push(ph);
             for l in lead {
-                k.push(ks / ns as f64);
-                e.push(es + l);
+                work.k.push(ks / ns as f64);
+                work.e.push(es + l);
             }
         }
         let unit = if physical { face.unit.as_deref() } else { None };
-        let sharing = if coupled && unit.is_none() {
-            Sharing { approach_m: f64::NAN, loads_n: vec![0.0; k.len()], solved: false }
+        let (approach, solved) = if coupled && unit.is_none() {
+            work.loads.clear();
+            work.loads.resize(work.k.len(), 0.0);
+            (f64::NAN, false)
         } else if self.solver == Solver::Exact && !coupled {
-            solve_exact(&k, &e, w)
+            solve_exact_into(&work.k, &work.e, w, &mut work.order, &mut work.loads)
         } else {
-            self.solve_qp_blocks(&k, &e, w, ns, unit.map(|u| (u, phi.as_slice())))
+            let sh = self.solve_qp_blocks(&work.k, &work.e, w, ns, unit.map(|u| (u, work.phi.as_slice())));
+            work.loads = sh.loads_n;
+            (sh.approach_m, sh.solved)
         };
-        let slice_load_n = sharing.loads_n.chunks(ns).map(<[f64]>::to_vec).collect();
-        PositionSolution { approach_m: sharing.approach_m, s_m, slice_load_n, solved: sharing.solved }
+        work.approach_m = approach;
+        work.solved = solved;
     }
 
     /// The QP over the loaded slices: block-diagonal compliance, one block per pair:
@@ -262,18 +309,20 @@ impl StaticModel<'_> {
         // (s, pair load, slack e_min − δ) of every candidate at every position
         let mut samples = Vec::with_capacity(4 * n);
         let face = self.face_at(w);
+        let ns = self.slices.max(1);
+        let mut work = PositionWork::default();
         for step in 0..n {
             let tau = lambda * step as f64 / n as f64;
-            let sol = self.solve_position_with(tau, w, &face);
-            out.solved &= sol.solved;
-            let delta = sol.approach_m;
-            let loads: Vec<f64> = sol.slice_load_n.iter().map(|l| l.iter().sum()).collect();
+            self.solve_into(tau, w, &face, &mut work);
+            out.solved &= work.solved;
+            let delta = work.approach_m;
             let mut total = 0.0;
-            for (c, &load) in loads.iter().enumerate() {
+            for c in 0..work.candidates {
+                let load: f64 = work.loads[c * ns..(c + 1) * ns].iter().sum();
                 total += load;
-                let (ks, es, _) = self.pair_state(sol.s_m[c]);
+                let (ks, es) = work.state[c];
                 // slack of the pair's least separated slice (the lead separations' minimum is 0)
-                samples.push((sol.s_m[c], load, if ks > 0.0 { es - delta } else { f64::INFINITY }));
+                samples.push((work.s_m[c], load, if ks > 0.0 { es - delta } else { f64::INFINITY }));
                 if c < 2 {
                     out.pair_load_n[c].push(load);
                     out.pair_k_eff_n_per_m[c].push(if delta > 0.0 && load > 0.0 { load / delta } else { 0.0 });
@@ -281,7 +330,7 @@ impl StaticModel<'_> {
                     out.outer_pair_load_n[c - 2].push(load);
                 }
             }
-            if loads.len() == 2 {
+            if work.candidates == 2 {
                 out.outer_pair_load_n.iter_mut().for_each(|v| v.push(0.0));
             }
             out.phase_m.push(tau);
@@ -291,6 +340,7 @@ impl StaticModel<'_> {
         }
         out.ste_pp_m =
             out.ste_m.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - out.ste_m.iter().cloned().fold(f64::INFINITY, f64::min);
+        let mut samples = sorted_by_position(samples, self.candidates());
         let (start, end) = contact_extent(&mut samples, w, self.extent, self.pair.path_length_m);
         out.contact_start_m = start;
         out.contact_end_m = end;
@@ -392,13 +442,55 @@ impl StaticModel<'_> {
     }
 }
 
+/// The samples (s, …) of a sweep, `nc` candidates per position (position-major), in the
+/// order of a stable sort by s: each candidate's samples are already in order of s (s =
+/// τ + mλ grows with τ), so the runs are merged, ties in the order of the input (what the
+/// stable sort does); the sort itself when a run is out of order.
+fn sorted_by_position(samples: Vec<(f64, f64, f64)>, nc: usize) -> Vec<(f64, f64, f64)> {
+    let nc = nc.max(1);
+    let run_sorted = |c: usize| samples[c..].iter().step_by(nc).is_sorted_by(|a, b| a.0.total_cmp(&b.0).is_le());
+    if samples.len() % nc != 0 || !(0..nc.min(samples.len())).all(run_sorted) {
+        let mut v = samples;
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        return v;
+    }
+    let rows = samples.len() / nc;
+    let mut head = vec![0usize; nc];
+    let mut out = Vec::with_capacity(samples.len());
+    for _ in 0..samples.len() {
+        // the head with the least s; on a tie the earlier input (row, then candidate)
+        let mut best: Option<(usize, usize)> = None;
+        for (c, &r) in head.iter().enumerate() {
+            if r >= rows {
+                continue;
+            }
+            let better = match best {
+                None => true,
+                Some((bc, br)) => {
+                    let (x, y) = (samples[r * nc + c].0, samples[br * nc + bc].0);
+                    x.total_cmp(&y).then((r * nc + c).cmp(&(br * nc + bc))).is_lt()
+                }
+            };
+            if better {
+                best = Some((c, r));
+            }
+        }
+        let Some((c, r)) = best else { break };
+        out.push(samples[r * nc + c]);
+        head[c] += 1;
+    }
+    out
+}
+
 /// Start and end of the loaded contact from the samples (s, pair load, e − δ): the first
 /// and last loaded sample, moved to the zero of the load extrapolated linearly from the
 /// two outermost loaded samples (within one sample spacing; on A–D only for
 /// [`ContactExtent::PathOfContact`]). At zero load a pair is "in contact" where its
 /// separation equals the approach (within 1 pm).
 fn contact_extent(samples: &mut [(f64, f64, f64)], w: f64, extent: ContactExtent, z: f64) -> (f64, f64) {
-    samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if !samples.is_sorted_by(|a, b| a.0.total_cmp(&b.0).is_le()) {
+        samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
     let loaded = |x: &(f64, f64, f64)| if w > 0.0 { x.1 > 1e-9 * w } else { x.2 <= 1e-12 };
     let (Some(first), Some(last)) = (samples.iter().position(loaded), samples.iter().rposition(loaded)) else {
         return (f64::NAN, f64::NAN);
@@ -422,5 +514,32 @@ fn contact_extent(samples: &mut [(f64, f64, f64)], w: f64, extent: ContactExtent
     match extent {
         ContactExtent::PathOfContact => (start.max(0.0), end.min(z)),
         ContactExtent::Extended => (start, end),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sorted_by_position;
+
+    /// The merge of the candidates' runs is the stable sort by s, ties included, and an
+    /// out-of-order run falls back to the sort.
+    #[test]
+    fn merged_runs_are_the_stable_sort() {
+        let stable = |v: &[(f64, f64, f64)]| {
+            let mut w = v.to_vec();
+            w.sort_by(|a, b| a.0.total_cmp(&b.0));
+            w
+        };
+        let bits = |v: &[(f64, f64, f64)]| v.iter().map(|x| (x.0.to_bits(), x.1.to_bits())).collect::<Vec<_>>();
+        for nc in [1usize, 2, 4] {
+            let n = 37;
+            // candidate m at s = τ + mλ, with ties between candidates (λ a multiple of the step)
+            let v: Vec<(f64, f64, f64)> =
+                (0..n).flat_map(|i| (0..nc).map(move |c| (i as f64 * 0.25 + [1.0, 0.0, -1.0, 2.0][c], (i * nc + c) as f64, 0.0))).collect();
+            assert_eq!(bits(&sorted_by_position(v.clone(), nc)), bits(&stable(&v)), "nc = {nc}");
+        }
+        let mut v: Vec<(f64, f64, f64)> = (0..20).map(|i| (i as f64, i as f64, 0.0)).collect();
+        v.swap(2, 6); // run 0 out of order with nc = 2
+        assert_eq!(bits(&sorted_by_position(v.clone(), 2)), bits(&stable(&v)));
     }
 }

@@ -181,20 +181,19 @@ pub(crate) fn oloa_support_force<const Y: usize>(p: &Params, g: usize, y: &[f64;
 /// The end stage of a step is reused as the start of the next one when both steps have
 /// the same contact flags, pitch sides and regions (no jump at the boundary).
 pub(crate) fn stages(co: &Coefs, steps: &[Step]) -> Vec<[Stage; 3]> {
-    let mut prev: Option<(&Step, Stage)> = None;
-    // an exact-size map collects in place (no per-step copy of the three stages)
-    steps
-        .iter()
-        .map(|s| {
-            let start = match &prev {
-                Some((ps, end)) if ps.contact == s.contact && ps.side == s.side && ps.region == s.region => *end,
-                _ => co.stage(s, s.t0),
-            };
-            let end = co.stage(s, s.t0 + s.h);
-            prev = Some((s, end));
-            [start, co.stage(s, s.t0 + 0.5 * s.h), end]
-        })
-        .collect()
+    // filled in place: a stage is ~0.4 kB, a copy per stage was a tenth of a steady state
+    let mut out = vec![[Stage::default(); 3]; steps.len()];
+    for (j, s) in steps.iter().enumerate() {
+        let (done, rest) = out.split_at_mut(j);
+        let row = &mut rest[0];
+        match (j.checked_sub(1).map(|i| &steps[i]), done.last()) {
+            (Some(ps), Some(prev)) if ps.contact == s.contact && ps.side == s.side && ps.region == s.region => row[0] = prev[2],
+            _ => co.stage_into(s, s.t0, &mut row[0]),
+        }
+        co.stage_into(s, s.t0 + 0.5 * s.h, &mut row[1]);
+        co.stage_into(s, s.t0 + s.h, &mut row[2]);
+    }
+    out
 }
 
 /// The stages of `st` with the damping of `co`'s formulation (c_i = ρ_c k_c for separation).

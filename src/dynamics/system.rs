@@ -670,13 +670,16 @@ impl Coefs<'_> {
         }
     }
 
-    /// Coefficients at time `t` (within the period) inside `step` (one-sided limits).
-    pub fn stage(&self, step: &Step, t: f64) -> Stage {
+    /// Coefficients at time `t` (within the period) inside `step` (one-sided limits),
+    /// written into `st` (every field overwritten): the stage table of a solve is filled
+    /// in place, without a copy per stage.
+    pub fn stage_into(&self, step: &Step, t: f64, st: &mut Stage) {
         let p = self.p;
         let tau = t / p.period * p.lambda;
-        let mut pc = [PairCoef::default(); SLOTS];
+        let pc = &mut st.pair;
         for (i, coef) in pc.iter_mut().enumerate() {
             if !step.contact[i] {
+                *coef = PairCoef::default();
                 continue;
             }
             let s = (tau + OFFSETS[i] * p.lambda).clamp(p.s_range.0, p.s_range.1);
@@ -709,18 +712,21 @@ impl Coefs<'_> {
         }
         let k_sum = if p.slots > 2 { pc.iter().map(|c| c.k_eff).sum() } else { pc[0].k_eff + pc[1].k_eff };
         let delta_static = if k_sum > 0.0 { p.w / k_sum } else { 0.0 };
-        let mut st = Stage { k_sum, ..Stage::default() };
+        let (mut ks, mut cs, mut ku, mut cu) = (0.0, 0.0, 0.0, 0.0);
         for c in pc.iter_mut().filter(|c| c.active) {
             c.n_static = c.k_eff * delta_static;
             c.mu_static = self.friction.mu(&self.kinematics(c, c.n_static));
-            st.ks += c.k_eff;
-            st.cs += c.c;
+            ks += c.k_eff;
+            cs += c.c;
             let arm = p.rbp_over_jp * c.xp + p.rbg_over_jg * c.xg;
-            st.ku += c.k_eff * (p.inv_me + c.mu_static * arm);
-            st.cu += c.c * (p.inv_me + c.mu_static * arm);
+            ku += c.k_eff * (p.inv_me + c.mu_static * arm);
+            cu += c.c * (p.inv_me + c.mu_static * arm);
         }
-        st.pair = pc;
-        st
+        st.k_sum = k_sum;
+        st.ks = ks;
+        st.cs = cs;
+        st.ku = ku;
+        st.cu = cu;
     }
 
     /// Normal loads, friction coefficients and friction forces of the pairs for state

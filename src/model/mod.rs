@@ -15,6 +15,7 @@
 //! Above [`crate::config`] (it decodes the pair) and below [`crate::study`].
 
 pub mod choice;
+mod kgrid;
 pub mod outputs;
 pub mod pair;
 pub mod problem;

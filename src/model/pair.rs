@@ -3,6 +3,7 @@
 //! depend on the relief design (geometry, tooth compliance) is computed once here and
 //! shared by all designs and torques.
 
+use super::kgrid::StiffnessGrid;
 use super::{load_relief_file, scale_amounts, ReliefChoice};
 use crate::compliance::{self, contact_path, tooth_blank, SinglePairStiffness};
 use crate::config::Config;
@@ -17,8 +18,12 @@ use std::path::Path;
 pub struct PairModel {
     /// The validated config.
     pub config: Config,
-    /// Single-pair stiffness along the path (analytical or from a table).
+    /// Single-pair stiffness along the path (analytical or from a table). [`PairModel::k`]
+    /// reads it through `k_grid`, built from it by [`PairModel::new`]: its values are not
+    /// to be changed in place (build another model from a table instead).
     pub stiffness: SinglePairStiffness,
+    /// k(s) at the static model's positions, from `stiffness` (unscaled).
+    k_grid: std::sync::Arc<StiffnessGrid>,
     /// ISO 6336-1 single stiffness c'·b (N/m), for reference.
     pub iso_single_n_per_m: f64,
     /// ISO 6336-1 mesh stiffness c_γα·b (N/m), for reference.
@@ -44,7 +49,9 @@ impl PairModel {
         // spec quotes: c'b ≈ 8.0e7 N/m for the NASA pair).
         let iso_single = compliance::iso6336_single_stiffness(&p, &g, pair.face_width_m, 1.25 * pair.module_m);
         let iso_mesh = compliance::iso6336_mesh_stiffness(iso_single, pair.contact_ratio);
-        let model = PairModel { config, stiffness, iso_single_n_per_m: iso_single, iso_mesh_n_per_m: iso_mesh, stiffness_scale: 1.0 };
+        let k_grid = std::sync::Arc::new(StiffnessGrid::new(&stiffness, pair, config.statics.positions_per_cycle));
+        let model =
+            PairModel { config, stiffness, k_grid, iso_single_n_per_m: iso_single, iso_mesh_n_per_m: iso_mesh, stiffness_scale: 1.0 };
         model.check_face_contact()?;
         Ok(model)
     }
@@ -59,9 +66,11 @@ impl PairModel {
         &self.config.pair
     }
 
-    /// Single-pair stiffness at s (N/m), times [`PairModel::stiffness_scale`].
+    /// Single-pair stiffness at s (N/m), times [`PairModel::stiffness_scale`]: the
+    /// interpolation of the table, read from the grid of the static model's positions
+    /// when s is one of them (the same value, `kgrid`).
     pub fn k(&self, s: f64) -> f64 {
-        self.stiffness_scale * self.stiffness.at(s)
+        self.stiffness_scale * self.k_grid.get(s).unwrap_or_else(|| self.stiffness.at(s))
     }
 
     /// The same model with the single-pair stiffness scaled by `f` (calibration).
