@@ -561,22 +561,26 @@ fn simulate_n<const N: usize, const Y: usize, const NN: usize>(
     let pass = solver::output_pass::<N, Y>(lin, steps, &lp.st, &z_unit, 1.0, n_out);
     let mbar1 = pass.q[0] / p.period;
     let a0 = p.w * p.inv_me / (1.0 + p.rbg * p.rbg_over_jg * mbar1);
-    if !(a0.is_finite() && a0 > 0.0) {
-        return base.failed(SteadyStatus::NonFinite, SolveMethod::Monodromy, 0, mult);
-    }
-    match settings.formulation {
-        Formulation::Linear => base.assemble(&pass, &z_unit, a0, lp.status(), SolveMethod::Monodromy, 0, mult, Formulation::Linear),
-        Formulation::Separation => {
-            let (sep, st_sep) = lp.separation();
-            let z_lin = z_unit.map(|v| v * a0);
-            let sh = solver::shoot(&sep, steps, &st_sep, z_lin, a0);
-            if matches!(sh.status, SteadyStatus::NoPeriodicSolution { .. } | SteadyStatus::NonFinite) {
-                return base.failed(sh.status, sh.method, sh.iterations, sh.max_multiplier);
+    let sol = if !(a0.is_finite() && a0 > 0.0) {
+        base.failed(SteadyStatus::NonFinite, SolveMethod::Monodromy, 0, mult)
+    } else {
+        match settings.formulation {
+            Formulation::Linear => base.assemble(&pass, &z_unit, a0, lp.status(), SolveMethod::Monodromy, 0, mult, Formulation::Linear),
+            Formulation::Separation => {
+                let (sep, st_sep) = lp.separation();
+                let z_lin = z_unit.map(|v| v * a0);
+                let sh = solver::shoot(&sep, steps, &st_sep, z_lin, a0);
+                if matches!(sh.status, SteadyStatus::NoPeriodicSolution { .. } | SteadyStatus::NonFinite) {
+                    base.failed(sh.status, sh.method, sh.iterations, sh.max_multiplier)
+                } else {
+                    let pass = solver::output_pass::<N, Y>(&sep, steps, &st_sep, &sh.z0, sh.a0, n_out);
+                    base.assemble(&pass, &sh.z0, 1.0, sh.status, sh.method, sh.iterations, sh.max_multiplier, Formulation::Separation)
+                }
             }
-            let pass = solver::output_pass::<N, Y>(&sep, steps, &st_sep, &sh.z0, sh.a0, n_out);
-            base.assemble(&pass, &sh.z0, 1.0, sh.status, sh.method, sh.iterations, sh.max_multiplier, Formulation::Separation)
         }
-    }
+    };
+    lp.recycle();
+    sol
 }
 
 /// As [`simulate`] with the kinematic transmission-error excitation `excitation` (summed;

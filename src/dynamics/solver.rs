@@ -181,8 +181,9 @@ pub(crate) fn oloa_support_force<const Y: usize>(p: &Params, g: usize, y: &[f64;
 /// The end stage of a step is reused as the start of the next one when both steps have
 /// the same contact flags, pitch sides and regions (no jump at the boundary).
 pub(crate) fn stages(co: &Coefs, steps: &[Step]) -> Vec<[Stage; 3]> {
-    // filled in place: a stage is ~0.4 kB, a copy per stage was a tenth of a steady state
-    let mut out = vec![[Stage::default(); 3]; steps.len()];
+    // filled in place (a stage is ~0.4 kB; copying each one was a tenth of a steady
+    // state), in a table reused from an earlier solve on this thread
+    let mut out = stage_table(steps.len());
     for (j, s) in steps.iter().enumerate() {
         let (done, rest) = out.split_at_mut(j);
         let row = &mut rest[0];
@@ -194,6 +195,31 @@ pub(crate) fn stages(co: &Coefs, steps: &[Step]) -> Vec<[Stage; 3]> {
         co.stage_into(s, s.t0 + s.h, &mut row[2]);
     }
     out
+}
+
+thread_local! {
+    /// Stage tables of finished solves on this thread ([`LinearPeriod::recycle`] hands
+    /// one back), reused by the next solve: a table is ~1.2 kB per step and
+    /// allocating and initialising one per steady state was ~5 % of an optimize run.
+    static STAGE_TABLES: std::cell::RefCell<Vec<Vec<[Stage; 3]>>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// A stage table of `n` rows (contents unspecified: [`stages`] overwrites every field).
+fn stage_table(n: usize) -> Vec<[Stage; 3]> {
+    let mut v = STAGE_TABLES.with(|p| p.borrow_mut().pop()).unwrap_or_default();
+    v.truncate(n);
+    v.resize(n, [Stage::default(); 3]);
+    v
+}
+
+/// Hands a stage table back for reuse on this thread (a few are kept).
+fn recycle_stage_table(v: Vec<[Stage; 3]>) {
+    STAGE_TABLES.with(|p| {
+        let mut p = p.borrow_mut();
+        if p.len() < 4 && v.capacity() > 0 {
+            p.push(v);
+        }
+    });
 }
 
 /// The stages of `st` with the damping of `co`'s formulation (c_i = ρ_c k_c for separation).
@@ -348,6 +374,12 @@ impl<'a, const N: usize> LinearPeriod<'a, N> {
             LinearStart::Ok { z0, max_multiplier } => Ok(LinearPeriod { steps, lin, st, phi, z_unit: z0, mult: max_multiplier }),
             LinearStart::Resonant { condition } => Err((SteadyStatus::Resonant { condition }, steps.len())),
         }
+    }
+
+    /// Hands the stage table back for the next solve on this thread (what is left of the
+    /// period is dropped).
+    pub fn recycle(self) {
+        recycle_stage_table(self.st);
     }
 
     /// Status of the linear periodic solution: unstable when a Floquet multiplier is ≥ 1.

@@ -9,6 +9,9 @@
 //! outside the cube is evaluated at its projection plus 100·‖u − clamp(u)‖², so every
 //! cost is finite and the simplex is pulled back into the box. Every fresh evaluation is
 //! recorded in order (the evaluation log); repeated points are served from a cache.
+//! While one local start runs, the next one is run ahead beside it (a `Shadow`: both cores
+//! busy, since a local start evaluates one design at a time); its recorded run afterwards
+//! takes those evaluations, so the log is the one of the starts run one after the other.
 //! Deterministic: the grid is fixed, random samples use ChaCha8 seeded from the objective
 //! file, parallel results are collected in order and the best design is the first
 //! evaluation with the lowest cost. Same inputs ⇒ the same log, byte for byte.
@@ -31,7 +34,7 @@ pub use report::{
 };
 pub use sensitivity::{run_sensitivity, validate_mu_list, Sensitivity, SensitivityJob, SensitivityRow, MAX_MU_VALUES, MU_RANGE};
 
-use crate::objective::{Coupling, Evaluation, Evaluator, Metric};
+use crate::objective::{Coupling, Evaluation, Evaluator, Metric, OptimizerSettings};
 use crate::study::Progress;
 use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{CostFunction, Executor, State, KV};
@@ -141,6 +144,9 @@ struct Driver<'a, 'b> {
     hi: Vec<f64>,
     records: Mutex<Vec<Record>>,
     cache: Mutex<HashMap<Vec<u64>, usize>>,
+    /// Evaluations computed ahead by a [`Shadow`] run and not yet asked for: `cost_at`
+    /// takes them instead of evaluating again (an evaluation is a function of x only).
+    ahead: Mutex<HashMap<Vec<u64>, Evaluation>>,
     progress: &'b dyn Progress,
 }
 
@@ -188,19 +194,75 @@ impl Driver<'_, '_> {
                 return r[i].eval.cost;
             }
         }
-        let e = self.ev.evaluate(&self.ev.design("candidate", &x));
+        let early = self.ahead.lock().ok().and_then(|mut a| a.remove(&key));
+        let e = early.unwrap_or_else(|| self.ev.evaluate(&self.ev.design("candidate", &x)));
         self.progress.advance();
         let c = e.cost;
         self.push(Stage::Local, vec![(x, e)]);
         c
     }
+
+    /// The costs known now (every recorded evaluation), for a [`Shadow`].
+    fn known_costs(&self) -> HashMap<Vec<u64>, f64> {
+        let (Ok(recs), Ok(cache)) = (self.records.lock(), self.cache.lock()) else { return HashMap::new() };
+        cache.iter().map(|(k, &i)| (k.clone(), recs[i].eval.cost)).collect()
+    }
 }
 
-struct LocalProblem<'d, 'a, 'b> {
+/// What a local run needs: the design of a point of the unit cube and its cost.
+trait Costs {
+    fn x_of(&self, u: &[f64]) -> Vec<f64>;
+    fn cost_at(&self, x: Vec<f64>) -> f64;
+}
+
+impl Costs for Driver<'_, '_> {
+    fn x_of(&self, u: &[f64]) -> Vec<f64> {
+        Driver::x_of(self, u)
+    }
+    fn cost_at(&self, x: Vec<f64>) -> f64 {
+        Driver::cost_at(self, x)
+    }
+}
+
+/// A local start run ahead of its turn, beside the run of the start before it (so both
+/// cores stay busy in the local stage, whose evaluations come one at a time): it sees the
+/// costs recorded before it began and evaluates everything else itself, without
+/// recording. The recorded run of that start replays it afterwards and takes these
+/// evaluations instead of computing them again: the same trajectory (a cost is a function
+/// of x), so the same log as a run without the shadow.
+struct Shadow<'d, 'a, 'b> {
     driver: &'d Driver<'a, 'b>,
+    known: HashMap<Vec<u64>, f64>,
+    fresh: Mutex<HashMap<Vec<u64>, Evaluation>>,
 }
 
-impl CostFunction for LocalProblem<'_, '_, '_> {
+impl Costs for Shadow<'_, '_, '_> {
+    fn x_of(&self, u: &[f64]) -> Vec<f64> {
+        self.driver.x_of(u)
+    }
+    fn cost_at(&self, x: Vec<f64>) -> f64 {
+        let key = Driver::key(&x);
+        if let Some(&c) = self.known.get(&key) {
+            return c;
+        }
+        if let Some(c) = self.fresh.lock().ok().and_then(|f| f.get(&key).map(|e| e.cost)) {
+            return c;
+        }
+        let ev = self.driver.ev;
+        let e = ev.evaluate(&ev.design("candidate", &x));
+        let c = e.cost;
+        if let Ok(mut f) = self.fresh.lock() {
+            f.insert(key, e);
+        }
+        c
+    }
+}
+
+struct LocalProblem<'d> {
+    driver: &'d (dyn Costs + Sync),
+}
+
+impl CostFunction for LocalProblem<'_> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, u: &Vec<f64>) -> Result<f64, argmin::core::Error> {
@@ -261,8 +323,15 @@ pub fn global_evaluations(ev: &Evaluator) -> usize {
 pub fn optimize(ev: &Evaluator, progress: &dyn Progress) -> OptimizeResult {
     let (lo, hi) = variable_bounds(ev);
     let n = lo.len();
-    let driver =
-        Driver { ev, lo: lo.clone(), hi: hi.clone(), records: Mutex::new(Vec::new()), cache: Mutex::new(HashMap::new()), progress };
+    let driver = Driver {
+        ev,
+        lo: lo.clone(),
+        hi: hi.clone(),
+        records: Mutex::new(Vec::new()),
+        cache: Mutex::new(HashMap::new()),
+        ahead: Mutex::new(HashMap::new()),
+        progress,
+    };
     let o = ev.spec.optimizer;
     let g = o.grid.max(2);
     let axis = |i: usize| (0..g).map(|k| lo[i] + (hi[i] - lo[i]) * k as f64 / (g - 1) as f64).collect::<Vec<f64>>();
@@ -294,35 +363,23 @@ pub fn optimize(ev: &Evaluator, progress: &dyn Progress) -> OptimizeResult {
     }
     let history = Arc::new(Mutex::new(Vec::new()));
     let starts = pick_starts(&driver, o.starts, 1.5 / (g - 1) as f64);
-    let mut run = 0;
     let h = 1.0 / (g - 1) as f64;
+    let mut run = 0;
     let mut converged = true;
-    for u0 in starts {
-        // Nelder–Mead, then restarts from the best vertex with a fresh simplex (progress
-        // along narrow valleys), until a restart gains less than the tolerance.
-        let mut u = u0;
-        let mut best = driver.cost_at(driver.x_of(&u));
-        let mut settled = false;
-        for r in 0..=o.restarts {
-            let (step, iters) =
-                if r == 0 { (h, o.local_iterations) } else { (h * 0.5f64.powi(r.min(3) as i32), o.local_iterations.div_ceil(2)) };
-            if iters == 0 {
-                settled = true;
-                break;
+    for (i, u0) in starts.iter().enumerate() {
+        // start i recorded, start i + 1 run ahead beside it (its evaluations are then
+        // taken by its own recorded run)
+        let shadow = starts.get(i + 1).map(|_| Shadow { driver: &driver, known: driver.known_costs(), fresh: Mutex::new(HashMap::new()) });
+        let recorded = |run: &mut usize| local_start(&driver, u0, (h, &o), Some((&history, run)));
+        let settled = match &shadow {
+            Some(sh) => {
+                let (settled, _) = rayon::join(|| recorded(&mut run), || local_start(sh, &starts[i + 1], (h, &o), None));
+                settled
             }
-            let found = nelder_mead(&driver, &u, step, iters, o.tolerance, History { run, out: history.clone() });
-            run += 1;
-            let Some(v) = found else { break };
-            let c = driver.cost_at(driver.x_of(&v));
-            let gain = best - c;
-            if c < best {
-                best = c;
-                u = v;
-            }
-            if gain <= o.tolerance {
-                settled = true;
-                break;
-            }
+            None => recorded(&mut run),
+        };
+        if let (Some(sh), Ok(mut ahead)) = (shadow, driver.ahead.lock()) {
+            ahead.extend(sh.fresh.into_inner().unwrap_or_default());
         }
         converged &= settled;
     }
@@ -339,6 +396,46 @@ pub fn optimize(ev: &Evaluator, progress: &dyn Progress) -> OptimizeResult {
         metrics: computed_metrics(ev),
         region: None,
     }
+}
+
+/// One local start from `u0`: Nelder–Mead, then restarts from the best vertex with a fresh
+/// simplex (progress along narrow valleys), until a restart gains less than the
+/// tolerance. `history` (the run counter and the log of the iterations) is `None` for a
+/// [`Shadow`]. Returns whether the start settled on the tolerance.
+fn local_start(
+    costs: &(dyn Costs + Sync),
+    u0: &[f64],
+    (h, o): (f64, &OptimizerSettings),
+    mut history: Option<(&Arc<Mutex<Vec<LocalIteration>>>, &mut usize)>,
+) -> bool {
+    let mut u = u0.to_vec();
+    let mut best = costs.cost_at(costs.x_of(&u));
+    for r in 0..=o.restarts {
+        let (step, iters) =
+            if r == 0 { (h, o.local_iterations) } else { (h * 0.5f64.powi(r.min(3) as i32), o.local_iterations.div_ceil(2)) };
+        if iters == 0 {
+            return true;
+        }
+        let obs = match &mut history {
+            Some((out, run)) => {
+                let obs = History { run: **run, out: (*out).clone() };
+                **run += 1;
+                obs
+            }
+            None => History { run: 0, out: Arc::new(Mutex::new(Vec::new())) },
+        };
+        let Some(v) = nelder_mead(costs, &u, step, iters, o.tolerance, obs) else { return false };
+        let c = costs.cost_at(costs.x_of(&v));
+        let gain = best - c;
+        if c < best {
+            best = c;
+            u = v;
+        }
+        if gain <= o.tolerance {
+            return true;
+        }
+    }
+    false
 }
 
 /// The metrics a run of `ev` computes, in [`Metric::ALL`] order: every metric but the face
@@ -371,7 +468,7 @@ fn pick_starts(driver: &Driver, k: usize, min_dist: f64) -> Vec<Vec<f64>> {
 
 /// One Nelder–Mead run from `u0` with an axis-aligned initial simplex of size `step`
 /// (stepping inwards at the upper bound). Returns the best vertex.
-fn nelder_mead(driver: &Driver, u0: &[f64], step: f64, iters: usize, tol: f64, obs: History) -> Option<Vec<f64>> {
+fn nelder_mead(driver: &(dyn Costs + Sync), u0: &[f64], step: f64, iters: usize, tol: f64, obs: History) -> Option<Vec<f64>> {
     let mut simplex = vec![u0.to_vec()];
     for i in 0..u0.len() {
         let mut v = u0.to_vec();
