@@ -449,7 +449,7 @@ impl StaticModel<'_> {
 fn sorted_by_position(samples: Vec<(f64, f64, f64)>, nc: usize) -> Vec<(f64, f64, f64)> {
     let nc = nc.max(1);
     let run_sorted = |c: usize| samples[c..].iter().step_by(nc).is_sorted_by(|a, b| a.0.total_cmp(&b.0).is_le());
-    if samples.len() % nc != 0 || !(0..nc.min(samples.len())).all(run_sorted) {
+    if !samples.len().is_multiple_of(nc) || !(0..nc.min(samples.len())).all(run_sorted) {
         let mut v = samples;
         v.sort_by(|a, b| a.0.total_cmp(&b.0));
         return v;

@@ -145,6 +145,7 @@ pub mod modal;
 pub mod plausibility;
 mod power;
 mod solver;
+mod stages;
 pub mod support;
 mod system;
 

@@ -7,6 +7,7 @@
 //! housing every expression is the one of the 6-DOF model, term for term.
 
 use super::excitation::KinematicError;
+pub(crate) use super::stages::{stages, with_formulation};
 use super::system::{Coefs, Forces, Params, Stage, Step, SLOTS};
 use super::{SolveMethod, SteadyStatus};
 use nalgebra::{DMatrix, SMatrix, SVector};
@@ -177,67 +178,6 @@ pub(crate) fn oloa_support_force<const Y: usize>(p: &Params, g: usize, y: &[f64;
     }
 }
 
-/// Stage coefficients of every step (t0, midpoint, end), evaluated once per solve.
-/// The end stage of a step is reused as the start of the next one when both steps have
-/// the same contact flags, pitch sides and regions (no jump at the boundary).
-pub(crate) fn stages(co: &Coefs, steps: &[Step]) -> Vec<[Stage; 3]> {
-    // filled in place (a stage is ~0.4 kB; copying each one was a tenth of a steady
-    // state), in a table reused from an earlier solve on this thread
-    let mut out = stage_table(steps.len());
-    for (j, s) in steps.iter().enumerate() {
-        let (done, rest) = out.split_at_mut(j);
-        let row = &mut rest[0];
-        match (j.checked_sub(1).map(|i| &steps[i]), done.last()) {
-            (Some(ps), Some(prev)) if ps.contact == s.contact && ps.side == s.side && ps.region == s.region => row[0] = prev[2],
-            _ => co.stage_into(s, s.t0, &mut row[0]),
-        }
-        co.stage_into(s, s.t0 + 0.5 * s.h, &mut row[1]);
-        co.stage_into(s, s.t0 + s.h, &mut row[2]);
-    }
-    out
-}
-
-thread_local! {
-    /// Stage tables of finished solves on this thread ([`LinearPeriod::recycle`] hands
-    /// one back), reused by the next solve: a table is ~1.2 kB per step and
-    /// allocating and initialising one per steady state was ~5 % of an optimize run.
-    static STAGE_TABLES: std::cell::RefCell<Vec<Vec<[Stage; 3]>>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
-/// A stage table of `n` rows (contents unspecified: [`stages`] overwrites every field).
-fn stage_table(n: usize) -> Vec<[Stage; 3]> {
-    let mut v = STAGE_TABLES.with(|p| p.borrow_mut().pop()).unwrap_or_default();
-    v.truncate(n);
-    v.resize(n, [Stage::default(); 3]);
-    v
-}
-
-/// Hands a stage table back for reuse on this thread (a few are kept).
-fn recycle_stage_table(v: Vec<[Stage; 3]>) {
-    STAGE_TABLES.with(|p| {
-        let mut p = p.borrow_mut();
-        if p.len() < 4 && v.capacity() > 0 {
-            p.push(v);
-        }
-    });
-}
-
-/// The stages of `st` with the damping of `co`'s formulation (c_i = ρ_c k_c for separation).
-pub(crate) fn with_formulation(co: &Coefs, st: &[[Stage; 3]]) -> Vec<[Stage; 3]> {
-    let rho = co.p.rho_c;
-    let sep = co.formulation == super::Formulation::Separation;
-    st.iter()
-        .map(|s3| {
-            s3.map(|mut s| {
-                for c in s.pair.iter_mut() {
-                    c.c = rho * if sep { c.k_c } else { c.k_eff };
-                }
-                s
-            })
-        })
-        .collect()
-}
-
 /// Monodromy of the linear LOA subsystem (N states): integrates Φ (N columns, Φ(0) = I)
 /// and the particular response p for a₀ = 1 from z = 0 over one period, as one flat
 /// row-major N × (N + 1) block (`NN` = N (N + 1): the layout the RK4 loop vectorises).
@@ -379,7 +319,7 @@ impl<'a, const N: usize> LinearPeriod<'a, N> {
     /// Hands the stage table back for the next solve on this thread (what is left of the
     /// period is dropped).
     pub fn recycle(self) {
-        recycle_stage_table(self.st);
+        super::stages::recycle_stage_table(self.st);
     }
 
     /// Status of the linear periodic solution: unstable when a Floquet multiplier is ≥ 1.

@@ -56,7 +56,7 @@ impl StiffnessGrid {
     #[inline]
     pub(super) fn get(&self, s: f64) -> Option<f64> {
         let u = s * self.inv_h;
-        if !(u >= 0.0) {
+        if u.is_nan() || u < 0.0 {
             return None;
         }
         let e = self.entries.get((u + 0.5) as usize)?;
