@@ -7,6 +7,7 @@
 //! housing every expression is the one of the 6-DOF model, term for term.
 
 use super::excitation::KinematicError;
+pub(crate) use super::stages::{stages, with_formulation};
 use super::system::{Coefs, Forces, Params, Stage, Step, SLOTS};
 use super::{SolveMethod, SteadyStatus};
 use nalgebra::{DMatrix, SMatrix, SVector};
@@ -177,42 +178,6 @@ pub(crate) fn oloa_support_force<const Y: usize>(p: &Params, g: usize, y: &[f64;
     }
 }
 
-/// Stage coefficients of every step (t0, midpoint, end), evaluated once per solve.
-/// The end stage of a step is reused as the start of the next one when both steps have
-/// the same contact flags, pitch sides and regions (no jump at the boundary).
-pub(crate) fn stages(co: &Coefs, steps: &[Step]) -> Vec<[Stage; 3]> {
-    let mut prev: Option<(&Step, Stage)> = None;
-    // an exact-size map collects in place (no per-step copy of the three stages)
-    steps
-        .iter()
-        .map(|s| {
-            let start = match &prev {
-                Some((ps, end)) if ps.contact == s.contact && ps.side == s.side && ps.region == s.region => *end,
-                _ => co.stage(s, s.t0),
-            };
-            let end = co.stage(s, s.t0 + s.h);
-            prev = Some((s, end));
-            [start, co.stage(s, s.t0 + 0.5 * s.h), end]
-        })
-        .collect()
-}
-
-/// The stages of `st` with the damping of `co`'s formulation (c_i = ρ_c k_c for separation).
-pub(crate) fn with_formulation(co: &Coefs, st: &[[Stage; 3]]) -> Vec<[Stage; 3]> {
-    let rho = co.p.rho_c;
-    let sep = co.formulation == super::Formulation::Separation;
-    st.iter()
-        .map(|s3| {
-            s3.map(|mut s| {
-                for c in s.pair.iter_mut() {
-                    c.c = rho * if sep { c.k_c } else { c.k_eff };
-                }
-                s
-            })
-        })
-        .collect()
-}
-
 /// Monodromy of the linear LOA subsystem (N states): integrates Φ (N columns, Φ(0) = I)
 /// and the particular response p for a₀ = 1 from z = 0 over one period, as one flat
 /// row-major N × (N + 1) block (`NN` = N (N + 1): the layout the RK4 loop vectorises).
@@ -349,6 +314,12 @@ impl<'a, const N: usize> LinearPeriod<'a, N> {
             LinearStart::Ok { z0, max_multiplier } => Ok(LinearPeriod { steps, lin, st, phi, z_unit: z0, mult: max_multiplier }),
             LinearStart::Resonant { condition } => Err((SteadyStatus::Resonant { condition }, steps.len())),
         }
+    }
+
+    /// Hands the stage table back for the next solve on this thread (what is left of the
+    /// period is dropped).
+    pub fn recycle(self) {
+        super::stages::recycle_stage_table(self.st);
     }
 
     /// Status of the linear periodic solution: unstable when a Floquet multiplier is ≥ 1.
