@@ -130,4 +130,6 @@ fn optimizer_and_friction_sensitivity_text_follow_the_units_of_the_config() {
         tmp.path().join("si").to_str().unwrap(),
     ]);
     assert!(si.contains(" µm over ") && !si.contains("µin") && !si.contains(" lb"), "{si}");
+    let page = report(&tmp.path().join("si"), "report.md");
+    assert!(page.contains("amount at tip (µm)") && !page.contains("µin") && !page.contains(" lb ("), "SI report page");
 }

@@ -12,7 +12,7 @@
 //!
 //! Both the simulation and the static solution are deterministic functions of their
 //! inputs, so a memo hit returns exactly what the computation would (the diagnosis is
-//! unchanged bit for bit; `tests/diagnose_*` check it end to end). Keys are exact: the
+//! unchanged bit for bit; `memo::tests` checks a first answer and a hit against the simulation itself, bit for bit). Keys are exact: the
 //! variant serialised (serde_json writes every `f64` in its shortest round-trip form, so two
 //! keys are equal only for equal parameters), the operating point's and κ's bits. The memo
 //! holds at most [`MAX_BYTES`] of signals and [`MAX_PROFILES`] profiles; past that it is
@@ -64,12 +64,12 @@ impl Memo {
         op: &OperatingPoint,
         steps_per_cycle: usize,
     ) -> Result<Arc<ModelSignals>, DiagnoseError> {
-        let key = format!(
-            "{}|{:x}|{:x}|{steps_per_cycle}",
-            serde_json::to_string(v).unwrap_or_default(),
-            op.torque_nm.to_bits(),
-            op.speed_rad_s.to_bits()
-        );
+        // a variant that cannot be written as a key is simulated without the memo (an empty
+        // key would make every such variant share one result)
+        let Ok(variant) = serde_json::to_string(v) else {
+            return Ok(Arc::new(v.signals_with(model, op, steps_per_cycle, |m, relief, torque| self.profile(m, relief, torque))?));
+        };
+        let key = format!("{variant}|{:x}|{:x}|{steps_per_cycle}", op.torque_nm.to_bits(), op.speed_rad_s.to_bits());
         if let Some(s) = self.signals.lock().ok().and_then(|m| m.map.get(&key).cloned()) {
             return Ok(s);
         }
@@ -88,7 +88,10 @@ impl Memo {
     /// The static mesh profile of `model` (its stiffness scale κ) with `relief` at
     /// `torque_nm`, solved once.
     pub fn profile(&self, model: &PairModel, relief: &ReliefDesign, torque_nm: f64) -> Arc<MeshStiffnessProfile> {
-        let key = (model.stiffness_scale.to_bits(), serde_json::to_string(relief).unwrap_or_default(), torque_nm.to_bits());
+        let Ok(r) = serde_json::to_string(relief) else {
+            return Arc::new(model.mesh_profile(relief, torque_nm));
+        };
+        let key = (model.stiffness_scale.to_bits(), r, torque_nm.to_bits());
         if let Some(p) = self.profiles.lock().ok().and_then(|m| m.get(&key).cloned()) {
             return p;
         }
@@ -100,5 +103,34 @@ impl Memo {
             m.insert(key, p.clone());
         }
         p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnose::candidates::{Effect, SlidingFriction};
+    use crate::dynamics::friction::FrictionKind;
+
+    /// A memo's first answer and its hit are the simulation itself, bit for bit (Debug
+    /// writes every f64 in its shortest round-trip form), and two variants that differ in
+    /// one parameter do not share a key.
+    #[test]
+    fn a_memo_hit_is_the_simulation_bit_for_bit() {
+        let model = PairModel::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/nasa-28t.toml"), None).expect("config");
+        let op = OperatingPoint { torque_nm: 45.19, speed_rad_s: 510.5 };
+        let memo = Memo::default();
+        let friction = |mu| {
+            ModelVariant::nominal().with(Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Coulomb, mu, phi_per_m: None }))
+        };
+        let mut seen = Vec::new();
+        for v in [ModelVariant::nominal(), friction(0.05), friction(0.050001)] {
+            let direct = format!("{:?}", v.signals(&model, &op, 64).expect("simulation"));
+            let first = format!("{:?}", memo.signals(&model, &v, &op, 64).expect("memo"));
+            let hit = format!("{:?}", memo.signals(&model, &v, &op, 64).expect("memo hit"));
+            assert!(direct == first && first == hit, "memo differs from the simulation for {v:?}");
+            assert!(!seen.contains(&direct), "two variants gave one result: a shared key");
+            seen.push(direct);
+        }
     }
 }

@@ -39,11 +39,16 @@ fn stage_table(n: usize) -> Vec<[Stage; 3]> {
     v
 }
 
-/// Hands a stage table back for reuse on this thread (a few are kept).
+/// Most rows of a table kept for reuse: 16 384 steps (≈ 20 MB), far above an optimize or
+/// diagnose solve (≈ 260–2 000 steps); a larger table (a fine `steps_per_cycle`, up to 2²⁰)
+/// is freed, so one such solve does not hold its memory for the rest of the process.
+const MAX_KEPT_ROWS: usize = 1 << 14;
+
+/// Hands a stage table back for reuse on this thread (a few, of at most [`MAX_KEPT_ROWS`]).
 pub(crate) fn recycle_stage_table(v: Vec<[Stage; 3]>) {
     STAGE_TABLES.with(|p| {
         let mut p = p.borrow_mut();
-        if p.len() < 4 && v.capacity() > 0 {
+        if p.len() < 4 && v.capacity() > 0 && v.capacity() <= MAX_KEPT_ROWS {
             p.push(v);
         }
     });

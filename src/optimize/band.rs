@@ -416,7 +416,8 @@ impl Band {
         s
     }
 
-    /// The figure `band`: recommended amount (µm) and roll length (mm) against μ, one line per variant.
+    /// The figure `band`: recommended amount (µm or µin) and roll length (mm or in, the
+    /// config's units) against μ, one line per variant.
     pub fn figure(&self) -> Figure {
         let u = self.units();
         let panel = |title: &str, y: &str, f: &dyn Fn(&SensitivityRow) -> f64| {

@@ -441,7 +441,8 @@ impl Sensitivity {
         serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
     }
 
-    /// The figure `optimum_vs_mu`: relief amount (µm) and roll length (mm) of the optimum
+    /// The figure `optimum_vs_mu`: relief amount (µm or µin) and roll length (mm or in, the
+    /// config's units) of the optimum
     /// against μ, the design bounds dashed; rows that are not `ok` drawn apart.
     pub fn figure(&self) -> Figure {
         let split = |f: &dyn Fn(&SensitivityRow) -> f64| {
@@ -536,7 +537,7 @@ fn relief_text(amount_m: f64, length_m: f64, u: DisplayUnits) -> String {
 }
 
 impl Sensitivity {
-    /// One line per μ (the CLI's output): μ, the optimum (µm, mm), J, bound, the 1 % region,
+    /// One line per μ (the CLI's output): μ, the optimum (in the config's units), J, bound, the 1 % region,
     /// the recommended design and what it is worth, status.
     pub fn text(&self) -> String {
         let mut s = format!(

@@ -157,7 +157,9 @@ impl Candidate for SlidingFriction {
             _ => None,
         })?;
         match (self.model.uses_mu(), self.fits_phi()) {
-            (true, true) => Some(vec![found.mu, found.phi(model)]),
+            // a config's φ may lie outside the fitted range (it accepts 10…1e7 1/m): clamped
+            // into it as the starts are, so the vector stays inside its bounds
+            (true, true) => Some(vec![found.mu, found.phi(model).clamp(PHI_RANGE_PER_M.0, PHI_RANGE_PER_M.1)]),
             (true, false) => Some(vec![found.mu]),
             _ => None,
         }
@@ -201,6 +203,19 @@ mod tests {
                 let Effect::SlidingFriction(f) = law.effect(&p) else { panic!("not friction") };
                 assert_eq!((f.mu, f.phi(&model)), (0.05, phi_per_m.unwrap_or(phi_config)));
             }
+        }
+    }
+
+    /// A config's φ outside the fitted range (the config accepts 10…1e7 1/m) is clamped
+    /// into the bounds, as the starts are: the refits never start outside them.
+    #[test]
+    fn a_config_phi_outside_the_fitted_range_is_clamped_into_the_bounds() {
+        let mut model = nasa();
+        let smooth = LAWS.iter().find(|l| l.model == FrictionKind::Smooth).expect("smooth law");
+        let v = ModelVariant::nominal().with(Effect::SlidingFriction(SlidingFriction { model: FrictionKind::Smooth, mu: 0.05, phi_per_m: None }));
+        for (phi, expected) in [(2e5, PHI_RANGE_PER_M.1), (20.0, PHI_RANGE_PER_M.0)] {
+            model.config.friction.as_mut().expect("the NASA config has [friction]").phi_per_m = phi;
+            assert_eq!(smooth.fitted_params(&model, &v), Some(vec![0.05, expected]), "config φ {phi}");
         }
     }
 }

@@ -192,13 +192,15 @@ fn report_page(ev: &Evaluator, summary: &Summary, figs: &[(String, String)]) -> 
         "Amounts at the tip, roll lengths along the line of action from the tip, start roll angle of the relief on each gear. {} Means are duty-cycle weighted; forces are the pinion bearing's; STE from the static model.",
         summary.normalisation
     ));
+    // the torques in both systems, the config's first
+    let (si, us) = (|t: f64| f(t, 2), |t: f64| f(DisplayUnits::Us.torque(t), 0));
+    let (cols, first, second): (Vec<String>, &dyn Fn(f64) -> String, &dyn Fn(f64) -> String) = match u {
+        DisplayUnits::Si => (vec!["pinion torque (N·m)".into(), "pinion torque (lb-in)".into()], &si, &us),
+        DisplayUnits::Us => (vec!["pinion torque (lb-in)".into(), "pinion torque (N·m)".into()], &us, &si),
+    };
     page = page.heading(2, "Duty cycle").table(
-        vec!["pinion torque (N·m)".into(), "pinion torque (lb-in)".into(), "weight (–)".into()],
-        spec.torques_nm
-            .iter()
-            .zip(&spec.torque_weights)
-            .map(|(t, w)| vec![f(*t, 2), f(DisplayUnits::Us.torque(*t), 0), f(*w, 4)])
-            .collect(),
+        cols.into_iter().chain(["weight (–)".to_string()]).collect(),
+        spec.torques_nm.iter().zip(&spec.torque_weights).map(|(t, w)| vec![first(*t), second(*t), f(*w, 4)]).collect(),
     );
     page = page.paragraph(format!(
         "Speeds: {}. Design box: amount {}, length {}{}.{}",
@@ -227,7 +229,7 @@ fn report_page(ev: &Evaluator, summary: &Summary, figs: &[(String, String)]) -> 
         page = page.figure(stem, cap);
     }
     page.heading(2, "Files").paragraph(
-        "summary.json (this report's numbers), evaluations.csv (every evaluation: design in µm and mm, every term normalised and as a duty-cycle mean in SI units, objective, cost, status), profile-chart.csv (the K-chart per gear: roll angle, diameter, deviation from the involute and tolerance band, SI), and the figures as SVG and PNG.",
+        "summary.json (this report's numbers in SI; its text fields in the config's units), evaluations.csv (every evaluation: design in µm and mm, every term normalised and as a duty-cycle mean in SI units, objective, cost, status), profile-chart.csv (the K-chart per gear: roll angle, diameter, deviation from the involute and tolerance band, SI), and the figures as SVG and PNG.",
     )
 }
 

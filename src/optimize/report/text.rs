@@ -66,10 +66,9 @@ pub(super) fn manufacturing_text(ev: &Evaluator, m: &ManufacturingOut) -> String
         format!("NOT A RECOMMENDATION: no design is feasible; this is the least-violating design ({}), for reference only.", m.chart.design)
     };
     s.push_str(&format!(
-        " Rounded to {} µm in amount and {} mm in start-of-modification diameter (objective [manufacturing]{}); the rounded design has J = {} ({}). The tolerance band (dashed in profile-chart) is the envelope of amount ± tolerance and roll length ± tolerance. Deviation from the involute is negative where material is removed; the roll angle is measured from the base circle.",
-        m.chart.amount_resolution_m * 1e6,
-        m.chart.diameter_resolution_m * 1e3,
-        if units(ev) == DisplayUnits::Us { "; the US values in the table are these rounded values converted" } else { "" },
+        " Rounded to {} in amount and {} in start-of-modification diameter (objective [manufacturing]); the rounded design has J = {} ({}). The tolerance band (dashed in profile-chart) is the envelope of amount ± tolerance and roll length ± tolerance. Deviation from the involute is negative where material is removed; the roll angle is measured from the base circle.",
+        units(ev).small_text(m.chart.amount_resolution_m, decimals(m.chart.amount_resolution_m * 1e6)),
+        shop_diameter(m.chart.diameter_resolution_m, decimals(m.chart.diameter_resolution_m * 1e3), units(ev)),
         f(m.rounded_objective, 4),
         m.rounded_status
     ));

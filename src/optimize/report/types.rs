@@ -16,8 +16,8 @@ pub struct ToothOut {
 }
 
 impl Summary {
-    /// The text the CLI prints: feasibility first, then the objective, the optimum in µm
-    /// and mm, the recommendation (or why there is none) and the constraint checks.
+    /// The text the CLI prints: feasibility first, then the objective, the optimum in the
+    /// config's units (µm and mm, or µin and in with SI after), the recommendation (or why there is none) and the constraint checks.
     pub fn text(&self) -> String {
         let u = self.display_units;
         let tooth = |t: &Option<ToothOut>| {
