@@ -66,7 +66,10 @@ fn golden_path() -> PathBuf {
 
 /// `extent = "path"` (set explicitly, whatever the shipped config says): the serialised
 /// steady states are byte-identical to the golden written before extended contact
-/// entered the dynamics. `GEAROPT_BLESS=1` rewrites the golden (only ever from the
+/// entered the dynamics. Its two beam-rig rows were re-blessed once since: the beam output
+/// pass takes the OLOA planes' transition matrices as exact RK4 step matrices
+/// (`dynamics/beam/pass.rs`), which moved those rows by at most 3.2e-13 of each series'
+/// largest value (round-off; the NASA rows are unchanged). `GEAROPT_BLESS=1` rewrites the golden (only ever from the
 /// code the golden is meant to freeze).
 #[test]
 fn path_extent_outputs_are_byte_identical_to_the_golden() {
