@@ -194,7 +194,8 @@ fn report_page(ev: &Evaluator, summary: &Summary, figs: &[(String, String)]) -> 
     ));
     // the torques in both systems, the config's first
     let (si, us) = (|t: f64| f(t, 2), |t: f64| f(DisplayUnits::Us.torque(t), 0));
-    let (cols, first, second): (Vec<String>, &dyn Fn(f64) -> String, &dyn Fn(f64) -> String) = match u {
+    type Cell<'a> = &'a dyn Fn(f64) -> String;
+    let (cols, first, second): (Vec<String>, Cell, Cell) = match u {
         DisplayUnits::Si => (vec!["pinion torque (N·m)".into(), "pinion torque (lb-in)".into()], &si, &us),
         DisplayUnits::Us => (vec!["pinion torque (lb-in)".into(), "pinion torque (N·m)".into()], &us, &si),
     };
