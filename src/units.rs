@@ -400,51 +400,58 @@ impl DisplayUnits {
     pub fn mm_text(self, m: f64, decimals: usize) -> String {
         self.mm_range_text(m, None, decimals)
     }
+    /// Decimals of a small length in display units for `decimals` in µm: µin one fewer
+    /// (1 µm ≈ 39 µin), so both show the same resolution.
+    pub fn small_decimals(self, decimals: usize) -> usize {
+        match self {
+            DisplayUnits::Us => decimals.saturating_sub(1),
+            DisplayUnits::Si => decimals,
+        }
+    }
+    /// Decimals of a gear-size length in display units for `decimals` in mm: in one more
+    /// (1 mm ≈ 0.04 in).
+    pub fn big_decimals(self, decimals: usize) -> usize {
+        match self {
+            DisplayUnits::Us => decimals + 1,
+            DisplayUnits::Si => decimals,
+        }
+    }
     /// A range of small lengths for text: `2.10–6.30 µm` (SI) or `82.7–248.0 µin
     /// (2.10–6.30 µm)` (US); one value without `hi`.
     pub fn small_range_text(self, lo: f64, hi: Option<f64>, decimals: usize) -> String {
-        let si = range_of(lo * 1e6, hi.map(|h| h * 1e6), decimals);
-        match self {
-            _ if si == DASH => si,
-            DisplayUnits::Si => format!("{si} µm"),
-            DisplayUnits::Us => {
-                let us = range_of(self.length(lo), hi.map(|h| self.length(h)), decimals.saturating_sub(1));
-                if us == DASH {
-                    us
-                } else {
-                    format!("{us} µin ({si} µm)")
-                }
-            }
-        }
+        let shown = (self.length(lo), hi.map(|h| self.length(h)), self.small_decimals(decimals));
+        self.both((lo * 1e6, hi.map(|h| h * 1e6), decimals), shown, ("µm", "µin"))
     }
     /// A range of gear-size lengths for text: `5.92–7.00 mm` (SI) or `0.2331–0.2756 in
     /// (5.92–7.00 mm)` (US); one value without `hi`.
     pub fn mm_range_text(self, lo: f64, hi: Option<f64>, decimals: usize) -> String {
-        let si = range_of(lo * 1e3, hi.map(|h| h * 1e3), decimals);
+        let shown = (self.big(lo), hi.map(|h| self.big(h)), self.big_decimals(decimals));
+        self.both((lo * 1e3, hi.map(|h| h * 1e3), decimals), shown, ("mm", "in"))
+    }
+    /// A tip relief in words: `20.66 µm over 5.735 mm` (SI) or `813.5 µin (20.66 µm) over
+    /// 0.2258 in (5.735 mm)` (US), amount and roll length with their decimals in µm and mm.
+    pub fn relief_text(self, amount_m: f64, length_m: f64, (amount_decimals, length_decimals): (usize, usize)) -> String {
+        format!("{} over {}", self.small_text(amount_m, amount_decimals), self.mm_text(length_m, length_decimals))
+    }
+    /// `si` (value, optional upper end, decimals) with its SI unit, and for a US config the
+    /// `shown` value in US units first; `–` when not finite.
+    fn both(self, si: (f64, Option<f64>, usize), shown: (f64, Option<f64>, usize), (si_unit, us_unit): (&str, &str)) -> String {
+        let si_text = range_of(si.0, si.1, si.2);
         match self {
-            _ if si == DASH => si,
-            DisplayUnits::Si => format!("{si} mm"),
-            DisplayUnits::Us => {
-                let us = range_of(self.big(lo), hi.map(|h| self.big(h)), decimals + 1);
-                if us == DASH {
-                    us
-                } else {
-                    format!("{us} in ({si} mm)")
-                }
-            }
+            _ if si_text == DASH => si_text,
+            DisplayUnits::Si => format!("{si_text} {si_unit}"),
+            DisplayUnits::Us => format!("{} {us_unit} ({si_text} {si_unit})", range_of(shown.0, shown.1, shown.2)),
         }
     }
     /// A small length as a table number in [`DisplayUnits::length_unit`] (µm with
     /// `decimals`, µin with one fewer); `–` when not finite.
     pub fn small_cell(self, m: f64, decimals: usize) -> String {
-        let d = if self == DisplayUnits::Us { decimals.saturating_sub(1) } else { decimals };
-        range_of(self.length(m), None, d)
+        range_of(self.length(m), None, self.small_decimals(decimals))
     }
     /// A gear-size length as a table number in [`DisplayUnits::big_unit`] (mm with
     /// `decimals`, in with one more); `–` when not finite.
     pub fn mm_cell(self, m: f64, decimals: usize) -> String {
-        let d = if self == DisplayUnits::Us { decimals + 1 } else { decimals };
-        range_of(self.big(m), None, d)
+        range_of(self.big(m), None, self.big_decimals(decimals))
     }
     /// A force as a table number in [`DisplayUnits::force_unit`]; `–` when not finite.
     pub fn force_cell(self, n: f64, decimals: usize) -> String {
@@ -499,6 +506,8 @@ mod tests {
         assert_eq!(DisplayUnits::Us.small_cell(2.54e-6, 2), "100.0");
         assert_eq!(DisplayUnits::Us.mm_cell(0.0254, 3), "1.0000");
         assert_eq!(DisplayUnits::Us.force_cell(us::N_PER_LBF, 1), "1.0");
+        assert_eq!(DisplayUnits::Si.relief_text(20.5e-6, 5.75e-3, (2, 3)), "20.50 µm over 5.750 mm");
+        assert_eq!(DisplayUnits::Us.relief_text(25.4e-6, 25.4e-3, (2, 3)), "1000.0 µin (25.40 µm) over 1.0000 in (25.400 mm)");
         for u in [DisplayUnits::Si, DisplayUnits::Us] {
             for text in [u.small_text(f64::NAN, 2), u.mm_text(f64::INFINITY, 3), u.force_text(f64::NAN, 1), u.torque_text(f64::NAN, 1)] {
                 assert_eq!(text, "–");

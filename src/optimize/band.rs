@@ -262,15 +262,10 @@ fn range((lo, hi): (f64, f64), k: f64, d: usize) -> String {
 /// A range of amounts (`amount`) or lengths as a table cell in the config's units.
 fn span(r: (f64, f64), u: DisplayUnits, amount: bool) -> String {
     if amount {
-        range(r, u.length(1.0), if u == DisplayUnits::Us { 0 } else { 1 })
+        range(r, u.length(1.0), u.small_decimals(1))
     } else {
-        range(r, u.big(1.0), if u == DisplayUnits::Us { 3 } else { 2 })
+        range(r, u.big(1.0), u.big_decimals(2))
     }
-}
-
-/// A relief in words in the config's units: `15.3 µm over 6.06 mm`.
-fn relief_text(amount_m: f64, length_m: f64, u: DisplayUnits) -> String {
-    format!("{} over {}", u.small_text(amount_m, 1), u.mm_text(length_m, 2))
 }
 
 /// A table cell `amount / length` in the config's units (µm / mm or µin / in).
@@ -354,8 +349,8 @@ impl Band {
             "On `{}`, friction moves the recommended relief from {} (μ = {m0}) to {} \
              (μ = {m1}); {}. The relief is worth {} % of the total p-p bearing force at μ = {m0} and {} % at μ = {m1}.",
             v.variant.name,
-            relief_text(s.amount_m.0, s.length_m.0, u),
-            relief_text(s.amount_m.1, s.length_m.1, u),
+            u.relief_text(s.amount_m.0, s.length_m.0, (1, 2)),
+            u.relief_text(s.amount_m.1, s.length_m.1, (1, 2)),
             if s.regions_overlap {
                 "their 1 % regions overlap, so the move is within the objective's flatness"
             } else {
@@ -399,10 +394,10 @@ impl Band {
                     "  μ = {:.3}: optimum {} (1 % region {}, {}), recommended {}, \
                      bearing force {} (involute {}), worth {} %, bound {}, {}\n",
                     r.mu,
-                    relief_text(r.relief_amount_m, r.relief_length_m, u),
+                    u.relief_text(r.relief_amount_m, r.relief_length_m, (1, 2)),
                     u.small_range_text(r.region_1pct_amount_m.0, Some(r.region_1pct_amount_m.1), 1),
                     u.mm_range_text(r.region_1pct_length_m.0, Some(r.region_1pct_length_m.1), 2),
-                    relief_text(r.recommended_amount_m, r.recommended_length_m, u),
+                    u.relief_text(r.recommended_amount_m, r.recommended_length_m, (1, 2)),
                     u.force_text(r.recommended_bearing_total_pp_mean_n, 1),
                     u.force_text(involute_total(r), 1),
                     f1(r.relief_worth_percent),

@@ -531,11 +531,6 @@ fn range_text(a: (f64, f64), l: (f64, f64), u: DisplayUnits) -> String {
     format!("amount {} × length {}", u.small_range_text(a.0, Some(a.1), 2), u.mm_range_text(l.0, Some(l.1), 3))
 }
 
-/// A relief in words: `20.66 µm over 5.735 mm` in the config's units.
-fn relief_text(amount_m: f64, length_m: f64, u: DisplayUnits) -> String {
-    format!("{} over {}", u.small_text(amount_m, 2), u.mm_text(length_m, 3))
-}
-
 impl Sensitivity {
     /// One line per μ (the CLI's output): μ, the optimum (in the config's units), J, bound, the 1 % region,
     /// the recommended design and what it is worth, status.
@@ -549,11 +544,11 @@ impl Sensitivity {
             s.push_str(&format!(
                 "  μ = {:.3}: optimum {}, J = {}, bound {}; within 1 %: {}; recommended {}, relief worth {} % of the bearing force; {}\n",
                 r.mu,
-                relief_text(r.relief_amount_m, r.relief_length_m, u),
+                u.relief_text(r.relief_amount_m, r.relief_length_m, (2, 3)),
                 f5(r.objective),
                 r.at_bound,
                 range_text(r.region_1pct_amount_m, r.region_1pct_length_m, u),
-                relief_text(r.recommended_amount_m, r.recommended_length_m, u),
+                u.relief_text(r.recommended_amount_m, r.recommended_length_m, (2, 3)),
                 f1(r.relief_worth_percent),
                 r.status
             ));
@@ -574,10 +569,10 @@ impl Sensitivity {
         let u = self.display_units;
         Some(format!(
             "Friction moves the best relief from {} at μ_avg = {} to {} at μ_avg = {} (recommended designs {} and {}). Within 1 % of J* lie {} at μ_avg = {} and {} at μ_avg = {}: the two envelopes {}. The recommended relief is worth {} of the duty-cycle mean p-p LOA + OLOA pinion bearing force against the perfect involute at the same μ.",
-            relief_text(first.relief_amount_m, first.relief_length_m, u), first.mu,
-            relief_text(last.relief_amount_m, last.relief_length_m, u), last.mu,
-            relief_text(first.recommended_amount_m, first.recommended_length_m, u),
-            relief_text(last.recommended_amount_m, last.recommended_length_m, u),
+            u.relief_text(first.relief_amount_m, first.relief_length_m, (2, 3)), first.mu,
+            u.relief_text(last.relief_amount_m, last.relief_length_m, (2, 3)), last.mu,
+            u.relief_text(first.recommended_amount_m, first.recommended_length_m, (2, 3)),
+            u.relief_text(last.recommended_amount_m, last.recommended_length_m, (2, 3)),
             range_text(first.region_1pct_amount_m, first.region_1pct_length_m, u), first.mu,
             range_text(last.region_1pct_amount_m, last.region_1pct_length_m, u), last.mu,
             if joint { "overlap (the change is within the flatness of the objective)" } else { "do not overlap (friction moves the optimum beyond the flatness of the objective)" },

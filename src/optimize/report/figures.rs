@@ -254,8 +254,8 @@ pub(super) fn mark_designs(
                 d.name,
                 u.length_unit(),
                 u.big_unit(),
-                p = lesser(u, 1),
-                q = greater(u, 2)
+                p = u.small_decimals(1),
+                q = u.big_decimals(2)
             ));
         }
     }
@@ -475,23 +475,6 @@ pub(super) fn pareto(result: &OptimizeResult, evals: &[Evaluation], u: DisplayUn
         }
     }
     Some((pf.into(), "pareto", "Duty-cycle mean p-p STE vs p-p OLOA bearing force of every feasible evaluation, the non-dominated front, the classical designs and the optimum.".into()))
-}
-
-/// Decimals of a small length (µm `d`, µin one fewer) and of a gear-size length (mm `d`, in one more).
-fn lesser(u: DisplayUnits, d: usize) -> usize {
-    if u == DisplayUnits::Us {
-        d.saturating_sub(1)
-    } else {
-        d
-    }
-}
-
-fn greater(u: DisplayUnits, d: usize) -> usize {
-    if u == DisplayUnits::Us {
-        d + 1
-    } else {
-        d
-    }
 }
 
 pub(super) fn mean_length(d: &ReliefDesign) -> f64 {

@@ -248,14 +248,12 @@ pub(super) fn describe(d: &ReliefDesign, u: DisplayUnits) -> String {
 }
 
 pub(super) fn describe_relief(d: &ReliefDesign, u: DisplayUnits) -> String {
-    let (a, l) = (|m: f64| u.small_text(m, 2), |m: f64| u.mm_text(m, 3));
+    let relief = |t: ToothRelief| u.relief_text(t.amount_m, t.length_m, (2, 3));
     match (d.pinion, d.gear) {
         (Some(p), Some(g)) if (p.amount_m - g.amount_m).abs() < 1e-12 && (p.length_m - g.length_m).abs() < 1e-12 => {
-            format!("{} over {} of roll length on both gears", a(p.amount_m), l(p.length_m))
+            format!("{} of roll length on both gears", relief(p))
         }
-        (Some(p), Some(g)) => {
-            format!("pinion {} over {}, gear {} over {}", a(p.amount_m), l(p.length_m), a(g.amount_m), l(g.length_m))
-        }
+        (Some(p), Some(g)) => format!("pinion {}, gear {}", relief(p), relief(g)),
         _ => "no relief".into(),
     }
 }

@@ -20,9 +20,7 @@ impl Summary {
     /// config's units (µm and mm, or µin and in with SI after), the recommendation (or why there is none) and the constraint checks.
     pub fn text(&self) -> String {
         let u = self.display_units;
-        let tooth = |t: &Option<ToothOut>| {
-            t.as_ref().map_or("none".to_string(), |t| format!("{} over {}", u.small_text(t.amount_m, 2), u.mm_text(t.length_m, 3)))
-        };
+        let tooth = |t: &Option<ToothOut>| t.as_ref().map_or("none".to_string(), |t| u.relief_text(t.amount_m, t.length_m, (2, 3)));
         let (p, g) = (tooth(&self.optimum.pinion), tooth(&self.optimum.gear));
         let design = if p == g { format!("{p} on both gears") } else { format!("pinion {p}, gear {g}") };
         let mut s = String::new();
